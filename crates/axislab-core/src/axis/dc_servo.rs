@@ -1,0 +1,297 @@
+//! DC motor with a current amplifier and tachometer feedback: one axis of the UBC test bench.
+//!
+//! Figures 3.3-3.5 and appendix 3 (`rdyn.m`) of 002_6f8d73fbcd9e10e2.txt:
+//! `I = sat((V - Ktsa ω) Ka, ±Imax)`, `dω/dt = (Kt I - Td)/Je`, `dθ/dt = Ke ω` with θ in encoder
+//! counts (BLU). The amplifier may have a first-order bandwidth, `dI/dt = (sat(...) - I)/τ`.
+//! The D/A converter and the encoder quantise; a disturbance torque is tabulated against time or
+//! position; a clamp stops the axis from a given position on (the experiment of section 4.2.4).
+
+use crate::axis::table::Table;
+use crate::error::{invalid, non_negative, positive, Result};
+use crate::integrate::{self, Method};
+
+/// Physical constants of one axis, in SI units and BLU (Tables 4.2-4.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DcServoParams {
+    /// Motor torque constant `Kt` [N·m/A].
+    pub torque_constant: f64,
+    /// Equivalent inertia at the motor `Je` [kg·m²].
+    pub inertia: f64,
+    /// Amplifier transconductance `Ka` [A/V].
+    pub amplifier_gain: f64,
+    /// Tachometer feedback `Ktsa` [V/(rad/s)].
+    pub tach_gain: f64,
+    /// Encoder gain `Ke` [BLU/rad].
+    pub encoder_gain: f64,
+    /// Amplifier current limit `Imax` [A].
+    pub current_limit: f64,
+    /// Amplifier time constant [s]; 0 makes the current follow its command at once (Fig 3.4).
+    pub amplifier_time_constant: f64,
+}
+
+impl DcServoParams {
+    /// Check every constant, naming the axis in the message.
+    pub fn validate(&self, axis: &str) -> Result<()> {
+        positive(&format!("{axis} torque_constant"), self.torque_constant)?;
+        positive(&format!("{axis} inertia"), self.inertia)?;
+        positive(&format!("{axis} amplifier_gain"), self.amplifier_gain)?;
+        non_negative(&format!("{axis} tach_gain"), self.tach_gain)?;
+        positive(&format!("{axis} encoder_gain"), self.encoder_gain)?;
+        positive(&format!("{axis} current_limit"), self.current_limit)?;
+        non_negative(&format!("{axis} amplifier_time_constant"), self.amplifier_time_constant)?;
+        Ok(())
+    }
+
+    /// Current-limited acceleration `α_max = Imax Kt Ke / Je` [BLU/s²] (eq 3.6).
+    pub fn max_acceleration(&self) -> f64 {
+        self.current_limit * self.torque_constant * self.encoder_gain / self.inertia
+    }
+}
+
+/// D/A converter: the filter output in counts, saturated at `±max_counts`, optionally rounded to whole
+/// counts, times `gain` volts per count (`Kd`, `DAres` and `Vmax` of `main.m`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dac {
+    /// Volts per count `Kd` [V].
+    pub gain: f64,
+    /// Saturation in counts (2048 for the thesis's ±10 V, 12-bit converter).
+    pub max_counts: f64,
+    /// Round to whole counts.
+    pub quantize: bool,
+}
+
+impl Dac {
+    /// Volts out for a filter output of `counts`.
+    #[inline]
+    pub fn volts(&self, counts: f64) -> f64 {
+        let c = counts.clamp(-self.max_counts, self.max_counts);
+        let c = if self.quantize { c.round() } else { c };
+        c * self.gain
+    }
+}
+
+/// Incremental encoder: the controller sees `floor(θ / resolution) · resolution`; resolution 0 is ideal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Encoder {
+    /// Counts are `resolution` BLU apart (1 BLU for the thesis's encoder); 0 disables quantisation.
+    pub resolution: f64,
+}
+
+impl Encoder {
+    /// The measured position [BLU].
+    #[inline]
+    pub fn measure(&self, theta: f64) -> f64 {
+        if self.resolution > 0.0 {
+            (theta / self.resolution).floor() * self.resolution
+        } else {
+            theta
+        }
+    }
+}
+
+/// What a disturbance table is indexed by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DisturbanceVariable {
+    /// Time [s] since the start of the run.
+    Time,
+    /// Axis position [BLU].
+    Position,
+}
+
+/// Disturbance torque `Td` [N·m] against time or position, piecewise linear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Disturbance {
+    /// The table's abscissa.
+    pub variable: DisturbanceVariable,
+    /// The torque table.
+    pub table: Table,
+}
+
+/// One simulated axis: the plant of Fig 3.4 with saturation, optional amplifier lag, disturbance and clamp.
+#[derive(Debug, Clone)]
+pub struct DcServo {
+    p: DcServoParams,
+    disturbance: Option<Disturbance>,
+    clamp: Option<f64>,
+    clamp_direction: f64,
+    clamped: bool,
+    /// State `[ω (rad/s), θ (BLU), I (A)]`.
+    state: [f64; 3],
+}
+
+impl DcServo {
+    /// An axis at rest at `theta0` [BLU]. `clamp` is the position from which the axis is held still.
+    pub fn new(
+        p: DcServoParams,
+        theta0: f64,
+        disturbance: Option<Disturbance>,
+        clamp: Option<f64>,
+        axis: &str,
+    ) -> Result<Self> {
+        p.validate(axis)?;
+        if !theta0.is_finite() {
+            return Err(invalid(format!("{axis} initial position"), theta0, "a finite number"));
+        }
+        if let Some(c) = clamp {
+            if !c.is_finite() {
+                return Err(invalid(format!("{axis} clamp position"), c, "a finite number"));
+            }
+        }
+        let (clamp_direction, clamped) = match clamp {
+            Some(c) if c == theta0 => (0.0, true),
+            Some(c) => ((c - theta0).signum(), false),
+            None => (0.0, false),
+        };
+        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0] })
+    }
+
+    /// Angular velocity ω [rad/s].
+    pub fn omega(&self) -> f64 {
+        self.state[0]
+    }
+    /// Position θ [BLU].
+    pub fn theta(&self) -> f64 {
+        self.state[1]
+    }
+    /// Motor current [A].
+    pub fn current(&self) -> f64 {
+        self.state[2]
+    }
+    /// Whether the clamp has caught the axis.
+    pub fn is_clamped(&self) -> bool {
+        self.clamped
+    }
+    /// The constants.
+    pub fn params(&self) -> &DcServoParams {
+        &self.p
+    }
+
+    #[inline(always)]
+    fn commanded_current(&self, volts: f64, omega: f64) -> f64 {
+        let i = (volts - self.p.tach_gain * omega) * self.p.amplifier_gain;
+        i.clamp(-self.p.current_limit, self.p.current_limit)
+    }
+
+    #[inline(always)]
+    fn disturbance_torque(&self, t: f64, theta: f64) -> f64 {
+        match &self.disturbance {
+            None => 0.0,
+            Some(d) => match d.variable {
+                DisturbanceVariable::Time => d.table.eval(t),
+                DisturbanceVariable::Position => d.table.eval(theta),
+            },
+        }
+    }
+
+    /// Hold `volts` for `dt` seconds from time `t`, in `substeps` steps of `method`.
+    #[inline]
+    pub fn step(&mut self, volts: f64, t: f64, dt: f64, substeps: usize, method: Method) {
+        let h = dt / substeps as f64;
+        let tau = self.p.amplifier_time_constant;
+        let mut y = self.state;
+        for s in 0..substeps {
+            let (this, clamped) = (&*self, self.clamped);
+            let f = |tt: f64, y: &[f64; 3]| -> [f64; 3] {
+                let icmd = this.commanded_current(volts, y[0]);
+                let (i, di) = if tau > 0.0 { (y[2], (icmd - y[2]) / tau) } else { (icmd, 0.0) };
+                if clamped {
+                    [0.0, 0.0, di]
+                } else {
+                    let torque = this.p.torque_constant * i - this.disturbance_torque(tt, y[1]);
+                    [torque / this.p.inertia, this.p.encoder_gain * y[0], di]
+                }
+            };
+            integrate::step(method, &f, t + s as f64 * h, &mut y, h);
+            if let Some(c) = self.clamp {
+                if !self.clamped && (y[1] - c) * self.clamp_direction >= 0.0 {
+                    y[1] = c;
+                    self.clamped = true;
+                }
+            }
+            if self.clamped {
+                y[0] = 0.0;
+            }
+        }
+        if tau == 0.0 {
+            y[2] = self.commanded_current(volts, y[0]);
+        }
+        self.state = y;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn thesis() -> DcServoParams {
+        DcServoParams {
+            torque_constant: 0.2967,
+            inertia: 0.9636e-3,
+            amplifier_gain: 13.6136,
+            tach_gain: 0.047,
+            encoder_gain: 636.6198,
+            current_limit: 10.0,
+            amplifier_time_constant: 0.0,
+        }
+    }
+
+    #[test]
+    fn max_acceleration_eq_3_6() {
+        // α_max = Imax Kt Ke / Je = 10 * 0.2967 * 636.6198 / 0.9636e-3
+        let a = thesis().max_acceleration();
+        assert!((a - 1.960_2e6).abs() < 1e3, "{a}");
+    }
+
+    #[test]
+    fn saturated_current_gives_constant_acceleration() {
+        // 10 V with the axis at rest asks for 136 A: the amplifier gives 10 A, so ω grows at Kt Imax / Je
+        // until the tachometer feedback pulls the command below the limit.
+        let mut s = DcServo::new(thesis(), 0.0, None, None, "x").unwrap();
+        s.step(10.0, 0.0, 1e-3, 3, Method::Rk2);
+        let expected = 0.2967 * 10.0 / 0.9636e-3 * 1e-3;
+        assert!((s.omega() - expected).abs() < 1e-9 * expected);
+        assert_eq!(s.current(), 10.0);
+    }
+
+    #[test]
+    fn steady_speed_is_volts_over_tach() {
+        // Unsaturated first-order velocity loop (eq 3.5): ω → V / Ktsa with τ1 = Je / (Ka Kt Ktsa).
+        let mut s = DcServo::new(thesis(), 0.0, None, None, "x").unwrap();
+        for k in 0..2000 {
+            s.step(1.0, k as f64 * 5e-4, 5e-4, 3, Method::Rk4);
+        }
+        assert!((s.omega() - 1.0 / 0.047).abs() < 1e-6);
+    }
+
+    #[test]
+    fn clamp_stops_the_axis() {
+        let mut s = DcServo::new(thesis(), 0.0, None, Some(100.0), "x").unwrap();
+        for k in 0..200 {
+            s.step(2.0, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+        }
+        assert!(s.is_clamped());
+        assert_eq!(s.theta(), 100.0);
+        assert_eq!(s.omega(), 0.0);
+    }
+
+    #[test]
+    fn disturbance_torque_decelerates() {
+        let d = Disturbance {
+            variable: DisturbanceVariable::Time,
+            table: Table::new("td", vec![0.0], vec![0.2967]).unwrap(),
+        };
+        let mut s = DcServo::new(thesis(), 0.0, Some(d), None, "x").unwrap();
+        // With zero volts the amplifier commands zero current at rest; Td = Kt * 1 A decelerates.
+        s.step(0.0, 0.0, 1e-5, 1, Method::Rk4);
+        assert!(s.omega() < 0.0);
+    }
+
+    #[test]
+    fn dac_saturates_and_quantises() {
+        let d = Dac { gain: 10.0 / 2048.0, max_counts: 2048.0, quantize: true };
+        assert_eq!(d.volts(1e9), 10.0);
+        assert_eq!(d.volts(-1e9), -10.0);
+        assert_eq!(d.volts(10.4), 10.0 * 10.0 / 2048.0);
+        assert_eq!(Encoder { resolution: 1.0 }.measure(-0.5), -1.0);
+    }
+}

@@ -1,0 +1,6 @@
+//! Plant models, one file each.
+
+pub mod dc_servo;
+pub mod table;
+
+pub use dc_servo::{Dac, DcServo, DcServoParams, Disturbance, DisturbanceVariable, Encoder};

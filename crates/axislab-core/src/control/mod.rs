@@ -1,0 +1,5 @@
+//! Discrete controllers.
+
+pub mod lead_lag;
+
+pub use lead_lag::LeadLag;

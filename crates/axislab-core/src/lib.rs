@@ -1,0 +1,18 @@
+//! axislab-core: the time-stepped numerics of axislab, in plain Rust.
+//!
+//! Plants ([`axis`]), integration ([`integrate`]), discrete controllers ([`control`]), the slave's
+//! interpolation ([`interp`]), state-line strategies ([`feed_hold`]), the N-axis master/slave loop
+//! ([`machine`]) and path-error metrics ([`metrics`]). The Python package `axislab` drives these through
+//! the `axislab-py` bindings; this crate never reads files or prints.
+
+pub mod error;
+
+pub mod axis;
+pub mod control;
+pub mod feed_hold;
+pub mod integrate;
+pub mod interp;
+pub mod machine;
+pub mod metrics;
+
+pub use error::{Error, Result};

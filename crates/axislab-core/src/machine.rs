@@ -1,0 +1,317 @@
+//! The N-axis master/slave machine with its shared state line (002_6f8d73fbcd9e10e2.txt, chapter 3,
+//! Figs 3.1-3.3 and `position.m` of appendix 3).
+//!
+//! Every slave period ΔT each slave measures its encoder, forms its following error against its current
+//! reference sample, and the state line is evaluated: if no slave holds it low, every slave advances to its
+//! next reference sample; otherwise every slave repeats its current one. Each slave then runs its lead-lag
+//! filter, its D/A converter, and the plant is integrated over the period.
+
+use crate::axis::{Dac, DcServo, DcServoParams, Disturbance, Encoder};
+use crate::control::LeadLag;
+use crate::error::{invalid, non_negative, positive, Result};
+use crate::feed_hold::{Allowance, Criterion};
+use crate::integrate::Method;
+use crate::interp::SlaveReference;
+
+/// Everything one slave axis needs.
+#[derive(Debug, Clone)]
+pub struct AxisConfig {
+    /// Name used in messages and statuses.
+    pub name: String,
+    /// The plant constants.
+    pub plant: DcServoParams,
+    /// The D/A converter between the filter and the amplifier.
+    pub dac: Dac,
+    /// The encoder.
+    pub encoder: Encoder,
+    /// Lead-lag filter `(Kp, A, B)` of eq 3.3.
+    pub filter: (f64, f64, f64),
+    /// Allowed-error constants for the state-line criterion.
+    pub allowance: Allowance,
+    /// Velocity feedforward gain [s]: `φ_ff · v` is added to the error (section 4.1.3); 0 for none.
+    pub feedforward_lag: f64,
+    /// Disturbance torque, if any.
+    pub disturbance: Option<Disturbance>,
+    /// Position [BLU] from which the axis is clamped still, if any.
+    pub clamp: Option<f64>,
+}
+
+/// Settings shared by all slaves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MachineConfig {
+    /// Slave period ΔT [s].
+    pub slave_period: f64,
+    /// Integration substeps per slave period (3 in `position.m`).
+    pub substeps: usize,
+    /// Integration rule.
+    pub method: Method,
+    /// State-line criterion, the same for every slave.
+    pub criterion: Criterion,
+    /// A continuous hold longer than this [s] ends the run with [`Status::FeedHoldTimeout`].
+    pub hold_timeout: f64,
+    /// Time [s] simulated after the last reference sample has been released.
+    pub settle_time: f64,
+    /// Upper bound on the simulated time [s]; reaching it ends the run with [`Status::TimeLimit`].
+    pub max_time: f64,
+    /// A following error larger than this [BLU], or any non-finite state, ends the run as diverged.
+    pub divergence_limit: f64,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Status {
+    /// The reference was traversed and the settle time simulated.
+    Ok,
+    /// The state line stayed low longer than the timeout; `axis` was holding it.
+    FeedHoldTimeout {
+        /// Index of the axis holding the line.
+        axis: usize,
+        /// Time [s] at which the run was stopped.
+        time: f64,
+    },
+    /// A state left its bounds or became non-finite on `axis`.
+    Diverged {
+        /// Index of the axis that diverged.
+        axis: usize,
+        /// Time [s] of the last finite sample.
+        time: f64,
+    },
+    /// The run reached `max_time` before the reference was traversed.
+    TimeLimit {
+        /// Time [s] at which the run was stopped.
+        time: f64,
+    },
+}
+
+/// The time series of a run, one row per slave period, axes interleaved (`row * n_axes + axis`).
+///
+/// Row `k` is the instant `t = k ΔT`: the reference issued then, the position measured then, the error,
+/// the filter output and the voltage applied over the following period, and the current at that instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// Number of axes.
+    pub n_axes: usize,
+    /// Time [s] per row.
+    pub time: Vec<f64>,
+    /// Index of the slave reference sample issued per row.
+    pub reference_index: Vec<u32>,
+    /// State line per row: 1 high (references advance), 0 low.
+    pub state_line: Vec<u8>,
+    /// Reference position [BLU].
+    pub reference: Vec<f64>,
+    /// Actual (continuous) position [BLU].
+    pub position: Vec<f64>,
+    /// Following error: reference minus measured position [BLU].
+    pub error: Vec<f64>,
+    /// Filter output [D/A counts].
+    pub filter_output: Vec<f64>,
+    /// Command voltage out of the D/A [V].
+    pub voltage: Vec<f64>,
+    /// Motor current [A].
+    pub current: Vec<f64>,
+    /// How the run ended.
+    pub status: Status,
+    /// Time [s] at which the last reference sample was released, if it was.
+    pub traverse_time: Option<f64>,
+    /// Time [s] with the state line low before the reference was traversed.
+    pub hold_time: f64,
+}
+
+impl Run {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+    /// Whether the run has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+}
+
+fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<usize> {
+    positive("slave period", cfg.slave_period)?;
+    if cfg.substeps == 0 {
+        return Err(invalid("integration substeps", 0, "at least 1"));
+    }
+    positive("hold timeout", cfg.hold_timeout)?;
+    non_negative("settle time", cfg.settle_time)?;
+    positive("max time", cfg.max_time)?;
+    positive("divergence limit", cfg.divergence_limit)?;
+    if axes.is_empty() {
+        return Err(invalid("axes", 0, "at least one axis"));
+    }
+    if refs.len() != axes.len() {
+        return Err(invalid("references", refs.len(), format!("one per axis ({})", axes.len())));
+    }
+    let n = refs[0].position.len();
+    for (a, r) in axes.iter().zip(refs) {
+        if r.position.len() != n || r.velocity.len() != n || n == 0 {
+            return Err(invalid(
+                format!("{} reference length", a.name),
+                r.position.len(),
+                format!("{n} samples, the same for every axis and its velocity"),
+            ));
+        }
+        non_negative(&format!("{} allowance phase lag", a.name), a.allowance.phase_lag)?;
+        non_negative(&format!("{} delta_static", a.name), a.allowance.delta_static)?;
+        crate::error::finite(&format!("{} feedforward lag", a.name), a.feedforward_lag)?;
+        positive(&format!("{} dac gain", a.name), a.dac.gain)?;
+        positive(&format!("{} dac max counts", a.name), a.dac.max_counts)?;
+        non_negative(&format!("{} encoder resolution", a.name), a.encoder.resolution)?;
+    }
+    Ok(n)
+}
+
+/// Simulate the machine over the slave references (one per axis, from [`crate::interp::interpolate`]).
+///
+/// Each axis starts at rest at its first reference sample.
+pub fn simulate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<Run> {
+    let n_ref = validate(axes, refs, cfg)?;
+    let na = axes.len();
+    let dt = cfg.slave_period;
+    let mut plants = Vec::with_capacity(na);
+    let mut filters = Vec::with_capacity(na);
+    for (a, r) in axes.iter().zip(refs) {
+        plants.push(DcServo::new(a.plant, r.position[0], a.disturbance.clone(), a.clamp, &a.name)?);
+        let (kp, aa, bb) = a.filter;
+        filters.push(LeadLag::new(kp, aa, bb, &a.name)?);
+    }
+    let settle_steps = (cfg.settle_time / dt).round() as usize;
+    let timeout_steps = (cfg.hold_timeout / dt).ceil() as usize;
+    let max_steps = (cfg.max_time / dt).ceil() as usize;
+    let cap = (n_ref + settle_steps + 1).min(max_steps + 1);
+    let mut run = Run {
+        n_axes: na,
+        time: Vec::with_capacity(cap),
+        reference_index: Vec::with_capacity(cap),
+        state_line: Vec::with_capacity(cap),
+        reference: Vec::with_capacity(cap * na),
+        position: Vec::with_capacity(cap * na),
+        error: Vec::with_capacity(cap * na),
+        filter_output: Vec::with_capacity(cap * na),
+        voltage: Vec::with_capacity(cap * na),
+        current: Vec::with_capacity(cap * na),
+        status: Status::Ok,
+        traverse_time: None,
+        hold_time: 0.0,
+    };
+    let mut sign_v = vec![0.0f64; na];
+    let mut measured = vec![0.0f64; na];
+    let last = n_ref - 1;
+    let mut idx = 0usize;
+    let mut held_for = 0usize;
+    let mut held_total = 0usize;
+    let mut finished_at: Option<usize> = None;
+    let mut k = 0usize;
+    loop {
+        let t = k as f64 * dt;
+        // Measure, and evaluate the state line on the sample currently issued (`errflag.m`).
+        let mut holder: Option<usize> = None;
+        for i in 0..na {
+            measured[i] = axes[i].encoder.measure(plants[i].theta());
+            let v = refs[i].velocity[idx];
+            if v != 0.0 {
+                sign_v[i] = v.signum();
+            }
+            let e = refs[i].position[idx] - measured[i] + axes[i].feedforward_lag * v;
+            if holder.is_none() && cfg.criterion.holds(e, v, sign_v[i], &axes[i].allowance) {
+                holder = Some(i);
+            }
+        }
+        let line_high = holder.is_none();
+        if finished_at.is_none() {
+            if line_high {
+                held_for = 0;
+                if idx < last {
+                    idx += 1;
+                } else {
+                    finished_at = Some(k);
+                    run.traverse_time = Some(t);
+                }
+            } else {
+                held_for += 1;
+                held_total += 1;
+                if held_for > timeout_steps {
+                    run.status = Status::FeedHoldTimeout { axis: holder.unwrap_or(0), time: t };
+                    break;
+                }
+            }
+        }
+        if let Some(f) = finished_at {
+            if k >= f + settle_steps {
+                // Record the final instant, then stop.
+                // Record the final instant (a divergence found there sets the status itself), then stop.
+                let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &measured, idx, t, line_high, cfg, false);
+                break;
+            }
+        }
+        if k >= max_steps {
+            run.status = Status::TimeLimit { time: t };
+            break;
+        }
+        if record_row(&mut run, axes, refs, &mut plants, &mut filters, &measured, idx, t, line_high, cfg, true).is_err() {
+            break;
+        }
+        k += 1;
+    }
+    run.hold_time = held_total as f64 * dt;
+    Ok(run)
+}
+
+/// Run every slave's filter and D/A for the instant `t`, record the row, and (if `advance`) integrate the
+/// plants over the next period. A divergence sets the status and returns `Err(())` without recording.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn record_row(
+    run: &mut Run,
+    axes: &[AxisConfig],
+    refs: &[SlaveReference],
+    plants: &mut [DcServo],
+    filters: &mut [LeadLag],
+    measured: &[f64],
+    idx: usize,
+    t: f64,
+    line_high: bool,
+    cfg: &MachineConfig,
+    advance: bool,
+) -> std::result::Result<(), ()> {
+    let na = axes.len();
+    let base = run.reference.len();
+    for i in 0..na {
+        let r = refs[i].position[idx];
+        let e = r - measured[i];
+        let e_loop = e + axes[i].feedforward_lag * refs[i].velocity[idx];
+        let o = filters[i].step(e_loop);
+        let volts = axes[i].dac.volts(o);
+        let theta = plants[i].theta();
+        let finite = theta.is_finite() && plants[i].omega().is_finite() && o.is_finite();
+        if !finite || e.abs() > cfg.divergence_limit {
+            // Drop this row's partial values so that no non-finite number reaches the output.
+            run.reference.truncate(base);
+            run.position.truncate(base);
+            run.error.truncate(base);
+            run.filter_output.truncate(base);
+            run.voltage.truncate(base);
+            run.current.truncate(base);
+            let time = run.time.last().copied().unwrap_or(0.0);
+            run.status = Status::Diverged { axis: i, time };
+            return Err(());
+        }
+        run.reference.push(r);
+        run.position.push(theta);
+        run.error.push(e);
+        run.filter_output.push(o);
+        run.voltage.push(volts);
+        run.current.push(plants[i].current());
+    }
+    run.time.push(t);
+    run.reference_index.push(idx as u32);
+    run.state_line.push(line_high as u8);
+    if advance {
+        for i in 0..na {
+            let volts = run.voltage[base + i];
+            plants[i].step(volts, t, cfg.slave_period, cfg.substeps, cfg.method);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,224 @@
+//! Python bindings of axislab-core (`axislab._core`): conversion and error mapping only, no numerics.
+
+use axislab_core::axis::{table::Table, Dac, DcServoParams, Disturbance, DisturbanceVariable, Encoder};
+use axislab_core::feed_hold::{Allowance, Criterion};
+use axislab_core::integrate::Method;
+use axislab_core::interp::{self, PositionSpline, SlaveReference};
+use axislab_core::machine::{self, AxisConfig, MachineConfig, Status};
+use axislab_core::{metrics, Error};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The one place where core errors become Python exceptions.
+fn to_py(e: Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn bad(name: &str, value: &str, expected: &str) -> PyErr {
+    PyValueError::new_err(format!("{name} = {value}: expected {expected}"))
+}
+
+/// One axis as a dict of plain numbers (built by `axislab.contour.machine`).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct AxisSpec {
+    name: String,
+    torque_constant: f64,
+    inertia: f64,
+    amplifier_gain: f64,
+    tach_gain: f64,
+    encoder_gain: f64,
+    current_limit: f64,
+    amplifier_time_constant: f64,
+    dac_gain: f64,
+    dac_max_counts: f64,
+    dac_quantize: bool,
+    encoder_resolution: f64,
+    kp: f64,
+    a: f64,
+    b: f64,
+    phase_lag: f64,
+    delta_static: f64,
+    feedforward_lag: f64,
+    disturbance_variable: Option<String>,
+    disturbance_x: Vec<f64>,
+    disturbance_y: Vec<f64>,
+    clamp: Option<f64>,
+}
+
+/// Machine settings as a dict of plain values.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct ConfigSpec {
+    slave_period: f64,
+    substeps: usize,
+    method: String,
+    criterion: String,
+    hold_timeout: f64,
+    settle_time: f64,
+    max_time: f64,
+    divergence_limit: f64,
+}
+
+fn axis_config(s: AxisSpec) -> PyResult<AxisConfig> {
+    let disturbance = match s.disturbance_variable.as_deref() {
+        None => None,
+        Some(v) => {
+            let variable = match v {
+                "time" => DisturbanceVariable::Time,
+                "position" => DisturbanceVariable::Position,
+                other => return Err(bad(&format!("{} disturbance variable", s.name), other, "'time' or 'position'")),
+            };
+            let table = Table::new(&format!("{} disturbance", s.name), s.disturbance_x, s.disturbance_y).map_err(to_py)?;
+            Some(Disturbance { variable, table })
+        }
+    };
+    Ok(AxisConfig {
+        plant: DcServoParams {
+            torque_constant: s.torque_constant,
+            inertia: s.inertia,
+            amplifier_gain: s.amplifier_gain,
+            tach_gain: s.tach_gain,
+            encoder_gain: s.encoder_gain,
+            current_limit: s.current_limit,
+            amplifier_time_constant: s.amplifier_time_constant,
+        },
+        dac: Dac { gain: s.dac_gain, max_counts: s.dac_max_counts, quantize: s.dac_quantize },
+        encoder: Encoder { resolution: s.encoder_resolution },
+        filter: (s.kp, s.a, s.b),
+        allowance: Allowance { phase_lag: s.phase_lag, delta_static: s.delta_static },
+        feedforward_lag: s.feedforward_lag,
+        disturbance,
+        clamp: s.clamp,
+        name: s.name,
+    })
+}
+
+fn machine_config(c: ConfigSpec) -> PyResult<MachineConfig> {
+    let method = match c.method.as_str() {
+        "rk2" => Method::Rk2,
+        "rk4" => Method::Rk4,
+        other => return Err(bad("integration", other, "'rk2' or 'rk4'")),
+    };
+    let criterion = match c.criterion.as_str() {
+        "none" => Criterion::None,
+        "static" => Criterion::Static,
+        "absolute" => Criterion::Absolute,
+        "velocity_spline" => Criterion::VelocitySpline,
+        other => return Err(bad("criterion", other, "'none', 'static', 'absolute' or 'velocity_spline'")),
+    };
+    Ok(MachineConfig {
+        slave_period: c.slave_period,
+        substeps: c.substeps,
+        method,
+        criterion,
+        hold_timeout: c.hold_timeout,
+        settle_time: c.settle_time,
+        max_time: c.max_time,
+        divergence_limit: c.divergence_limit,
+    })
+}
+
+/// Slave reference `(position, velocity)` of one axis from its master samples (see `axislab_core::interp`).
+#[pyfunction]
+#[pyo3(signature = (master, steps, master_period, spline, max_acceleration, velocity_average))]
+fn interpolate<'py>(
+    py: Python<'py>,
+    master: PyReadonlyArray1<'py, f64>,
+    steps: usize,
+    master_period: f64,
+    spline: &str,
+    max_acceleration: f64,
+    velocity_average: usize,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let spline = match spline {
+        "constant_acceleration" => PositionSpline::ConstantAcceleration,
+        "constant_jerk" => PositionSpline::ConstantJerk { max_acceleration },
+        other => return Err(bad("spline", other, "'constant_acceleration' or 'constant_jerk'")),
+    };
+    let x = master.as_slice()?;
+    let r = interp::interpolate(x, steps, master_period, spline, velocity_average).map_err(to_py)?;
+    Ok((r.position.into_pyarray(py), r.velocity.into_pyarray(py)))
+}
+
+fn rows<'py>(py: Python<'py>, v: Vec<f64>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let r = v.len() / n;
+    let a = Array2::from_shape_vec((r, n), v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(a.into_pyarray(py))
+}
+
+/// Run the master/slave machine (see `axislab_core::machine::simulate`); returns a dict of arrays.
+#[pyfunction]
+fn simulate<'py>(
+    py: Python<'py>,
+    axes: Vec<AxisSpec>,
+    reference: PyReadonlyArray2<'py, f64>,
+    velocity: PyReadonlyArray2<'py, f64>,
+    config: ConfigSpec,
+) -> PyResult<Bound<'py, PyDict>> {
+    let axes: Vec<AxisConfig> = axes.into_iter().map(axis_config).collect::<PyResult<_>>()?;
+    let cfg = machine_config(config)?;
+    let (pos, vel) = (reference.as_array(), velocity.as_array());
+    if pos.shape() != vel.shape() || pos.shape()[1] != axes.len() {
+        return Err(bad(
+            "reference shape",
+            &format!("{:?} and {:?}", pos.shape(), vel.shape()),
+            &format!("two (samples, {}) arrays", axes.len()),
+        ));
+    }
+    let refs: Vec<SlaveReference> = (0..axes.len())
+        .map(|i| SlaveReference { position: pos.column(i).to_vec(), velocity: vel.column(i).to_vec() })
+        .collect();
+    let run = py.allow_threads(|| machine::simulate(&axes, &refs, &cfg)).map_err(to_py)?;
+    let na = run.n_axes;
+    let d = PyDict::new(py);
+    let (status, axis, time) = match run.status {
+        Status::Ok => ("ok", None, None),
+        Status::FeedHoldTimeout { axis, time } => ("feed_hold_timeout", Some(axis), Some(time)),
+        Status::Diverged { axis, time } => ("diverged", Some(axis), Some(time)),
+        Status::TimeLimit { time } => ("time_limit", None, Some(time)),
+    };
+    d.set_item("status", status)?;
+    d.set_item("status_axis", axis)?;
+    d.set_item("status_time", time)?;
+    d.set_item("traverse_time", run.traverse_time)?;
+    d.set_item("hold_time", run.hold_time)?;
+    d.set_item("time", run.time.into_pyarray(py))?;
+    d.set_item("reference_index", run.reference_index.into_pyarray(py))?;
+    d.set_item("state_line", run.state_line.into_pyarray(py))?;
+    d.set_item("reference", rows(py, run.reference, na)?)?;
+    d.set_item("position", rows(py, run.position, na)?)?;
+    d.set_item("error", rows(py, run.error, na)?)?;
+    d.set_item("filter_output", rows(py, run.filter_output, na)?)?;
+    d.set_item("voltage", rows(py, run.voltage, na)?)?;
+    d.set_item("current", rows(py, run.current, na)?)?;
+    Ok(d)
+}
+
+/// Distance from each row of `points` to the polyline through the rows of `path`.
+#[pyfunction]
+fn distance_to_polyline<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    path: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let n = points.shape()[1];
+    if path.shape()[1] != n {
+        return Err(bad("path dimensions", &path.shape()[1].to_string(), &format!("{n}, as the points")));
+    }
+    let (p, q) = (points.as_slice()?, path.as_slice()?);
+    let d = py.allow_threads(|| metrics::distance_to_polyline(p, q, n)).map_err(to_py)?;
+    Ok(d.into_pyarray(py))
+}
+
+/// The compiled core of axislab.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(distance_to_polyline, m)?)?;
+    Ok(())
+}

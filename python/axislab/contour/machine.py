@@ -1,0 +1,224 @@
+"""The N-axis master/slave machine: Python model objects around the core's loop
+(002_6f8d73fbcd9e10e2.txt, chapter 3; the loop itself is ``axislab_core::machine``)."""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from axislab import _core
+from axislab import _validate as v
+from axislab.contour.axis import ServoAxis
+from axislab.contour.paths import LinePath
+from axislab.contour.run import Run
+from axislab.contour.strategies import Strategy
+from axislab.design.ubc_filter import UbcFilter
+from axislab.exceptions import InputError
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """Disturbance torque [N·m] tabulated against time [s] or position [BLU], linear between points.
+
+    Examples
+    --------
+    >>> Disturbance("time", [0.0, 0.1], [0.0, 0.5]).by
+    'time'
+    """
+
+    by: str
+    x: tuple
+    torque: tuple
+
+    def __post_init__(self):
+        if self.by not in ("time", "position"):
+            raise InputError("disturbance.by", self.by, "'time' or 'position'")
+        x = [v.finite("disturbance x", xi) for xi in self.x]
+        y = [v.finite("disturbance torque", yi) for yi in self.torque]
+        if len(x) != len(y) or not x:
+            raise InputError("disturbance", (self.x, self.torque), "as many points as torques, at least one")
+        if any(b <= a for a, b in zip(x, x[1:])):
+            raise InputError("disturbance x", self.x, "strictly increasing values")
+        object.__setattr__(self, "x", tuple(x))
+        object.__setattr__(self, "torque", tuple(y))
+
+
+@dataclass(frozen=True)
+class MachineAxis:
+    """One slave: its plant, its filter, and what acts on it."""
+
+    servo: ServoAxis
+    filter: UbcFilter
+    disturbance: Disturbance | None = None
+    clamp: float | None = None
+
+    @property
+    def name(self):
+        """The servo's name."""
+        return self.servo.name
+
+    @property
+    def ramp_lag(self):
+        """Theoretical ramp lag ``φss`` of this axis's loop [s] (eq 3.8)."""
+        return self.filter.ramp_lag(self.servo)
+
+
+@dataclass(frozen=True)
+class Machine:
+    """N slaves sharing one state line, fed by a master every ``master_period``.
+
+    Parameters
+    ----------
+    axes : sequence of MachineAxis
+    master_period, slave_period : float
+        Δt and ΔT [s]; Δt must be a whole multiple of ΔT (16 ms and 0.5 ms in the thesis).
+    integration : {"rk2", "rk4"}
+        Rule for the continuous part; ``rk2`` with 3 substeps is the thesis's program.
+    substeps : int
+        Integration steps per slave period.
+    hold_timeout : float
+        A continuous feed hold longer than this [s] ends the run (status ``feed_hold_timeout``).
+    settle_time : float
+        Time simulated after the reference is traversed [s].
+    max_time : float or None
+        Limit on simulated time [s]; default 20 × the programmed time + the timeout + 1 s.
+    divergence_limit : float
+        Following error [BLU] beyond which a run is declared diverged.
+    """
+
+    axes: tuple
+    master_period: float
+    slave_period: float
+    integration: str = "rk2"
+    substeps: int = 3
+    hold_timeout: float = 1.0
+    settle_time: float = 0.0
+    max_time: float | None = None
+    divergence_limit: float = 1e9
+    steps_per_period: int = field(init=False)
+
+    def __post_init__(self):
+        axes = tuple(self.axes)
+        if not axes or not all(isinstance(a, MachineAxis) for a in axes):
+            raise InputError("axes", self.axes, "one or more MachineAxis")
+        names = [a.name for a in axes]
+        if len(set(names)) != len(names):
+            raise InputError("axes names", names, "distinct names")
+        object.__setattr__(self, "axes", axes)
+        dt = v.positive("master_period", self.master_period)
+        T = v.positive("slave_period", self.slave_period)
+        object.__setattr__(self, "steps_per_period", v.whole_multiple("master_period", dt, T, "slave_period"))
+        if self.integration not in ("rk2", "rk4"):
+            raise InputError("integration", self.integration, "'rk2' or 'rk4'")
+        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1:
+            raise InputError("substeps", self.substeps, "a whole number >= 1")
+        v.positive("hold_timeout", self.hold_timeout)
+        v.non_negative("settle_time", self.settle_time)
+        v.positive("divergence_limit", self.divergence_limit)
+        if self.max_time is not None:
+            v.positive("max_time", self.max_time)
+
+    @property
+    def n_axes(self):
+        """Number of axes."""
+        return len(self.axes)
+
+    def master_samples(self, path, strategy):
+        """The master samples for ``path``, with the mismatched-gain compensation if asked (eq 3.31).
+
+        On a linear move every slower axis (larger ramp lag ``φ``) gets ``v (φ - φ_fastest)`` added to
+        its first position increment and taken off its last, so that in steady state it lags like the
+        fastest axis. Eq 3.31 prints the difference the other way round (``φ_fastest - φ_actual``), which
+        would double the mismatch; see docs/contour.md.
+        """
+        x = np.asarray(path.master_samples(self.master_period), float)
+        if x.shape[1] != self.n_axes:
+            raise InputError("path", getattr(path, "name", path), f"a path in {self.n_axes} axes, as the machine")
+        if strategy.compensate_mismatch:
+            if not isinstance(path, LinePath):
+                raise InputError(f"strategy {strategy.name!r} compensate_mismatch", True,
+                                 "a linear path (eqs 3.28-3.31 hold for linear moves)")
+            if len(x) >= 3:
+                lags = np.array([a.ramp_lag for a in self.axes])
+                comp = path.axis_velocity(self.master_period) * (lags - lags.min())
+                x[1:-1] += comp
+        return x
+
+    def reference(self, master, strategy):
+        """Slave reference ``(position, velocity)``, each ``(samples, n_axes)``, from the master samples."""
+        m = self.steps_per_period
+        pos, vel = [], []
+        for i, ax in enumerate(self.axes):
+            p, w = _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, strategy.spline,
+                                     ax.servo.max_acceleration, strategy.velocity_average)
+            pos.append(p)
+            vel.append(w)
+        return np.column_stack(pos), np.column_stack(vel)
+
+    def _axis_spec(self, ax, strategy):
+        s, f = ax.servo, ax.filter
+        d = ax.disturbance
+        return {
+            "name": s.name,
+            "torque_constant": s.torque_constant,
+            "inertia": s.inertia,
+            "amplifier_gain": s.amplifier_gain,
+            "tach_gain": s.tach_gain,
+            "encoder_gain": s.encoder_gain,
+            "current_limit": s.current_limit,
+            "amplifier_time_constant": s.amplifier_time_constant,
+            "dac_gain": s.dac_gain,
+            "dac_max_counts": s.dac_max_counts,
+            "dac_quantize": s.dac_quantize,
+            "encoder_resolution": s.encoder_resolution,
+            "kp": f.Kp,
+            "a": f.A,
+            "b": f.B,
+            "phase_lag": strategy.allowance * ax.ramp_lag,
+            "delta_static": strategy.delta_static,
+            "feedforward_lag": ax.ramp_lag if strategy.feedforward else 0.0,
+            "disturbance_variable": None if d is None else d.by,
+            "disturbance_x": [] if d is None else list(d.x),
+            "disturbance_y": [] if d is None else list(d.torque),
+            "clamp": ax.clamp,
+        }
+
+    def run(self, path, strategy):
+        """Simulate ``path`` under ``strategy``; returns a :class:`~axislab.contour.run.Run`.
+
+        Examples
+        --------
+        >>> from axislab.contour import ServoAxis, design_filter
+        >>> from axislab.contour.paths import CornerPath
+        >>> from axislab.contour.strategies import preset
+        >>> sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, name="x")
+        >>> f = design_filter(sx, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)
+        >>> m = Machine([MachineAxis(sx, f), MachineAxis(sx.__class__(**{**sx.__dict__, "name": "y"}), f)],
+        ...             master_period=16e-3, slave_period=0.5e-3)
+        >>> run = m.run(CornerPath(533, [4, 6, 4], [1066, 1066]), preset("simple_servo"))
+        >>> run.status, round(run.traverse_time, 3)
+        ('ok', 0.224)
+        """
+        if not isinstance(strategy, Strategy):
+            raise InputError("strategy", strategy, "a Strategy")
+        master = self.master_samples(path, strategy)
+        pos, vel = self.reference(master, strategy)
+        programmed = (len(master) - 1) * self.master_period
+        max_time = self.max_time or (20 * programmed + self.hold_timeout + self.settle_time + 1.0)
+        config = {
+            "slave_period": self.slave_period,
+            "substeps": self.substeps,
+            "method": self.integration,
+            "criterion": strategy.criterion,
+            "hold_timeout": self.hold_timeout,
+            "settle_time": self.settle_time,
+            "max_time": max_time,
+            "divergence_limit": self.divergence_limit,
+        }
+        specs = [self._axis_spec(ax, strategy) for ax in self.axes]
+        try:
+            raw = _core.simulate(specs, pos, vel, config)
+        except ValueError as e:
+            raise InputError("machine", "core", str(e)) from None
+        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=master,
+                             slave_reference=pos, programmed_time=programmed)

@@ -1,0 +1,93 @@
+"""Feed-hold strategies of the UBC controller: which criterion pulls the state line low, and how the
+slave reference is formed (002_6f8d73fbcd9e10e2.txt, sections 3.4, 4.1 and Table 4.1)."""
+
+from dataclasses import dataclass, replace
+
+from axislab import _validate as v
+from axislab.exceptions import InputError
+
+CRITERIA = ("none", "static", "absolute", "velocity_spline")
+SPLINES = ("constant_acceleration", "constant_jerk")
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """One way of running the machine.
+
+    Parameters
+    ----------
+    name : str
+        Label in tables and plots.
+    criterion : {"none", "static", "absolute", "velocity_spline"}
+        The simple servo (no state line); the static error of eq 4.1; the absolute allowed error of
+        eq 3.12; the sign-sensitive velocity-spline criterion of eq 3.15.
+    allowance : float
+        Factor on each axis's theoretical ramp lag ``φss`` (eq 3.8) in the allowed error; the thesis's
+        program recommends 1.25.
+    delta_static : float
+        ``δ_static`` [BLU] of eqs 3.10-3.15 and 4.1.
+    feedforward : bool
+        Add ``φss · v`` to the error (velocity feedforward, section 4.1.3), in the loop and the criterion.
+    spline : {"constant_acceleration", "constant_jerk"}
+        Position spline: eq 3.9, or the constant-jerk spline of appendix 2 whose clamped velocity
+        (A2.11-A2.19) then serves as the expected velocity.
+    velocity_average : int
+        Master periods the velocity spline (eq 3.11) averages: 2, or 4 as section 4.2.1.3 suggests.
+    compensate_mismatch : bool
+        Shift the references of slower axes on a linear move so that every axis lags as the fastest
+        (eqs 3.28-3.31).
+    """
+
+    name: str
+    criterion: str = "none"
+    allowance: float = 1.25
+    delta_static: float = 0.0
+    feedforward: bool = False
+    spline: str = "constant_acceleration"
+    velocity_average: int = 2
+    compensate_mismatch: bool = False
+
+    def __post_init__(self):
+        if self.criterion not in CRITERIA:
+            raise InputError(f"strategy {self.name!r} criterion", self.criterion, "one of " + ", ".join(CRITERIA))
+        if self.spline not in SPLINES:
+            raise InputError(f"strategy {self.name!r} spline", self.spline, "one of " + ", ".join(SPLINES))
+        object.__setattr__(self, "allowance", v.positive(f"strategy {self.name!r} allowance", self.allowance))
+        object.__setattr__(self, "delta_static",
+                           v.non_negative(f"strategy {self.name!r} delta_static", self.delta_static))
+        va = self.velocity_average
+        if isinstance(va, bool) or not isinstance(va, int) or va < 2 or va % 2:
+            raise InputError(f"strategy {self.name!r} velocity_average", va, "an even whole number >= 2")
+        for key in ("feedforward", "compensate_mismatch"):
+            if not isinstance(getattr(self, key), bool):
+                raise InputError(f"strategy {self.name!r} {key}", getattr(self, key), "true or false")
+
+    def with_options(self, **options):
+        """A copy with some fields changed (unknown names raise ``TypeError``)."""
+        return replace(self, **options)
+
+
+#: The strategies of Table 4.1 and section 3.4.2, by key. ``δ_static`` values are this project's choice
+#: (the thesis does not give them); see docs/contour.md.
+PRESETS = {
+    "simple_servo": Strategy("simple servo", "none"),
+    "static_error": Strategy("static error criterion", "static", delta_static=10.0),
+    "absolute_error": Strategy("absolute error criterion", "absolute", delta_static=5.0),
+    "velocity_spline": Strategy("velocity spline", "velocity_spline", delta_static=5.0),
+    "velocity_feedforward": Strategy("velocity feedforward", "velocity_spline", delta_static=5.0, feedforward=True),
+    "constant_jerk": Strategy("constant jerk position spline", "velocity_spline", delta_static=5.0,
+                              spline="constant_jerk"),
+}
+
+
+def preset(key, **options):
+    """The preset strategy ``key`` with optional field overrides.
+
+    Examples
+    --------
+    >>> preset("velocity_spline", delta_static=2.0).delta_static
+    2.0
+    """
+    if key not in PRESETS:
+        raise InputError("strategy kind", key, "one of " + ", ".join(PRESETS))
+    return PRESETS[key].with_options(**options) if options else PRESETS[key]

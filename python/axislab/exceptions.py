@@ -1,0 +1,31 @@
+"""Exceptions of axislab.
+
+Every exception subclasses :class:`AxislabError` and the builtin it refines, so that
+``except ValueError`` keeps working for bad input.
+"""
+
+
+class AxislabError(Exception):
+    """Base class of every error axislab raises on purpose."""
+
+
+class InputError(AxislabError, ValueError):
+    """A value outside its domain, named with its key, its value and what was expected.
+
+    Parameters
+    ----------
+    key : str
+        The quantity or scenario key, e.g. ``axis[1].inertia``.
+    value : object
+        The offending value.
+    expected : str
+        What would have been accepted.
+    """
+
+    def __init__(self, key, value, expected):
+        self.key, self.value, self.expected = key, value, expected
+        super().__init__(f"{key} = {value!r}: expected {expected}")
+
+
+class ScenarioError(InputError):
+    """An error in a scenario file; ``key`` is the dotted path of the key in the file."""

@@ -1,0 +1,55 @@
+"""Physical quantities in scenario files, read with pint.
+
+Positions are in encoder counts, the basic length unit (``BLU``) of the seeds; it is its own dimension
+so that ``"5000 BLU"`` cannot be mistaken for an angle. ``rpm`` and ``rad`` come from pint.
+
+Examples
+--------
+>>> to_si("axis.inertia", "0.9636e-3 kg*m^2", "kg*m^2")
+0.0009636
+>>> to_si("machine.slave_period", "0.5 ms", "s")
+0.0005
+"""
+
+import math
+
+import pint
+
+from axislab.exceptions import ScenarioError
+
+ureg = pint.UnitRegistry()
+ureg.define("BLU = [encoder_count] = blu = count")
+
+
+def quantity(key, value):
+    """Parse ``value`` (a string such as ``"16 ms"`` or a bare number) into a pint quantity."""
+    if isinstance(value, bool):
+        raise ScenarioError(key, value, "a quantity such as '16 ms'")
+    if isinstance(value, (int, float)):
+        q = ureg.Quantity(float(value), "")
+    elif isinstance(value, str):
+        try:
+            q = ureg.Quantity(value)
+        except Exception:
+            raise ScenarioError(key, value, "a quantity such as '16 ms' with known units") from None
+        if not isinstance(q, ureg.Quantity):
+            q = ureg.Quantity(float(q), "")
+    else:
+        raise ScenarioError(key, value, "a quantity such as '16 ms'")
+    if not math.isfinite(float(q.magnitude)):
+        raise ScenarioError(key, value, "a finite number")
+    return q
+
+
+def to_si(key, value, unit):
+    """Return ``value`` converted to ``unit`` as a float, or raise naming ``key``.
+
+    A bare number is taken to be in ``unit`` already.
+    """
+    q = quantity(key, value)
+    if q.dimensionless and not ureg.Quantity(1, unit).dimensionless:
+        return float(q.magnitude)
+    try:
+        return float(q.to(unit).magnitude)
+    except pint.DimensionalityError:
+        raise ScenarioError(key, value, f"a quantity in {unit} (dimension {ureg.Quantity(1, unit).dimensionality})") from None
