@@ -203,6 +203,9 @@ class Machine:
             raise InputError("strategy", strategy, "a Strategy")
         master = self.master_samples(path, strategy)
         pos, vel = self.reference(master, strategy)
+        # Path error is measured against the programmed path, not the compensated commands.
+        nominal = np.asarray(path.master_samples(self.master_period), float)
+        nominal_pos = self.reference(nominal, strategy)[0] if strategy.compensate_mismatch else pos
         programmed = (len(master) - 1) * self.master_period
         max_time = self.max_time or (20 * programmed + self.hold_timeout + self.settle_time + 1.0)
         config = {
@@ -220,5 +223,5 @@ class Machine:
             raw = _core.simulate(specs, pos, vel, config)
         except ValueError as e:
             raise InputError("machine", "core", str(e)) from None
-        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=master,
-                             slave_reference=pos, programmed_time=programmed)
+        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=nominal,
+                             slave_reference=nominal_pos, programmed_time=programmed)

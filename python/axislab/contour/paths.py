@@ -114,6 +114,10 @@ class CirclePath:
     """Circle of ``radius`` about ``center`` in the first two axes: ``x = r sin(2πft)``, ``y = r cos(2πft)``
     (eq 4.4), from the top of the circle, ``turns`` times round.
 
+    With ``ramp`` > 0 [s] the frequency rises linearly from zero over that time (and falls the same way
+    at the end) instead of starting at full feed, as a machine enters a circle it repeats; the thesis
+    records its circles from the third of ten.
+
     Examples
     --------
     >>> s = CirclePath([0, 0], 5000, 3.0).master_samples(0.016)
@@ -126,6 +130,7 @@ class CirclePath:
     frequency: float
     turns: float = 1.0
     name: str = "circle"
+    ramp: float = 0.0
 
     def __post_init__(self):
         c = _point("path.center", self.center)
@@ -135,6 +140,7 @@ class CirclePath:
         object.__setattr__(self, "radius", v.positive("path.radius", self.radius))
         object.__setattr__(self, "frequency", v.positive("path.frequency", self.frequency))
         object.__setattr__(self, "turns", v.positive("path.turns", self.turns))
+        object.__setattr__(self, "ramp", v.non_negative("path.ramp", self.ramp))
 
     @property
     def n_axes(self):
@@ -143,9 +149,22 @@ class CirclePath:
 
     def master_samples(self, master_period):
         """Samples every Δt round the circle, ``(q, n_axes)``."""
-        n = max(1, math.ceil(self.turns / (self.frequency * master_period) - 1e-9))
-        t = np.arange(n + 1) * master_period
-        phase = 2 * math.pi * self.frequency * t
+        # Time at full frequency so that the ramps (each covering half its time's worth of turns) and the
+        # steady part add up to `turns`.
+        steady = self.turns / self.frequency - self.ramp
+        if steady < 0:
+            raise InputError("path.ramp", self.ramp, f"at most turns/frequency = {self.turns / self.frequency} s")
+        total = steady + 2 * self.ramp
+        n = max(1, math.ceil(total / master_period - 1e-9))
+        t = np.minimum(np.arange(n + 1) * master_period, total)
+        w = 2 * math.pi * self.frequency
+        if self.ramp > 0:
+            tr = self.ramp
+            u = t - (total - tr)
+            phase = np.where(t < tr, w * t**2 / (2 * tr), w * (t - tr / 2))
+            phase = np.where(u > 0, w * (total - 1.5 * tr) + w * u - w * u**2 / (2 * tr), phase)
+        else:
+            phase = w * t
         s = np.tile(self.center, (n + 1, 1))
         s[:, 0] += self.radius * np.sin(phase)
         s[:, 1] += self.radius * np.cos(phase)

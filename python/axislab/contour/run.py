@@ -115,6 +115,15 @@ class Run:
         """RMS distance from the master polyline [BLU]."""
         return float(np.sqrt(np.mean(self.path_error_master**2))) if len(self.path_error_master) else 0.0
 
+    def max_path_error_between(self, t0, t1, *, against="slave"):
+        """Largest path error [BLU] over ``t0 <= t < t1`` (e.g. the steady part of a move).
+
+        ``against`` is ``"slave"`` (the slave reference path) or ``"master"`` (the master polyline).
+        """
+        e = self.path_error if against == "slave" else self.path_error_master
+        w = (self.time >= t0) & (self.time < t1)
+        return float(np.max(e[w])) if np.any(w) else 0.0
+
     @property
     def path_speed(self):
         """Programmed path speed [BLU/s], the numerator of η (eq 4.9)."""

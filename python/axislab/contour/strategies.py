@@ -67,15 +67,19 @@ class Strategy:
         return replace(self, **options)
 
 
-#: The strategies of Table 4.1 and section 3.4.2, by key. ``δ_static`` values are this project's choice
-#: (the thesis does not give them); see docs/contour.md.
+#: The strategies of Table 4.1 and section 3.4.2, by key. The thesis does not give ``δ_static``; these
+#: values are inferred from its published traverse times (docs/contour.md): the static criterion allows
+#: only ``δ_static``, so the feed settles where ``φss v = δ_static``, and "a third of the original speed"
+#: (0.68 s against 0.225 s) at 500 RPM gives ``δ ≈ 33 BLU`` at steady speed, and 40 BLU reproduces the
+#: 0.68 s once the start and the corners are included; with the recommended allowance 1.25 the
+#: velocity spline takes the thesis's 0.285 s with ``δ = 10 BLU``.
 PRESETS = {
     "simple_servo": Strategy("simple servo", "none"),
-    "static_error": Strategy("static error criterion", "static", delta_static=10.0),
-    "absolute_error": Strategy("absolute error criterion", "absolute", delta_static=5.0),
-    "velocity_spline": Strategy("velocity spline", "velocity_spline", delta_static=5.0),
-    "velocity_feedforward": Strategy("velocity feedforward", "velocity_spline", delta_static=5.0, feedforward=True),
-    "constant_jerk": Strategy("constant jerk position spline", "velocity_spline", delta_static=5.0,
+    "static_error": Strategy("static error criterion", "static", delta_static=40.0),
+    "absolute_error": Strategy("absolute error criterion", "absolute", delta_static=10.0),
+    "velocity_spline": Strategy("velocity spline", "velocity_spline", delta_static=10.0),
+    "velocity_feedforward": Strategy("velocity feedforward", "velocity_spline", delta_static=10.0, feedforward=True),
+    "constant_jerk": Strategy("constant jerk position spline", "velocity_spline", delta_static=10.0,
                               spline="constant_jerk"),
 }
 
