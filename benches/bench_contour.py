@@ -215,8 +215,8 @@ def versions():
     import control
 
     gcc = subprocess.run(["gcc", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
-    return {"python": platform.python_version(), "numpy": np.__version__, "control": control.__version__,
-            "gcc": gcc}
+    return {"python": platform.python_version(), "numpy": np.__version__, "python-control": control.__version__,
+            "compiler": gcc}
 
 
 def cpu_model():
@@ -297,8 +297,7 @@ def main(argv=None):
         print(f"{name:<{w}}  {steps:>6}  {sps:>10.4g}  {sps / core_sps:>14.4g}x")
     print("(steps/s: 2-axis slave periods simulated per second of wall time, best of several repetitions;"
           " 'vs axislab core' = steps/s / core steps/s)")
-    if pc_build:
-        print(f"(python-control system construction, not timed above: {pc_build * 1e3:.0f} ms)")
+    print(f"(python-control system construction, not timed above: {pc_build * 1e3:.0f} ms)")
     print()
     print("aims:")
     ok1 = core_sps / pc_sps >= AIM_VS_PYTHON_CONTROL

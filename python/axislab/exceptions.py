@@ -22,9 +22,9 @@ class InputError(AxislabError, ValueError):
         What would have been accepted.
     """
 
-    def __init__(self, key, value, expected):
+    def __init__(self, key, value, expected, *, message=None):
         self.key, self.value, self.expected = key, value, expected
-        super().__init__(f"{key} = {value!r}: expected {expected}")
+        super().__init__(message or f"{key} = {value!r}: expected {expected}")
 
 
 class ScenarioError(InputError):

@@ -53,7 +53,8 @@ pub struct MachineConfig {
     pub settle_time: f64,
     /// Upper bound on the simulated time [s]; reaching it ends the run with [`Status::TimeLimit`].
     pub max_time: f64,
-    /// A following error larger than this [BLU], or any non-finite state, ends the run as diverged.
+    /// A following error larger than this [BLU], a filter output beyond 10⁶ times the D/A range, or any
+    /// non-finite state ends the run as diverged.
     pub divergence_limit: f64,
 }
 
@@ -285,7 +286,10 @@ fn record_row(
         let volts = axes[i].dac.volts(o);
         let theta = plants[i].theta();
         let finite = theta.is_finite() && plants[i].omega().is_finite() && o.is_finite();
-        if !finite || e.abs() > cfg.divergence_limit {
+        // A filter output a million times past the D/A range cannot come back in any useful time: an
+        // unstable filter (a pole outside the unit circle) is caught here before it overflows.
+        let runaway = o.abs() > 1e6 * axes[i].dac.max_counts;
+        if !finite || runaway || e.abs() > cfg.divergence_limit {
             // Drop this row's partial values so that no non-finite number reaches the output.
             run.reference.truncate(base);
             run.position.truncate(base);

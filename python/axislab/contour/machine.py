@@ -158,6 +158,12 @@ class Machine:
     def _axis_spec(self, ax, strategy):
         s, f = ax.servo, ax.filter
         d = ax.disturbance
+        lag = ax.ramp_lag
+        uses_lag = strategy.criterion in ("absolute", "velocity_spline") or strategy.feedforward
+        if uses_lag and not (math.isfinite(lag) and lag > 0):
+            raise InputError(f"{s.name} filter", (f.Kp, f.A, f.B),
+                             f"a filter with a positive ramp lag (eq 3.8) for strategy {strategy.name!r}")
+        lag = lag if uses_lag else 0.0
         return {
             "name": s.name,
             "torque_constant": s.torque_constant,
@@ -174,9 +180,9 @@ class Machine:
             "kp": f.Kp,
             "a": f.A,
             "b": f.B,
-            "phase_lag": strategy.allowance * ax.ramp_lag,
+            "phase_lag": strategy.allowance * lag,
             "delta_static": strategy.delta_static,
-            "feedforward_lag": ax.ramp_lag if strategy.feedforward else 0.0,
+            "feedforward_lag": lag if strategy.feedforward else 0.0,
             "disturbance_variable": None if d is None else d.by,
             "disturbance_x": [] if d is None else list(d.x),
             "disturbance_y": [] if d is None else list(d.torque),
@@ -221,7 +227,7 @@ class Machine:
         specs = [self._axis_spec(ax, strategy) for ax in self.axes]
         try:
             raw = _core.simulate(specs, pos, vel, config)
-        except ValueError as e:
-            raise InputError("machine", "core", str(e)) from None
+        except ValueError as e:  # the core names the quantity, its value and what it expected
+            raise InputError("machine", None, str(e), message=str(e)) from None
         return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=nominal,
                              slave_reference=nominal_pos, programmed_time=programmed)

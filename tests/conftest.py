@@ -1,0 +1,30 @@
+"""Shared fixtures: the thesis's axis (Tables 4.2-4.4 of 002_6f8d73fbcd9e10e2.txt) and machine."""
+
+import dataclasses
+import pathlib
+
+import pytest
+
+from axislab.contour import ServoAxis, design_filter
+from axislab.contour.machine import Machine, MachineAxis
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.fixture(scope="session")
+def thesis_axis():
+    """Table 4.2-4.4: Kt, Je, Ka, Ktsa, Ke, Imax, Kd; 2000 RPM top speed."""
+    return ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049,
+                     max_speed=2000 * 2 * 3.141592653589793 / 60, name="x")
+
+
+@pytest.fixture(scope="session")
+def thesis_filter(thesis_axis):
+    return design_filter(thesis_axis, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)
+
+
+@pytest.fixture(scope="session")
+def machine(thesis_axis, thesis_filter):
+    y = dataclasses.replace(thesis_axis, name="y")
+    return Machine([MachineAxis(thesis_axis, thesis_filter), MachineAxis(y, thesis_filter)],
+                   master_period=16e-3, slave_period=0.5e-3)

@@ -1,0 +1,82 @@
+"""The ``axislab contour`` command: table, JSON, plots, and bad input (exit code 2, one message)."""
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from axislab.cli import main
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+GOOD = (EXAMPLES / "ubc-corner-500rpm.toml").read_text()
+
+
+def test_json_has_the_promised_keys(capsys):
+    assert main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["runs"]) == 6
+    for row in out["runs"]:
+        for key in ("strategy", "status", "traverse_time_s", "max_path_error", "rms_path_error", "hold_time_s",
+                    "max_path_error_master", "eta", "peak_current_a"):
+            assert key in row
+
+
+def test_table_and_plots(tmp_path, capsys):
+    out = tmp_path / "plots"
+    assert main(["contour", str(EXAMPLES / "ubc-disturbance.toml"), "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "velocity spline" in text and "feed_hold_timeout (y" in text
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert "line-65-rpm-xy-all.png" in pngs and len(pngs) == 1 + 2 * 3
+    assert all((out / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    assert not list(tmp_path.glob(".axislab-*"))
+
+
+def test_console_script_runs():
+    p = subprocess.run([sys.executable, "-m", "axislab.cli", "contour", str(EXAMPLES / "ubc-corner-500rpm.toml")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and "simple servo" in p.stdout
+
+
+BAD = [
+    # (replace this, with this, words the message must contain)
+    ('master_period = "16 ms"', "", ["machine.master_period", "missing"]),
+    ('substeps = 3', 'substeps = 3\nsubstep = 3', ["machine.substep", "no such key"]),
+    ('slave_period = "0.5 ms"', 'slave_period = "0 ms"', ["machine.slave_period", "> 0"]),
+    ('master_period = "16 ms"', 'master_period = "16.2 ms"', ["machine.master_period", "whole multiple"]),
+    ('current_limit = "10 A"', 'current_limit = "10 s"', ["current_limit", "10 s", "[current]"]),
+    ('torque_constant = "0.2967 N*m/A"', 'torque_constant = "nan N*m/A"', ["torque_constant", "finite"]),
+    ('kind = "velocity_spline"', 'kind = "velocity_splin"', ["strategy[3].kind", "velocity_splin", "one of"]),
+    ('legs = [4, 6, 4]', 'legs = [4, 0, 4]', ["path[0].legs", "[4, 0, 4]"]),
+]
+
+
+@pytest.mark.parametrize("old,new,words", BAD)
+def test_bad_input_exits_2_with_one_message(tmp_path, capsys, old, new, words):
+    assert old in GOOD
+    f = tmp_path / "bad.toml"
+    f.write_text(GOOD.replace(old, new, 1))
+    out = tmp_path / "out"
+    assert main(["contour", str(f), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("axislab: error:") and len(err.splitlines()) == 1
+    for w in words:
+        assert w in err
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+def test_missing_file_and_unknown_strategy(tmp_path, capsys):
+    assert main(["contour", str(tmp_path / "nope.toml")]) == 2
+    assert "nope.toml" in capsys.readouterr().err
+    assert main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--strategy", "bogus"]) == 2
+    assert "--strategy" in capsys.readouterr().err
+
+
+def test_debug_shows_traceback(tmp_path, capsys):
+    f = tmp_path / "bad.toml"
+    f.write_text(GOOD.replace('current_limit = "10 A"', 'current_limit = "10 s"'))
+    assert main(["contour", str(f), "--debug"]) == 2
+    assert "Traceback" in capsys.readouterr().err
