@@ -82,10 +82,25 @@ impl Encoder {
     #[inline]
     pub fn measure(&self, theta: f64) -> f64 {
         if self.resolution > 0.0 {
-            (theta / self.resolution).floor() * self.resolution
+            fast_floor(theta / self.resolution) * self.resolution
         } else {
             theta
         }
+    }
+}
+
+/// `floor(x)` without a library call on baseline x86-64 (exact for |x| < 2^52; falls back beyond).
+#[inline(always)]
+fn fast_floor(x: f64) -> f64 {
+    if x.abs() < 4.5e15 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
     }
 }
 
@@ -186,6 +201,50 @@ impl DcServo {
     /// Hold `volts` for `dt` seconds from time `t`, in `substeps` steps of `method`.
     #[inline]
     pub fn step(&mut self, volts: f64, t: f64, dt: f64, substeps: usize, method: Method) {
+        if self.disturbance.is_none() && self.p.amplifier_time_constant == 0.0 && !self.clamped && method == Method::Rk2 {
+            self.step_ideal_rk2(volts, dt, substeps);
+        } else {
+            self.step_general(volts, t, dt, substeps, method);
+        }
+    }
+
+    /// The thesis's case, written out: ideal current amplifier, no disturbance, Heun's rule on `[ω, θ]`.
+    /// The arithmetic is that of [`Self::step_general`] with the disturbance and current states removed.
+    #[inline]
+    fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
+        let h = dt / substeps as f64;
+        let (kt, je, ke) = (self.p.torque_constant, self.p.inertia, self.p.encoder_gain);
+        let (ka, ktsa, imax) = (self.p.amplifier_gain, self.p.tach_gain, self.p.current_limit);
+        let accel = |w: f64| -> f64 {
+            // Branches rather than f64::clamp: they predict well and keep selects off the dependency chain.
+            let mut i = (volts - ktsa * w) * ka;
+            if i > imax {
+                i = imax;
+            } else if i < -imax {
+                i = -imax;
+            }
+            kt * i / je
+        };
+        let (mut w, mut th) = (self.state[0], self.state[1]);
+        for _ in 0..substeps {
+            let a1 = accel(w);
+            let w1 = w + h * a1;
+            let a2 = accel(w1);
+            th += 0.5 * h * (ke * w + ke * w1);
+            w += 0.5 * h * (a1 + a2);
+            if let Some(c) = self.clamp {
+                if (th - c) * self.clamp_direction >= 0.0 {
+                    th = c;
+                    w = 0.0;
+                    self.clamped = true;
+                    break;
+                }
+            }
+        }
+        self.state = [w, th, self.commanded_current(volts, w)];
+    }
+
+    fn step_general(&mut self, volts: f64, t: f64, dt: f64, substeps: usize, method: Method) {
         let h = dt / substeps as f64;
         let tau = self.p.amplifier_time_constant;
         let mut y = self.state;
@@ -264,6 +323,20 @@ mod tests {
     }
 
     #[test]
+    fn fast_path_matches_the_general_step() {
+        let mut a = DcServo::new(thesis(), 0.0, None, None, "x").unwrap();
+        let mut b = a.clone();
+        for k in 0..300 {
+            let v = if k < 100 { 10.0 } else { -3.0 };
+            a.step(v, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+            b.step_general(v, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+        }
+        assert!((a.theta() - b.theta()).abs() < 1e-9 * b.theta().abs().max(1.0));
+        assert!((a.omega() - b.omega()).abs() < 1e-9 * b.omega().abs().max(1.0));
+        assert_eq!(a.current(), b.current());
+    }
+
+    #[test]
     fn clamp_stops_the_axis() {
         let mut s = DcServo::new(thesis(), 0.0, None, Some(100.0), "x").unwrap();
         for k in 0..200 {
@@ -293,5 +366,8 @@ mod tests {
         assert_eq!(d.volts(-1e9), -10.0);
         assert_eq!(d.volts(10.4), 10.0 * 10.0 / 2048.0);
         assert_eq!(Encoder { resolution: 1.0 }.measure(-0.5), -1.0);
+        for x in [-3.0, -2.5, -0.0, 0.0, 0.2, 7.0, 1e17, -1e17, 123456.789] {
+            assert_eq!(fast_floor(x), x.floor());
+        }
     }
 }
