@@ -80,23 +80,9 @@ def build_machine():
 
 
 def core_arguments(m, path, strat):
-    """The arguments ``Machine.run`` passes to ``_core.simulate`` (built with its own methods)."""
-    master = m.master_samples(path, strat)
-    pos, vel = m.reference(master, strat)
-    programmed = (len(master) - 1) * m.master_period
-    max_time = m.max_time or (20 * programmed + m.hold_timeout + m.settle_time + 1.0)
-    config = {
-        "slave_period": m.slave_period,
-        "substeps": m.substeps,
-        "method": m.integration,
-        "criterion": strat.criterion,
-        "hold_timeout": m.hold_timeout,
-        "settle_time": m.settle_time,
-        "max_time": max_time,
-        "divergence_limit": m.divergence_limit,
-    }
-    specs = [m._axis_spec(ax, strat) for ax in m.axes]
-    return specs, pos, vel, config
+    """The arguments ``Machine.run`` passes to ``_core.simulate``."""
+    a = m.core_arguments(path, strat)
+    return a.axes, a.reference, a.velocity, a.config
 
 
 def check_model(m, specs, config):

@@ -205,13 +205,26 @@ class Machine:
         >>> run.status, round(run.traverse_time, 3)
         ('ok', 0.224)
         """
+        args = self.core_arguments(path, strategy)
+        # Path error is measured against the programmed path, not the compensated commands.
+        nominal = np.asarray(path.master_samples(self.master_period), float)
+        nominal_pos = self.reference(nominal, strategy)[0] if strategy.compensate_mismatch else args.reference
+        try:
+            raw = _core.simulate(args.axes, args.reference, args.velocity, args.config)
+        except ValueError as e:  # the core names the quantity, its value and what it expected
+            raise InputError("machine", None, str(e), message=str(e)) from None
+        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=nominal,
+                             slave_reference=nominal_pos, programmed_time=args.programmed_time)
+
+    def core_arguments(self, path, strategy):
+        """What :meth:`run` hands to ``_core.simulate``: axis dicts, slave reference, velocity, config.
+
+        Returns a :class:`CoreArguments`; benchmarks call the core with it directly.
+        """
         if not isinstance(strategy, Strategy):
             raise InputError("strategy", strategy, "a Strategy")
         master = self.master_samples(path, strategy)
         pos, vel = self.reference(master, strategy)
-        # Path error is measured against the programmed path, not the compensated commands.
-        nominal = np.asarray(path.master_samples(self.master_period), float)
-        nominal_pos = self.reference(nominal, strategy)[0] if strategy.compensate_mismatch else pos
         programmed = (len(master) - 1) * self.master_period
         max_time = self.max_time or (20 * programmed + self.hold_timeout + self.settle_time + 1.0)
         config = {
@@ -225,9 +238,15 @@ class Machine:
             "divergence_limit": self.divergence_limit,
         }
         specs = [self._axis_spec(ax, strategy) for ax in self.axes]
-        try:
-            raw = _core.simulate(specs, pos, vel, config)
-        except ValueError as e:  # the core names the quantity, its value and what it expected
-            raise InputError("machine", None, str(e), message=str(e)) from None
-        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=nominal,
-                             slave_reference=nominal_pos, programmed_time=programmed)
+        return CoreArguments(specs, pos, vel, config, programmed)
+
+
+@dataclass(frozen=True)
+class CoreArguments:
+    """The plain inputs of ``_core.simulate`` for one run, and the programmed traverse time [s]."""
+
+    axes: list
+    reference: np.ndarray
+    velocity: np.ndarray
+    config: dict
+    programmed_time: float
