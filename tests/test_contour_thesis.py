@@ -98,3 +98,20 @@ def test_circles_section_4_2_2():
     # High feedrate: the simple servo cannot follow; the state line slows the feed and keeps the path.
     assert big_simple.max_path_error > 5 * big_vs.max_path_error
     assert big_vs.hold_time > 0
+
+
+def first_corner(run):
+    """Path errors inside the window of Fig 4.6 (plot.m: axis([260,315,265,300]) degrees, i.e. x between
+    2889 and 3500 BLU at 4000 BLU per revolution): the first corner only."""
+    w = (run.position[:, 0] > 260 / 360 * 4000) & (run.position[:, 0] < 315 / 360 * 4000)
+    return float(run.path_error[w].max()), float(run.path_error_master[w].max())
+
+
+def test_table_4_1_simple_servo_error_is_the_first_corners(corner500):
+    # Table 4.1's 260 BLU for the simple servo is the first corner, the one Fig 4.6 enlarges; the second
+    # corner is worse (the reversing axis still lags from the first), which is where the run's maximum is.
+    r = {k[1]: v for k, v in corner500.items()}
+    slave, master = first_corner(r["simple servo"])
+    assert slave == pytest.approx(260, rel=0.1)
+    assert master == pytest.approx(260, rel=0.1)
+    assert r["simple servo"].max_path_error > 1.5 * slave
