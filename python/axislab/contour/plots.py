@@ -12,15 +12,32 @@ def _slug(text):
     return "".join(c if c.isalnum() else "-" for c in text.lower()).strip("-")
 
 
-def _zoom_window(runs, half=None):
-    """A square window around the worst path-error point of the worst run."""
-    worst = max(runs, key=lambda r: r.max_path_error)
-    i = int(np.argmax(worst.path_error)) if len(worst.path_error) else 0
-    centre = worst.position[i, :2] if len(worst.position) else np.zeros(2)
-    if half is None:
-        span = np.ptp(worst.master[:, :2], axis=0).max() if len(worst.master) > 1 else 1.0
-        half = max(3 * worst.max_path_error, 0.04 * span, 20.0)
-    return centre, half
+def _sharpest_corner(master):
+    """The first master sample where the path turns most sharply, or None for a straight path."""
+    d = np.diff(master[:, :2], axis=0)
+    keep = np.linalg.norm(d, axis=1) > 0
+    pts, d = master[:-1][keep], d[keep]
+    if len(d) < 2:
+        return None
+    u = d / np.linalg.norm(d, axis=1)[:, None]
+    turn = np.arccos(np.clip(np.sum(u[1:] * u[:-1], axis=1), -1, 1))
+    k = int(np.argmax(turn))
+    return pts[k + 1] if turn[k] > 1e-3 else None
+
+
+def _zoom_window(runs):
+    """A square window: for one run around its worst point; for several (like Figs 4.6-4.7) around the
+    path's first sharpest corner, sized by the median run's error so the better strategies stay visible."""
+    r0 = runs[0]
+    span = np.ptp(r0.master[:, :2], axis=0).max() if len(r0.master) > 1 else 1.0
+    corner = _sharpest_corner(r0.master) if len(runs) > 1 else None
+    if corner is None:
+        worst = max(runs, key=lambda r: r.max_path_error)
+        i = int(np.argmax(worst.path_error)) if len(worst.path_error) else 0
+        centre = worst.position[i, :2] if len(worst.position) else np.zeros(2)
+        return centre, max(3 * worst.max_path_error, 0.04 * span, 20.0)
+    typical = float(np.median([r.max_path_error for r in runs]))
+    return corner[:2], max(4 * typical, 0.02 * span, 20.0)
 
 
 def xy_figure(runs, title=None):
@@ -40,7 +57,7 @@ def xy_figure(runs, title=None):
     zoom.set_xlim(centre[0] - half, centre[0] + half)
     zoom.set_ylim(centre[1] - half, centre[1] + half)
     zoom.set_aspect("equal", adjustable="box")
-    zoom.set_title("enlargement at the largest path error")
+    zoom.set_title("enlargement at the largest path error" if len(runs) == 1 else "enlargement at the corner")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(title or r0.path.name)
     ax.legend(fontsize=8)
