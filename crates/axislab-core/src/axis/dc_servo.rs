@@ -65,7 +65,7 @@ impl Dac {
     #[inline]
     pub fn volts(&self, counts: f64) -> f64 {
         let c = counts.clamp(-self.max_counts, self.max_counts);
-        let c = if self.quantize { c.round() } else { c };
+        let c = if self.quantize { fast_round(c) } else { c };
         c * self.gain
     }
 }
@@ -101,6 +101,24 @@ fn fast_floor(x: f64) -> f64 {
         }
     } else {
         x.floor()
+    }
+}
+
+/// `x.round()` (halves away from zero) without a library call; exact, since `x - trunc(x)` is exact.
+#[inline(always)]
+fn fast_round(x: f64) -> f64 {
+    if x.abs() < 4.5e15 {
+        let t = x as i64 as f64;
+        let f = x - t;
+        if f >= 0.5 {
+            t + 1.0
+        } else if f <= -0.5 {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.round()
     }
 }
 
@@ -213,6 +231,32 @@ impl DcServo {
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
         let h = dt / substeps as f64;
+        let (mut w, mut th) = (self.state[0], self.state[1]);
+        match self.clamp {
+            // No clamp: the loop carries nothing but the state (fewer live registers, no spills).
+            None => {
+                for _ in 0..substeps {
+                    (w, th) = self.heun(volts, h, w, th);
+                }
+            }
+            Some(c) => {
+                for _ in 0..substeps {
+                    (w, th) = self.heun(volts, h, w, th);
+                    if (th - c) * self.clamp_direction >= 0.0 {
+                        th = c;
+                        w = 0.0;
+                        self.clamped = true;
+                        break;
+                    }
+                }
+            }
+        }
+        self.state = [w, th, self.commanded_current(volts, w)];
+    }
+
+    /// One Heun step of `dω/dt = Kt sat(Ka (V - Ktsa ω))/Je`, `dθ/dt = Ke ω`.
+    #[inline(always)]
+    fn heun(&self, volts: f64, h: f64, w: f64, th: f64) -> (f64, f64) {
         let (kt, je, ke) = (self.p.torque_constant, self.p.inertia, self.p.encoder_gain);
         let (ka, ktsa, imax) = (self.p.amplifier_gain, self.p.tach_gain, self.p.current_limit);
         let accel = |w: f64| -> f64 {
@@ -225,23 +269,10 @@ impl DcServo {
             }
             kt * i / je
         };
-        let (mut w, mut th) = (self.state[0], self.state[1]);
-        for _ in 0..substeps {
-            let a1 = accel(w);
-            let w1 = w + h * a1;
-            let a2 = accel(w1);
-            th += 0.5 * h * (ke * w + ke * w1);
-            w += 0.5 * h * (a1 + a2);
-            if let Some(c) = self.clamp {
-                if (th - c) * self.clamp_direction >= 0.0 {
-                    th = c;
-                    w = 0.0;
-                    self.clamped = true;
-                    break;
-                }
-            }
-        }
-        self.state = [w, th, self.commanded_current(volts, w)];
+        let a1 = accel(w);
+        let w1 = w + h * a1;
+        let a2 = accel(w1);
+        (w + 0.5 * h * (a1 + a2), th + 0.5 * h * (ke * w + ke * w1))
     }
 
     fn step_general(&mut self, volts: f64, t: f64, dt: f64, substeps: usize, method: Method) {
@@ -368,6 +399,10 @@ mod tests {
         assert_eq!(Encoder { resolution: 1.0 }.measure(-0.5), -1.0);
         for x in [-3.0, -2.5, -0.0, 0.0, 0.2, 7.0, 1e17, -1e17, 123456.789] {
             assert_eq!(fast_floor(x), x.floor());
+            assert_eq!(fast_round(x), x.round());
+        }
+        for x in [0.5, -0.5, 1.5, -2.5, 0.49999999999999994, -0.49999999999999994, 2047.5] {
+            assert_eq!(fast_round(x), x.round());
         }
     }
 }
