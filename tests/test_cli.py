@@ -80,3 +80,11 @@ def test_debug_shows_traceback(tmp_path, capsys):
     f.write_text(GOOD.replace('current_limit = "10 A"', 'current_limit = "10 s"'))
     assert main(["contour", str(f), "--debug"]) == 2
     assert "Traceback" in capsys.readouterr().err
+
+
+def test_speed_of_the_wrong_dimension(tmp_path, capsys):
+    f = tmp_path / "bad.toml"
+    f.write_text(GOOD.replace('increment = "533 BLU"', 'speed = "3 s"'))
+    assert main(["contour", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "path[0].speed" in err and "'3 s'" in err and "rpm" in err

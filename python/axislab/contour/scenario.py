@@ -134,10 +134,15 @@ def _axes(doc, slave_period):
 def _speed_to_blu(t, key, axes):
     """A speed in BLU/s, or an angular speed converted with the first axis's encoder gain."""
     value = t.raw(key)
-    try:
-        return to_si(t.key(key), value, "BLU/s")
-    except ScenarioError:
-        return to_si(t.key(key), value, "rad/s") * axes[0].servo.encoder_gain
+    for unit, scale in (("BLU/s", 1.0), ("rad/s", axes[0].servo.encoder_gain)):
+        try:
+            x = to_si(t.key(key), value, unit) * scale
+        except ScenarioError:
+            continue
+        if not x > 0:
+            raise ScenarioError(t.key(key), value, "a speed > 0")
+        return x
+    raise ScenarioError(t.key(key), value, "a speed in BLU/s or an angular speed such as '500 rpm'")
 
 
 def _path(t, axes, master_period):
