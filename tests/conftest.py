@@ -1,4 +1,4 @@
-"""Shared fixtures: the thesis's axis (Tables 4.2-4.4 of 002_6f8d73fbcd9e10e2.txt) and machine."""
+"""Shared fixtures: the thesis's axis (Tables 4.2-4.4 of Seethaler (1993)) and machine."""
 
 import dataclasses
 import os

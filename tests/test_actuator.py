@@ -1,4 +1,4 @@
-"""The hybrid air-motor / particle-brake actuator (000_d1b398e48f52e3ca.txt ch. 3-6, appendix iii)."""
+"""The hybrid air-motor / particle-brake actuator (Pasch 1984, ch. 3-6, appendix iii)."""
 
 import math
 

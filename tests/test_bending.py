@@ -1,4 +1,4 @@
-"""The bending cell: the arm's moves, the two algorithms, batches (003_423b5882813b39a9.txt ch. 4-5)."""
+"""The bending cell: the arm's moves, the two algorithms, batches (Oei 1996, ch. 4-5)."""
 
 import dataclasses
 

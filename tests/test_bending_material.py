@@ -1,4 +1,4 @@
-"""The strip's moment-curvature law, springback and measurement (003_423b5882813b39a9.txt ch. 5)."""
+"""The strip's moment-curvature law, springback and measurement (Oei 1996, ch. 5)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""The thesis's experiments run from the example scenarios (002_6f8d73fbcd9e10e2.txt, chapter 4).
+"""The thesis's experiments run from the example scenarios (Seethaler 1993, chapter 4).
 
 Reference values: Table 4.1 (simulated corner at 500 RPM), sections 4.2.2-4.2.4 (circles, mismatched
 gains, disturbance). Where the thesis's numbers depend on constants it does not give, the tests check the

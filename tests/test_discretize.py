@@ -1,5 +1,5 @@
-"""Discrete equivalents: ZOH (003_423b5882813b39a9.txt eqs 3.7-3.9), Tustin (eqs 4.1-4.2), the forward and
-backward rules (000_d1b398e48f52e3ca.txt appendix ii, eqs ii1-ii3) and matched pole-zero."""
+"""Discrete equivalents: ZOH (Oei 1996, eqs 3.7-3.9), Tustin (eqs 4.1-4.2), the forward and
+backward rules (Pasch 1984, appendix ii, eqs ii1-ii3) and matched pole-zero."""
 
 import dataclasses
 import math

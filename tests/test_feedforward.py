@@ -1,4 +1,4 @@
-"""ZPETC and IKF reference prefilters (002_6f8d73fbcd9e10e2.txt eqs 2.3-2.4) on the thesis's machine."""
+"""ZPETC and IKF reference prefilters (Seethaler 1993, eqs 2.3-2.4) on the thesis's machine."""
 
 import warnings
 

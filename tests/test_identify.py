@@ -1,4 +1,4 @@
-"""Identification from a frequency response and from a step error: Oei (1996), 003_423b5882813b39a9.txt,
+"""Identification from a frequency response and from a step error: Oei (1996), Oei (1996),
 section 2.5 (eqs 2.17-2.24)."""
 
 import math

@@ -1,5 +1,5 @@
 """Circular-interpolation limits (eqs 4.2-4.8, Fig 4.13) and reversal sample counts (eqs 3.16-3.19) of
-002_6f8d73fbcd9e10e2.txt."""
+Seethaler (1993)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""The optical hole locator (Oei 1996, ``003_423b5882813b39a9.txt`` ch. 7): overlap geometry, edges,
+"""The optical hole locator (Oei 1996, ``Oei (1996)`` ch. 7): overlap geometry, edges,
 Table 7.1's direction of change, the normalised methods, and bad input."""
 
 import math

@@ -1,4 +1,4 @@
-"""Loop shaping on the bender plant of 003_423b5882813b39a9.txt (eq 2.24), ch. 3: proportional gain
+"""Loop shaping on the bender plant of Oei (1996) (eq 2.24), ch. 3: proportional gain
 (section 3.0.1), lead (eqs 3.2-3.3), lag / PI (eqs 3.4-3.5), lead-lag (eq 3.6) and the doublet of Fig 3.8.
 
 Reference values are measured here with control.margin / control.dcgain on loops built in the test from

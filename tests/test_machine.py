@@ -1,4 +1,4 @@
-"""Properties of the master/slave loop (002_6f8d73fbcd9e10e2.txt, chapter 3): a held reference never
+"""Properties of the master/slave loop (Seethaler 1993, chapter 3): a held reference never
 moves, every slave keeps closing its loop, statuses instead of NaN or hangs."""
 
 import dataclasses

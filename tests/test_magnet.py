@@ -1,4 +1,4 @@
-"""The clamp's electromagnet (003_423b5882813b39a9.txt ch. 6)."""
+"""The clamp's electromagnet (Oei 1996, ch. 6)."""
 
 import math
 

@@ -1,5 +1,5 @@
 """The plant's options end to end: disturbance torque against time or position, amplifier bandwidth,
-quantisation, and the Tustin filter (002_6f8d73fbcd9e10e2.txt, Figs 3.3-3.4 and appendix 3)."""
+quantisation, and the Tustin filter (Seethaler 1993, Figs 3.3-3.4 and appendix 3)."""
 
 import dataclasses
 import math

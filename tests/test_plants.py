@@ -1,5 +1,5 @@
-"""Plant models: Oei's DC servo and compliant arm (003_423b5882813b39a9.txt, eqs 2.1-2.24, section 2.3) and
-Pasch's velocity servo (000_d1b398e48f52e3ca.txt, ch. 4)."""
+"""Plant models: Oei's DC servo and compliant arm (Oei 1996, eqs 2.1-2.24, section 2.3) and
+Pasch's velocity servo (Pasch 1984, ch. 4)."""
 
 import dataclasses
 import math

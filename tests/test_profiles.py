@@ -1,6 +1,6 @@
 """Sampled move profiles (axislab.motion.profiles, core crates/axislab-core/src/profile.rs).
 
-Reference values are closed forms: Oei's trapezoidal velocity profile (003_423b5882813b39a9.txt
+Reference values are closed forms: Oei's trapezoidal velocity profile (Oei (1996)
 section 4.4, Figure 4.8: a = 41.95 rad/s², v_max = 7.34 rad/s, x = 90°, T = 1e-4 s) lasts
 v/a + d/v; his half-sine at 1.375 Hz (section 4.3, Figure 4.7) rises in t_rise = 1/(2·1.375) s,
 n_rise = 3636 samples; the jerk-limited S-curve's phase times follow from a, v, j and d.

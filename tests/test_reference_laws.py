@@ -1,4 +1,4 @@
-"""The reference controllers' laws in the machine (002_6f8d73fbcd9e10e2.txt sections 2.4, 2.6): wiring
+"""The reference controllers' laws in the machine (Seethaler 1993, sections 2.4, 2.6): wiring
 checks against the lead-lag path and closed forms. The comparison itself is issue 7's work."""
 
 import dataclasses

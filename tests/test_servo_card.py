@@ -1,4 +1,4 @@
-"""The servo card's filter (003_423b5882813b39a9.txt eqs 4.3-4.8) and the sampled loop in the core."""
+"""The servo card's filter (Oei 1996, eqs 4.3-4.8) and the sampled loop in the core."""
 
 import control
 import numpy as np

@@ -1,4 +1,4 @@
-"""Actuator and transmission choice (Pasch 1984, ch. 2; 000_d1b398e48f52e3ca.txt, eqs 1-27).
+"""Actuator and transmission choice (Pasch 1984, ch. 2; Pasch (1984), eqs 1-27).
 
 Reference values come from the seed's equations evaluated here by hand, from closed forms derived
 independently in this file (the bang-coast-bang move, eq 10 written out), or from scipy's optimisers;

@@ -1,4 +1,4 @@
-"""Property tests of the slave's splines (002_6f8d73fbcd9e10e2.txt, eq 3.9, eq 3.11, appendix 2)."""
+"""Property tests of the slave's splines (Seethaler 1993, eq 3.9, eq 3.11, appendix 2)."""
 
 import numpy as np
 from hypothesis import given, settings

@@ -1,4 +1,4 @@
-"""Third-order root choice and gains (000_d1b398e48f52e3ca.txt ch. 5, eqs 28-52, Figs 27-36) and the
+"""Third-order root choice and gains (Pasch 1984, ch. 5, eqs 28-52, Figs 27-36) and the
 sample-rate analysis of its difference equations (appendix i eqs i1-i17, appendix ii eqs ii1-ii3)."""
 
 import math

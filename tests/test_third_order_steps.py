@@ -1,4 +1,4 @@
-"""Step-response families of Pasch's third-order loop through the core (000_d1b398e48f52e3ca.txt ch. 5)."""
+"""Step-response families of Pasch's third-order loop through the core (Pasch 1984, ch. 5)."""
 
 import control
 import numpy as np

@@ -1,4 +1,4 @@
-"""The slave filter designed from the motor data (002_6f8d73fbcd9e10e2.txt, eqs 3.20-3.27, Table 4.4) and
+"""The slave filter designed from the motor data (Seethaler 1993, eqs 3.20-3.27, Table 4.4) and
 its ramp following error (eq 3.8, eqs A1.1-A1.5)."""
 
 import control

@@ -50,12 +50,12 @@ def profile_step(
 def profile_half_sine(
     distance: float, rise_time: float, period: float, samples: int
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Half-sine move ``d (1 - cos(pi t / rise_time)) / 2`` then ``d`` (003 section 4.3): (position, velocity)."""
+    """Half-sine move ``d (1 - cos(pi t / rise_time)) / 2`` then ``d`` (Oei 1996 section 4.3): (position, velocity)."""
 
 def profile_trapezoid(
     distance: float, acceleration: float, speed: float, period: float
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Trapezoidal velocity profile (003 section 4.4), a triangle when ``speed`` is not reached."""
+    """Trapezoidal velocity profile (Oei 1996 section 4.4), a triangle when ``speed`` is not reached."""
 
 def profile_s_curve(
     distance: float, acceleration: float, speed: float, jerk: float, period: float

@@ -1,7 +1,7 @@
 """Plant identification: a factored transfer function fitted to a measured frequency response, and the last
 real pole from a step's steady-state error.
 
-Source: Oei (1996), ``003_423b5882813b39a9.txt``, section 2.5. The bender's tach response ``P''(s)`` (eq 2.17)
+Source: Oei (1996), ``Oei (1996)``, section 2.5. The bender's tach response ``P''(s)`` (eq 2.17)
 was measured from 4.5 to 2586 rad/s (section 2.5.1, Fig 2.6) and fitted in Matlab to eq 2.18,
 ``7 (s + 30 ± 100j) / ((s + 3)(s + 55 ± 260j))`` (Fig 2.7). The real pole below the band then follows from
 the step error of the position loop under a proportional gain with unity feedback (section 2.5.2,

@@ -1,4 +1,4 @@
-//! The hybrid actuator under its digital controller (000_d1b398e48f52e3ca.txt ch. 6, appendix iii).
+//! The hybrid actuator under its digital controller (Pasch 1984, ch. 6, appendix iii).
 //!
 //! Every controller period (2 ms at 500 Hz in the thesis) the routine of appendix iii reads the
 //! encoder, forms the feedback `G0 X0 - G1 X1 + G2 X2` (eq ii3 as the listing computes it), subtracts

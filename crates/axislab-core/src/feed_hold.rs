@@ -1,4 +1,4 @@
-//! State-line strategies: when does an axis pull the shared state line low? (002_6f8d73fbcd9e10e2.txt,
+//! State-line strategies: when does an axis pull the shared state line low? (Seethaler (1993),
 //! sections 3.4.2 and 4.1.2, `errflag.m`).
 //!
 //! Each slave compares its following error `e = R - θ` (reference minus measured position) with an

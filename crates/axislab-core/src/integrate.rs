@@ -1,6 +1,6 @@
 //! Fixed-step integration of the continuous part of a loop between two controller samples.
 //!
-//! The thesis's simulation program (002_6f8d73fbcd9e10e2.txt, appendix 3, `runge2.m`) integrates the
+//! The thesis's simulation program (Seethaler 1993, appendix 3, `runge2.m`) integrates the
 //! velocity loop with a second-order Runge-Kutta (Heun) rule in three substeps per slave period; RK4 is
 //! offered for a check of the integration error.
 

@@ -1,6 +1,6 @@
 //! Second-stage interpolation in the slave: master samples every Δt become slave references every ΔT.
 //!
-//! 002_6f8d73fbcd9e10e2.txt: the constant-acceleration position spline (eq 3.9, `subsample.m`), the
+//! Seethaler (1993): the constant-acceleration position spline (eq 3.9, `subsample.m`), the
 //! constant-jerk position spline (appendix 2, eqs A2.1-A2.19, `lsubsample.m`) and the velocity spline
 //! (eq 3.11) that the state line's error criterion uses as its expected velocity.
 //!

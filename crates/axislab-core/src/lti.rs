@@ -1,9 +1,9 @@
 //! A discrete-time linear block `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]`.
 //!
-//! Continuous plants are discretised exactly (zero-order hold, 003_423b5882813b39a9.txt eqs 3.7-3.8) by
+//! Continuous plants are discretised exactly (zero-order hold, Oei (1996) eqs 3.7-3.8) by
 //! the Python side, which owns the matrix exponential; the core only steps the result, so that every
 //! linear plant of the design chapters (the DC servo 2.1-2.2, the compliant arm 2.3-2.16, the velocity
-//! servo of 000_d1b398e48f52e3ca.txt ch. 4) runs through one tight loop.
+//! servo of Pasch (1984) ch. 4) runs through one tight loop.
 
 use crate::error::{finite, invalid, Result};
 

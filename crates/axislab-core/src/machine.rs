@@ -1,4 +1,4 @@
-//! The N-axis master/slave machine with its shared state line (002_6f8d73fbcd9e10e2.txt, chapter 3,
+//! The N-axis master/slave machine with its shared state line (Seethaler 1993, chapter 3,
 //! Figs 3.1-3.3 and `position.m` of appendix 3).
 //!
 //! Every slave period ΔT each slave measures its encoder, forms its following error against its current
@@ -38,7 +38,7 @@ pub struct AxisConfig {
     pub clamp: Option<f64>,
 }
 
-/// Cross-coupled control (002 section 2.6): a PID on the contour error `ε`, its output added back to
+/// Cross-coupled control (Seethaler 1993 section 2.6): a PID on the contour error `ε`, its output added back to
 /// each axis along the path's normal `n`. `coefficients` holds `n` for every reference sample
 /// (row-major, samples × axes). With `tangents` and `curvature` (the variable-gain form, Koren and Lo)
 /// the error model is second order, `ε = n·e + κ (t·e)²/2`, exact to O(e³) on a circle; without them

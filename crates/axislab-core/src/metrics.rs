@@ -1,5 +1,5 @@
 //! Contour (path) error: the distance from the actual position to the reference path
-//! (002_6f8d73fbcd9e10e2.txt, section 4.1.5 and the performance factor of eq 4.9).
+//! (Seethaler 1993, section 4.1.5 and the performance factor of eq 4.9).
 //!
 //! The path is a polyline through points in N dimensions: the master samples, or the slave reference
 //! samples (the splined path the slaves are given). Segments are grouped in blocks with bounding boxes so

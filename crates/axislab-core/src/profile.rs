@@ -4,10 +4,10 @@
 //! accumulating time) and is evaluated in closed form at each sample, so the last sample equals the
 //! distance exactly:
 //!
-//! - [`step`]: the ideal position step (the input Oei rejects in 003_423b5882813b39a9.txt section 4.3);
+//! - [`step`]: the ideal position step (the input Oei rejects in Oei (1996) section 4.3);
 //! - [`half_sine`]: half a period of a sinusoid with a DC offset, `x = d·(1 − cos(π t/t_rise))/2`
-//!   (003 section 4.3, Figure 4.7: 1.375 Hz, so `t_rise = 1/(2·1.375)` s, 3636 samples at 10⁻⁴ s);
-//! - [`trapezoid`]: the trapezoidal velocity profile of 003 section 4.4 (accelerate at `a`, cruise at
+//!   (Oei 1996 section 4.3, Figure 4.7: 1.375 Hz, so `t_rise = 1/(2·1.375)` s, 3636 samples at 10⁻⁴ s);
+//! - [`trapezoid`]: the trapezoidal velocity profile of Oei 1996 section 4.4 (accelerate at `a`, cruise at
 //!   `v`, decelerate at `a`; Figure 4.8: `a` = 41.95 rad/s², `v` = 7.34 rad/s, `x` = 90°), a triangle
 //!   when `v` is not reached;
 //! - [`s_curve`]: the jerk-limited seven-phase profile (jerk ±`j` up to `a`, cruise at `v`, mirrored
@@ -95,7 +95,7 @@ pub fn step(distance: f64, period: f64, samples: usize) -> Result<Profile> {
     Ok(Profile { position: vec![distance; samples], velocity })
 }
 
-/// Half a period of a sinusoid with a DC offset (003 section 4.3, Figure 4.7):
+/// Half a period of a sinusoid with a DC offset (Oei 1996 section 4.3, Figure 4.7):
 /// `x(t) = d·(1 − cos(π t/t_rise))/2` for `t < t_rise`, then `d`; `samples` samples in all.
 ///
 /// Oei's 1.375 Hz input has `t_rise = 1/(2·1.375)` s = 0.3636 s: at 10⁻⁴ s the samples 1 to 3636
@@ -123,7 +123,7 @@ fn check_move(distance: f64, acceleration: f64, speed: f64) -> Result<()> {
     positive("speed", speed)
 }
 
-/// The rest-to-rest trapezoidal velocity profile of 003 section 4.4, in closed form.
+/// The rest-to-rest trapezoidal velocity profile of Oei 1996 section 4.4, in closed form.
 ///
 /// Accelerate at `a` to `v`, cruise, decelerate at `a`; when `v²/a > |d|` the cruise vanishes and the
 /// profile is a triangle with peak speed `√(a|d|)`. Negative distances move backwards.
@@ -403,7 +403,7 @@ pub fn shape(samples: &[f64], period: f64, amplitudes: &[f64], times: &[f64]) ->
 mod tests {
     use super::*;
 
-    /// 003 section 4.4, Figure 4.8: a = 41.95 rad/s², v = 7.34 rad/s, x = 90°.
+    /// Oei 1996 section 4.4, Figure 4.8: a = 41.95 rad/s², v = 7.34 rad/s, x = 90°.
     #[test]
     fn oei_trapezoid_duration_and_end() {
         let d = std::f64::consts::FRAC_PI_2;
@@ -425,7 +425,7 @@ mod tests {
         assert!((plan.duration() - 1.0).abs() < 1e-15);
     }
 
-    /// 003 section 4.3: 1.375 Hz, n_rise = 3636 samples at 10⁻⁴ s.
+    /// Oei 1996 section 4.3: 1.375 Hz, n_rise = 3636 samples at 10⁻⁴ s.
     #[test]
     fn oei_half_sine_rise() {
         let p = half_sine(1.0, 1.0 / 2.75, 1e-4, 4000).unwrap();

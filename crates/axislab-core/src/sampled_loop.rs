@@ -1,10 +1,10 @@
 //! A sampled-data loop: a discrete controller at period `T` around a plant held by a zero-order hold.
 //!
-//! The plant is given already discretised at `T / substeps` (exact ZOH, 003_423b5882813b39a9.txt
+//! The plant is given already discretised at `T / substeps` (exact ZOH, Oei (1996)
 //! eqs 3.7-3.8), so that the output between controller samples is recorded too. The controller sees
 //! the plant output at each sample, quantised by the encoder when a resolution is set, and its
 //! command is clamped to the amplifier's limit before the hold. This is the loop behind the servo
-//! card's step responses (003 Figs 4.3-4.4) and Pasch's third-order families (000 Figs 34, 37, 39).
+//! card's step responses (Oei 1996 Figs 4.3-4.4) and Pasch's third-order families (Pasch 1984 Figs 34, 37, 39).
 
 use crate::control::{DifferenceFeedback, DiscreteTf, PidCard};
 use crate::error::{invalid, positive, Result};
@@ -13,7 +13,7 @@ use crate::lti::DiscreteLti;
 /// The controller closing the loop.
 #[derive(Debug, Clone)]
 pub enum Controller {
-    /// The servo card's integer filter (003 eq 4.3). Errors are in encoder counts
+    /// The servo card's integer filter (Oei 1996 eq 4.3). Errors are in encoder counts
     /// (`round(r·counts_per_unit) - floor(y·counts_per_unit)`); the 16-bit output is multiplied by
     /// `output_scale` to give the plant's input.
     Card {
@@ -24,7 +24,7 @@ pub enum Controller {
         /// Plant input per card output count.
         output_scale: f64,
     },
-    /// Pasch's state feedback by backward differences (000 eq ii3), `u = K (r - f)`.
+    /// Pasch's state feedback by backward differences (Pasch 1984 eq ii3), `u = K (r - f)`.
     Feedback(DifferenceFeedback),
     /// A discrete compensator on the error `r - y`.
     Filter(DiscreteTf),

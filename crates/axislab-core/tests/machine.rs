@@ -1,4 +1,4 @@
-//! Properties of the N-axis master/slave loop (002_6f8d73fbcd9e10e2.txt, chapter 3).
+//! Properties of the N-axis master/slave loop (Seethaler 1993, chapter 3).
 
 use axislab_core::axis::{Dac, DcServoParams, Encoder};
 use axislab_core::feed_hold::{Allowance, Criterion};

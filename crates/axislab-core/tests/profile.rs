@@ -1,5 +1,5 @@
 //! Properties of the sampled move profiles and the shaper convolution (axislab_core::profile):
-//! every move ends exactly on its distance, respects its limits (003_423b5882813b39a9.txt section 4.4
+//! every move ends exactly on its distance, respects its limits (Oei 1996, section 4.4
 //! for the trapezoid; the jerk-limited S-curve), is monotone and mirrors for negative distances.
 
 use axislab_core::profile::{s_curve, shape, trapezoid, SCurve, Trapezoid};

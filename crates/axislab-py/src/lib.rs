@@ -434,7 +434,7 @@ fn profile_step(py: Python<'_>, distance: f64, period: f64, samples: usize) -> P
     Ok(profile_arrays(py, profile::step(distance, period, samples).map_err(to_py)?))
 }
 
-/// Half-sine move (003 section 4.3; see `axislab_core::profile::half_sine`): (position, velocity).
+/// Half-sine move (Oei 1996 section 4.3; see `axislab_core::profile::half_sine`): (position, velocity).
 #[pyfunction]
 #[pyo3(signature = (distance, rise_time, period, samples))]
 fn profile_half_sine(
@@ -447,7 +447,7 @@ fn profile_half_sine(
     Ok(profile_arrays(py, profile::half_sine(distance, rise_time, period, samples).map_err(to_py)?))
 }
 
-/// Trapezoidal velocity profile (003 section 4.4; see `axislab_core::profile::trapezoid`).
+/// Trapezoidal velocity profile (Oei 1996 section 4.4; see `axislab_core::profile::trapezoid`).
 #[pyfunction]
 #[pyo3(signature = (distance, acceleration, speed, period))]
 fn profile_trapezoid(

@@ -1,4 +1,4 @@
-"""The hybrid actuator's digital controller (000_d1b398e48f52e3ca.txt section 6.1, appendix iii).
+"""The hybrid actuator's digital controller (Pasch 1984, section 6.1, appendix iii).
 
 Full state feedback ``1 + Kv s + Ka s²`` realised by backward differences (eq ii3) at 500 Hz, gains from
 the root choice ``s³ + Aωs² + Bω²s + ω³`` through eqs 50-52 (A = B = 3 by default, the thesis's

@@ -1,4 +1,4 @@
-"""The hybrid air-motor / particle-brake actuator (000_d1b398e48f52e3ca.txt ch. 3-4 and 6).
+"""The hybrid air-motor / particle-brake actuator (Pasch 1984, ch. 3-4 and 6).
 
 A vane air motor, fed in one direction by a solenoid valve, supplies torque; a magnetic particle
 brake on the same shaft takes it away, so that modulating the brake current servoes the shaft

@@ -1,4 +1,4 @@
-"""The linearised loop of Fig 26 and its transfer functions (000_d1b398e48f52e3ca.txt eqs 48-49).
+"""The linearised loop of Fig 26 and its transfer functions (Pasch 1984, eqs 48-49).
 
 The forward path is the gain ``K``, the velocity servo ``Ke ωn²/(s² + 2ζωn s + ωn²)`` (D/A counts to
 rad/s) and the integrator with the encoder ``Kc/s`` (rad/s to counts); the feedback is

@@ -1,4 +1,4 @@
-"""The thesis's simulations of the hybrid actuator, run in the core (000_d1b398e48f52e3ca.txt ch. 5-6).
+"""The thesis's simulations of the hybrid actuator, run in the core (Pasch 1984, ch. 5-6).
 
 - :func:`border_study`: step responses along the no-velocity-reversal border (Figs 34-35) or the
   three-real-root border (Figs 37-38), with and without the non-linearities, and how far each point's

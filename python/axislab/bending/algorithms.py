@@ -1,4 +1,4 @@
-"""The two bend algorithms (003_423b5882813b39a9.txt sections 5.4-5.5).
+"""The two bend algorithms (Oei 1996, sections 5.4-5.5).
 
 - :func:`proportional`: ``Θ_c[i+1] = Θ_c[i] + b ε[i]`` (eq 5.3) from ``Θ_c[0] = Θ_desired`` (eq 5.4),
   with the optional bound on the error used (section 5.4.1's 10° limit);

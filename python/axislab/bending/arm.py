@@ -1,4 +1,4 @@
-"""The bender arm under the servo card's PD filter (003_423b5882813b39a9.txt sections 4.3-4.4).
+"""The bender arm under the servo card's PD filter (Oei 1996, sections 4.3-4.4).
 
 The plant is eq 2.24 (the identified model of motor and arm), the controller eq 4.7 with the thesis's
 ``Kp = 2000, Kd = 25000`` at ``T = 1e-4 s``, both run in the core. Two scalings of the filter's output

@@ -1,4 +1,4 @@
-"""One bend of the cell: grip, rotate to the commanded angle, release, measure (003 ch. 5)."""
+"""One bend of the cell: grip, rotate to the commanded angle, release, measure (Oei 1996, ch. 5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The strip's moment-curvature law and its springback (003_423b5882813b39a9.txt section 5.2, 5.5).
+"""The strip's moment-curvature law and its springback (Oei 1996, section 5.2, 5.5).
 
 In units of the yield moment ``M_y`` and the yield curvature ``κ_y`` (``m = M/M_y``, ``k = κ/κ_y``):
 

@@ -1,4 +1,4 @@
-"""Measuring the unloaded angle by electrical continuity (003_423b5882813b39a9.txt section 5.3).
+"""Measuring the unloaded angle by electrical continuity (Oei 1996, section 5.3).
 
 With the grippers opened by a gap ``g`` the part and the grippers form a switch (Fig 5.2). Turning the
 arm back through the part, continuity is lost at ``Θ − ε`` and regained at ``Θ + ε`` with

@@ -1,4 +1,4 @@
-"""The bender's studies: move shapes under the card's PD filter (003 Figs 4.3-4.9) and when the
+"""The bender's studies: move shapes under the card's PD filter (Oei 1996 Figs 4.3-4.9) and when the
 proportional algorithm overshoots (section 5.4, Table 5.2).
 
 When does eq 5.3 overshoot? Its first correction moves the command from ``Θ_d`` to ``Θ_d + b ε₀``,

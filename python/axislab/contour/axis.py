@@ -1,6 +1,6 @@
 """One servo axis of the UBC controller: DC motor, current amplifier, tachometer, D/A and encoder.
 
-Constants follow 002_6f8d73fbcd9e10e2.txt, Tables 4.2-4.4 and Figs 3.3-3.5.
+Constants follow Seethaler (1993), Tables 4.2-4.4 and Figs 3.3-3.5.
 """
 
 import math

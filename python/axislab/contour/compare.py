@@ -1,5 +1,5 @@
 """The side-by-side comparison: every controller on the same machine, plant, saturations and paths
-(002_6f8d73fbcd9e10e2.txt chapter 2 and Table 4.7).
+(Seethaler 1993, chapter 2 and Table 4.7).
 
 A compare scenario is a contour scenario (``docs/scenario.md``: ``[machine]``, ``[axis_defaults]``,
 ``[[axis]]``, ``[[path]]``) whose ``[[strategy]]`` list is replaced by ``[[controller]]``:

@@ -1,6 +1,6 @@
 """Reference prefilters that invert one slave's position loop: ZPETC and IKF.
 
-002_6f8d73fbcd9e10e2.txt, section 2.5: Tomizuka's zero phase error tracking controller (Tomizuka 1987,
+Seethaler (1993), section 2.5: Tomizuka's zero phase error tracking controller (Tomizuka 1987,
 eqs 2.1-2.3) puts ``G_f(z) = z^d A(z⁻¹) B⁻(z) / (B⁺(z⁻¹) [B⁻(1)]²)`` in front of the closed loop
 ``G_cl(z) = z^-d B⁺(z⁻¹) B⁻(z⁻¹) / A(z⁻¹)``, so that ``G_f G_cl = B⁻(z) B⁻(z⁻¹) / B⁻(1)²`` is real on
 the unit circle: zero phase at every frequency, unit gain at DC. Weck's inverse compensation filter
@@ -169,7 +169,7 @@ def _split(g, radius, cancel_negative):
 
 
 def zpetc_filter(closed_loop, *, radius=CANCEL_RADIUS, cancel_negative=False):
-    """Tomizuka's zero phase error tracking controller for a closed loop (002 eq 2.3).
+    """Tomizuka's zero phase error tracking controller for a closed loop (Seethaler 1993 eq 2.3).
 
     Parameters
     ----------
@@ -241,7 +241,7 @@ def ikf_taps(order, cutoff, slave_period):
 
 
 def ikf_filter(closed_loop, order, cutoff, slave_period, *, radius=CANCEL_RADIUS, cancel_negative=False):
-    """Weck's inverse compensation filter (002 eq 2.4): the FIR low pass times the ZPETC.
+    """Weck's inverse compensation filter (Seethaler 1993 eq 2.4): the FIR low pass times the ZPETC.
 
     Parameters
     ----------

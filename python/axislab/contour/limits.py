@@ -1,5 +1,5 @@
 """Limits of the UBC controller: circular interpolation (eqs 4.2-4.8) and reversal sample counts
-(eqs 3.16-3.19) of 002_6f8d73fbcd9e10e2.txt."""
+(eqs 3.16-3.19) of Seethaler (1993)."""
 
 import math
 from dataclasses import dataclass

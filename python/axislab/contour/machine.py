@@ -1,5 +1,5 @@
 """The N-axis master/slave machine: Python model objects around the core's loop
-(002_6f8d73fbcd9e10e2.txt, chapter 3; the loop itself is ``axislab_core::machine``)."""
+(Seethaler 1993, chapter 3; the loop itself is ``axislab_core::machine``)."""
 
 import math
 from dataclasses import dataclass, field
@@ -279,7 +279,7 @@ def contour_frame(reference):
 
 def contour_normals(reference):
     """Unit normals of the slave reference path at each sample (the cross-coupled controller's
-    contour-error model, 002 section 2.6): exact for lines, first order for circles.
+    contour-error model, Seethaler 1993 section 2.6): exact for lines, first order for circles.
 
     For two axes the normal is the tangent turned by +90°; where the reference stands still the last
     normal is kept. For other axis counts the coupling is not defined and ``InputError`` is raised.

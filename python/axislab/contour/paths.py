@@ -1,6 +1,6 @@
 """Reference paths for the master: the samples it sends every master period Δt.
 
-002_6f8d73fbcd9e10e2.txt: the corner of ``sample.m`` (one axis at constant speed, the other reversing),
+Seethaler (1993): the corner of ``sample.m`` (one axis at constant speed, the other reversing),
 circles (eq 4.4 and Tables 4.5-4.6), linear moves (sections 4.2.3-4.2.4) and explicit sample lists.
 Positions are in BLU, feeds in BLU/s.
 """

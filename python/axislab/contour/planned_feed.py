@@ -1,6 +1,6 @@
 """Feed planned ahead of time: a time-optimal parameterisation of the path within the axes' limits.
 
-002_6f8d73fbcd9e10e2.txt, sections 2.4.2 and 2.5.1: the PID controller's overshoot at sharp corners
+Seethaler (1993), sections 2.4.2 and 2.5.1: the PID controller's overshoot at sharp corners
 is "addressed by preprogramming a path with sufficiently small accelerations", and Butler et al.
 answer the ZPETC's saturation by path planning. Here the master samples are replaced by samples of the
 time-optimal traversal of the same geometric path under per-axis velocity and acceleration limits,

@@ -1,5 +1,5 @@
 """Plots of contouring runs: the X-Y path with an enlargement of its worst point (like Figs 4.6-4.7 of
-002_6f8d73fbcd9e10e2.txt), errors and the state line against time, and the currents."""
+Seethaler (1993)), errors and the state line against time, and the currents."""
 
 import os
 

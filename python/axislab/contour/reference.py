@@ -1,4 +1,4 @@
-"""Reference contouring controllers on the UBC machine (002_6f8d73fbcd9e10e2.txt chapter 2).
+"""Reference contouring controllers on the UBC machine (Seethaler 1993, chapter 2).
 
 Gains come from each axis's linear model: the slave's D/A (``dac_gain`` V/count), the tach-closed
 velocity loop (``velocity_loop_gain`` rad/s per V, time constant ``τ1``) and the encoder

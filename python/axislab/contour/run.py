@@ -3,7 +3,7 @@
 Path (contour) error is the distance from the actual position to the reference path, measured against
 two paths: the slave reference path (the splined path the slaves are given) and the master polyline (the
 straight segments between master samples). The performance factor is eq 4.9 of
-002_6f8d73fbcd9e10e2.txt, ``η = path velocity / path error``.
+Seethaler (1993), ``η = path velocity / path error``.
 """
 
 from dataclasses import dataclass, field

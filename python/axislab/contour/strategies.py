@@ -1,5 +1,5 @@
 """Feed-hold strategies of the UBC controller: which criterion pulls the state line low, and how the
-slave reference is formed (002_6f8d73fbcd9e10e2.txt, sections 3.4, 4.1 and Table 4.1)."""
+slave reference is formed (Seethaler 1993, sections 3.4, 4.1 and Table 4.1)."""
 
 from dataclasses import dataclass, replace
 

@@ -1,4 +1,4 @@
-"""Input checks and frequency helpers of :mod:`axislab.design.loop_shape` (003_423b5882813b39a9.txt ch. 3).
+"""Input checks and frequency helpers of :mod:`axislab.design.loop_shape` (Oei 1996, ch. 3).
 
 Every check raises :class:`~axislab.InputError` naming the argument.
 """

@@ -1,6 +1,6 @@
 """Figures of a :class:`~axislab.design.loop_shape.LoopDesign`: Bode plot with margins, step response.
 
-003_423b5882813b39a9.txt ch. 3 reads every design from these two plots (Figs 3.2-3.8). No pyplot: the
+Oei (1996) ch. 3 reads every design from these two plots (Figs 3.2-3.8). No pyplot: the
 figures come from :func:`axislab.plot.figure`.
 """
 

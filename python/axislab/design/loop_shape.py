@@ -1,6 +1,6 @@
 """Loop shaping of a SISO plant: proportional, lead, lag, PI and lead-lag compensators.
 
-003_423b5882813b39a9.txt ch. 3 designs, on the bender plant of eq 2.24, a proportional gain for a 60°
+Oei (1996) ch. 3 designs, on the bender plant of eq 2.24, a proportional gain for a 60°
 phase margin (section 3.0.1), a lead ``K (ατs + 1)/(τs + 1)`` (eqs 3.2-3.3), a lag or integral stage
 ``(τs + 1)/(βτs + 1)``, ``Ki (τi s + 1)/s`` (eqs 3.4-3.5) and their product, the lead-lag (eq 3.6), and
 warns (Fig 3.8) that a compensator zero left next to a slow closed-loop pole makes the step creep.

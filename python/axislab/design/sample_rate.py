@@ -1,7 +1,7 @@
 """State feedback ``1 + Kv s + Ka s²`` of the third-order servo: gains, difference equation, sample rate.
 
 Source: K. A. Pasch, *On Drive Systems for High Performance Machines...*, MIT M.S. thesis, 1984
-(``000_d1b398e48f52e3ca.txt``): ch. 5 eqs 48-52 (the gains), appendix ii (eqs ii1-ii3, the difference
+(``Pasch (1984)``): ch. 5 eqs 48-52 (the gains), appendix ii (eqs ii1-ii3, the difference
 equation realising them) and appendix i (eqs i1-i17, Fig 47, the error of that realisation against the
 sample rate). Re-exported by :mod:`axislab.design.third_order`.
 

@@ -1,9 +1,9 @@
 """A discrete controller closing the loop around a continuous plant, run in the compiled core.
 
-The plant is discretised exactly by a zero-order hold (003_423b5882813b39a9.txt eqs 3.7-3.8) at the
+The plant is discretised exactly by a zero-order hold (Oei 1996, eqs 3.7-3.8) at the
 controller period divided by ``substeps``, so the response between samples is recorded too; the
-controller (the servo card's filter of 003 eq 4.3, Pasch's difference-equation state feedback of
-000_d1b398e48f52e3ca.txt eq ii3, or any discrete transfer function) runs at the controller period in
+controller (the servo card's filter of Oei 1996 eq 4.3, Pasch's difference-equation state feedback of
+Pasch (1984) eq ii3, or any discrete transfer function) runs at the controller period in
 :func:`axislab._core.sampled_loop`, with the encoder's quantisation and the amplifier's limit acting
 as they do on the machine.
 """
@@ -24,13 +24,13 @@ _EMPTY = dict(kp=0, ki=0, kd=0, lim=0, counts_per_unit=1.0, output_scale=1.0, ga
 
 
 def card_controller(kp, ki, kd, lim, counts_per_unit, output_scale):
-    """Controller spec of the servo card's integer filter (003 eq 4.3) for :func:`run_loop`."""
+    """Controller spec of the servo card's integer filter (Oei 1996 eq 4.3) for :func:`run_loop`."""
     return {**_EMPTY, "kind": "card", "kp": int(kp), "ki": int(ki), "kd": int(kd), "lim": int(lim),
             "counts_per_unit": float(counts_per_unit), "output_scale": float(output_scale)}
 
 
 def feedback_controller(gain, kv, ka, period):
-    """Controller spec of ``u = K (r - f)`` with ``f`` from eq ii3 of 000 appendix ii."""
+    """Controller spec of ``u = K (r - f)`` with ``f`` from eq ii3 of Pasch 1984 appendix ii."""
     return {**_EMPTY, "kind": "feedback", "gain": float(gain), "kv": float(kv), "ka": float(ka),
             "period": float(period)}
 

@@ -240,7 +240,7 @@ class CardSpec:
 
 
 def half_sine(distance, rise, duration, period):
-    """003 section 4.3's shaped step: half a period of a sinusoid with a DC offset, then held."""
+    """Oei (1996) section 4.3's shaped step: half a period of a sinusoid with a DC offset, then held."""
     t = np.arange(int(round(duration / period))) * period
     return distance * np.where(t < rise, 0.5 - 0.5 * np.cos(np.pi * t / rise), 1.0)
 

@@ -1,4 +1,4 @@
-"""The servo card's PID filter (003_423b5882813b39a9.txt section 4.2-4.3, eqs 4.3-4.8).
+"""The servo card's PID filter (Oei 1996, section 4.2-4.3, eqs 4.3-4.8).
 
 ``y[n] = Kp e[n] + Ki Σ_{m=0}^{lim} e[n-m] / 256 + Kd (e[n] - e[n-1])`` (eq 4.3) with integer gains,
 a finite summation window and 16-bit saturation of the accumulator and the output. Its z-transfer
@@ -24,7 +24,7 @@ import numpy as np
 from axislab.design import sampled
 from axislab.exceptions import InputError
 
-#: The card's gain range (003 section 4.3: "any integer value between 0 and 25000").
+#: The card's gain range (Oei 1996 section 4.3: "any integer value between 0 and 25000").
 MAX_GAIN = 25000
 #: The 16-bit output range of the card.
 OUTPUT_LIMIT = 32767

@@ -1,6 +1,6 @@
 """Closed-loop step metrics and the pole-zero doublet check used by :mod:`axislab.design.loop_shape`.
 
-003_423b5882813b39a9.txt ch. 3 judges every compensator by its unity-feedback step response (rise time
+Oei (1996) ch. 3 judges every compensator by its unity-feedback step response (rise time
 10-90 %, overshoot, settling, steady-state error; Figs 3.1, 3.3, 3.4, 3.6) and shows in Fig 3.8 how a
 closed-loop pole left next to a compensator zero (a doublet) makes the response creep to its final value.
 """

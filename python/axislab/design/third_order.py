@@ -1,7 +1,7 @@
 """Root choice and gains of a third-order servo, ``s³ + Aω s² + Bω² s + ω³`` (eq 28).
 
 Source: K. A. Pasch, *On Drive Systems for High Performance Machines...*, MIT M.S. thesis, 1984
-(``000_d1b398e48f52e3ca.txt``), ch. 5: the criteria table, the Routh, three-real-root and
+(``Pasch (1984)``), ch. 5: the criteria table, the Routh, three-real-root and
 no-velocity-reversal borders of Fig 27 (eqs 29-39), the constrained ITAE of eqs 43-45 / Fig 32, the
 border tables of Figs 33 and 36. The state-feedback gains (eqs 48-52), their difference equation
 (appendix ii) and the sample-rate error analysis (appendix i) live in :mod:`axislab.design.sample_rate`

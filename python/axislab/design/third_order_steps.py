@@ -1,6 +1,6 @@
 """Step-response families of Pasch's third-order position loop, run in the compiled core.
 
-The loop of 000_d1b398e48f52e3ca.txt Fig 26: the velocity servo (a second-order block, ch. 4: 3 Hz,
+The loop of Pasch (1984) Fig 26: the velocity servo (a second-order block, ch. 4: 3 Hz,
 ζ = 0.2) and an integrator, in series with the gain ``K Kc Ke``; the position fed back through
 ``1 + Kv s + Ka s²`` realised by backward differences at the sample period (eq ii3). Its closed loop
 is eq 48; the gains put its characteristic polynomial at eq 28's ``s³ + Aωs² + Bω²s + ω³``
@@ -22,7 +22,7 @@ from axislab._validate import positive
 from axislab.design import sampled, third_order
 from axislab.exceptions import InputError
 
-#: Pasch's listed constants: Kc = 636 counts/rad and Ke = 1.56 (000 ch. 5, "values of system
+#: Pasch's listed constants: Kc = 636 counts/rad and Ke = 1.56 (Pasch 1984, ch. 5, "values of system
 #: constants"); their product is the loop constant. The 10 Hz design (ω = 64 rad/s) follows.
 PASCH_LOOP_CONSTANT = 636.0 * 1.56
 

@@ -1,6 +1,6 @@
 """The UBC slave's lead-lag filter: design from the motor data and its ramp following error.
 
-002_6f8d73fbcd9e10e2.txt: the filter ``F(s) = K (s + a)/(s + b)`` (eq 3.1) made discrete by forward
+Seethaler (1993): the filter ``F(s) = K (s + a)/(s + b)`` (eq 3.1) made discrete by forward
 differences (eqs 3.2-3.4) or Tustin's rule (``param.m``); ``a`` cancels the velocity loop (eq 3.20) and
 ``K, b`` give a chosen damping ratio and steady-state ramp phase lag (eqs 3.24-3.27). The ramp error is
 eq 3.8 in the s-domain and eqs A1.1-A1.5 in the z-domain.

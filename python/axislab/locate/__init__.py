@@ -1,4 +1,4 @@
-"""The optical hole locator of Oei (1996), ``003_423b5882813b39a9.txt`` ch. 7: a backlit casing swept past
+"""The optical hole locator of Oei (1996), ``Oei (1996)`` ch. 7: a backlit casing swept past
 a fibre-optic probe and a phototransistor, its holes' edges taken where the signal crosses a threshold.
 
 - :mod:`~axislab.locate.geometry`: the casing (Fig 7.5) and the exact overlap of a spot with its holes;

@@ -1,6 +1,6 @@
 """Edges, hole widths, centres and separations from a scan.
 
-Oei (1996), ``003_423b5882813b39a9.txt`` ch. 7.2: "the position was recorded when the light intensity seen
+Oei (1996), ``Oei (1996)`` ch. 7.2: "the position was recorded when the light intensity seen
 by the phototransistor circuit was at the midpoint of its range of sensitivity", 7.5 V of 0-15 V
 (``method="half_range"``). Section 7.3 asks for "some means of normalizing the signal"; the
 ``"local_swing"`` method puts each hole's threshold at the middle of the signal's own swing around that

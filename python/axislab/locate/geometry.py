@@ -1,6 +1,6 @@
 """The backlit casing: an opaque plate with rectangular holes, and the exact overlap of a spot with them.
 
-Oei (1996), ``003_423b5882813b39a9.txt`` ch. 7: the product casing is moulded plastic with regularly
+Oei (1996), ``Oei (1996)`` ch. 7: the product casing is moulded plastic with regularly
 spaced rectangular openings; backlit, "the light which passes comes only through the holes". Fig 7.5's
 dimensions, as far as the text gives them: holes 0.036" × 0.106", gaps 0.015" between adjacent holes along
 x and 0.050" along z. The number of holes and their arrangement are not given; :meth:`Casing.thesis`

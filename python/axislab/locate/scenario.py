@@ -1,5 +1,5 @@
 """``axislab locate`` scenarios: the casing, the probe, the circuit, the scan lines, the lamp intensities
-and the methods, from TOML (Oei 1996, ``003_423b5882813b39a9.txt`` ch. 7).
+and the methods, from TOML (Oei 1996, ``Oei (1996)`` ch. 7).
 
 Lengths may carry any unit pint knows (``"0.020 in"``, ``"0.5 mm"``); a bare number is metres. Every key
 is listed in ``docs/locate.md``; unknown keys are errors.

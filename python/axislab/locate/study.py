@@ -1,6 +1,6 @@
 """Table 7.1 and the study of the edge methods against the lamp's intensity.
 
-Oei (1996), ``003_423b5882813b39a9.txt`` ch. 7.2-7.3, Table 7.1: at three lamp settings (500, 560 and
+Oei (1996), ``Oei (1996)`` ch. 7.2-7.3, Table 7.1: at three lamp settings (500, 560 and
 580 mV from the Hall sensor on the lamp's cable) the upper left hole, measured at the 7.5 V midpoint,
 grows and the separations shrink: "for higher intensities of light from the lamp, the output of the
 phototransistor reaches its midpoint sooner".

@@ -1,4 +1,4 @@
-"""B-H curves of soft steels, interpolated monotonically (003_423b5882813b39a9.txt section 6.3).
+"""B-H curves of soft steels, interpolated monotonically (Oei 1996, section 6.3).
 
 Shipped: 1018, 1010 and M-19 steel (``axislab/data/bh-curves.csv``, from FEMM 4.2's material library);
 users add their own CSV with the columns ``material, B_T, H_Apm``. ``H(B)`` is a monotone cubic

@@ -1,4 +1,4 @@
-"""The pot-core electromagnet's magnetic circuit and force (003_423b5882813b39a9.txt sections 6.1-6.4).
+"""The pot-core electromagnet's magnetic circuit and force (Oei 1996, sections 6.1-6.4).
 
 Geometry (Figs 6.4, 6.6): a centre core of radius ``r1``, a winding space out to ``r2``, an outer ring
 out to ``r3``, of depth (core and ring length) ``depth``, closed by a bottom disc of the pot and the top

@@ -1,4 +1,4 @@
-"""The coil: resistance, power, current density and temperature rise (003 ch. 6, requirements 3-4).
+"""The coil: resistance, power, current density and temperature rise (Oei 1996, ch. 6, requirements 3-4).
 
 Requirements 3 and 4 of the chapter: the magnet must run continuously and need no special provisions
 for heat removal. Here that means a copper current density and a steady temperature rise, by natural

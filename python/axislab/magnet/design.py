@@ -1,4 +1,4 @@
-"""A design search for the clamp: turns, wire and gap that reach a target force (003 ch. 6).
+"""A design search for the clamp: turns, wire and gap that reach a target force (Oei 1996, ch. 6).
 
 The force depends on the ampere-turns ``N i`` and the gap only (:func:`circuit.circuit_force`), so for
 each gap the needed ampere-turns are found once (from the flux the force needs). Then every (turns, wire) pair is checked: the winding

@@ -1,7 +1,7 @@
 """Motion planning: sampled move profiles and input shapers.
 
 :mod:`~axislab.motion.profiles` samples rest-to-rest moves in the compiled core — the step, Oei's
-half-sine and trapezoidal velocity profile (003_423b5882813b39a9.txt sections 4.3-4.4) and the
+half-sine and trapezoidal velocity profile (Oei 1996, sections 4.3-4.4) and the
 jerk-limited S-curve — and convolves them with a shaper; :mod:`~axislab.motion.shapers` designs the
 ZV, ZVD (Singer & Seering 1990) and EI (Singhose et al. 1994, 1997) shapers and their residual
 vibration.

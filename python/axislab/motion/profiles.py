@@ -2,7 +2,7 @@
 
 Every profile starts at rest at 0 at ``t = 0``, is sampled every ``period`` and evaluated in closed
 form at each sample, so that it ends exactly on its distance: the step, the half-sine and the
-trapezoidal velocity profile of Oei (003_423b5882813b39a9.txt sections 4.3-4.4) and the jerk-limited
+trapezoidal velocity profile of Oei (Oei 1996, sections 4.3-4.4) and the jerk-limited
 S-curve. :func:`shape` convolves a profile with an input shaper (:mod:`axislab.motion.shapers`).
 """
 
@@ -155,7 +155,7 @@ def step(distance, period, duration):
 
 
 def half_sine(distance, period, *, rise_time=None, frequency=None, duration=None):
-    """Half a period of a sinusoid with a DC offset (003 section 4.3, Figure 4.7).
+    """Half a period of a sinusoid with a DC offset (Oei 1996 section 4.3, Figure 4.7).
 
     ``x(t) = distance·(1 − cos(π t / rise_time))/2`` for ``t < rise_time``, then ``distance``.
 
@@ -203,7 +203,7 @@ def half_sine(distance, period, *, rise_time=None, frequency=None, duration=None
 
 
 def trapezoid(distance, acceleration, speed, period):
-    """The trapezoidal velocity profile of 003 section 4.4 (Figure 4.8).
+    """The trapezoidal velocity profile of Oei 1996 section 4.4 (Figure 4.8).
 
     Accelerate at ``acceleration`` to ``speed``, cruise, decelerate at ``acceleration``; a triangle
     with peak speed ``√(a |d|)`` when ``speed²/acceleration > |distance|``. The duration is

@@ -1,4 +1,4 @@
-"""Actuator and transmission choice (Pasch 1984, ch. 2; ``000_d1b398e48f52e3ca.txt``, eqs 1-27, Figs 1-12).
+"""Actuator and transmission choice (Pasch 1984, ch. 2; ``Pasch (1984)``, eqs 1-27, Figs 1-12).
 
 - :mod:`~axislab.sizing.ratio`: the optimal ratio ``r' = sqrt(J/M)``, ``a*(r*)``, transmission inertia
   and payload (eqs 1-9, Figs 2, 4, 5);

@@ -1,7 +1,7 @@
 """Motor catalogues: the shipped starter catalogue and user CSV files in the same format.
 
 The shipped ``axislab/data/motors.csv`` holds manufacturers' published figures (each row names its
-source). Fig 3 of ``000_d1b398e48f52e3ca.txt`` ranks motors by ``T/sqrt(J_m)`` (eq 6); the catalogue
+source). Fig 3 of ``Pasch (1984)`` ranks motors by ``T/sqrt(J_m)`` (eq 6); the catalogue
 holds what that and the checks of :mod:`axislab.sizing.checks` need.
 
 CSV format (``#`` starts a comment line; one header line; empty field = not known):

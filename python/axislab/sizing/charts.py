@@ -1,4 +1,4 @@
-"""The charts of ch. 2 of ``000_d1b398e48f52e3ca.txt`` (Figs 2-12), as matplotlib figures without pyplot.
+"""The charts of ch. 2 of ``Pasch (1984)`` (Figs 2-12), as matplotlib figures without pyplot.
 
 Every function returns a :class:`matplotlib.figure.Figure` from :func:`axislab.plot.figure`; write it
 with :func:`axislab.plot.save`. The curves come from the formulas of :mod:`axislab.sizing` (each chart

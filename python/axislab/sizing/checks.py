@@ -1,6 +1,6 @@
 """The checks an engineer makes for a motor, a ratio and a move, vectorised over motors and ratios.
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2: eq 10 (torque with static and viscous loads), eq 1 at the
+Source: ``Pasch (1984)`` ch. 2: eq 10 (torque with static and viscous loads), eq 1 at the
 chosen ratio, eq 19 (``I = T/k``, dissipation ``I²R``), Fig 9 (the bang-coast-bang move). For every
 motor ``i`` and ratio ``r[i, k]`` (with transmission inertia ``J_s[k]``):
 

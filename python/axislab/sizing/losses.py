@@ -1,6 +1,6 @@
 """Optimal ratio with a generalised impedance at the motor and at the load (eqs 10-14, Fig 6).
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2, "Effects of Generalized Impedance at Load and Source".
+Source: ``Pasch (1984)`` ch. 2, "Effects of Generalized Impedance at Load and Source".
 With a static torque ``tau`` [N·m], a viscous coefficient ``b`` [N·m·s/rad] and the inertia ``J`` at
 the motor, and a static force ``F`` [N], a viscous coefficient ``B`` [N·s/m] and the mass ``M`` at the
 load, moving at ``V`` [m/s]:

@@ -1,6 +1,6 @@
 """Rank a motor catalogue for an axis: each motor at its best ratio, checked, fastest first.
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2: Fig 3 ranks motors by the acceleration they give at the
+Source: ``Pasch (1984)`` ch. 2: Fig 3 ranks motors by the acceleration they give at the
 optimal ratio (eq 6), Fig 12 by the time of a speed-limited move (eq 27). :func:`rank_motors` does
 both for a whole catalogue at once with numpy, with the ratio chosen per motor:
 

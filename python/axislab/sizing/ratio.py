@@ -1,7 +1,7 @@
 """Transmission ratio for maximum acceleration of an inertial load (eqs 1-9, Figs 2, 4 and 5).
 
 Source: K. A. Pasch, *On Drive Systems for High Performance Machines...*, MIT M.S. thesis, 1984
-(``000_d1b398e48f52e3ca.txt``), ch. 2, "Max Acceleration for a Given Amplitude of Actuator Effort" to
+(``Pasch (1984)``), ch. 2, "Max Acceleration for a Given Amplitude of Actuator Effort" to
 "Effects Of Changes In Driven Mass".
 
 A torque source (torque ``T`` [N·m], rotor inertia ``J`` [kg·m²]) drives a mass ``M`` [kg] (or a

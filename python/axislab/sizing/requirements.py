@@ -1,6 +1,6 @@
 """Motor torque, speed, power and dissipation for a given performance (eqs 15-20, Figs 7 and 8).
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2, "Torque, Angular Velocity, Power Consumed, and Power
+Source: ``Pasch (1984)`` ch. 2, "Torque, Angular Velocity, Power Consumed, and Power
 Dissipated" and "Motor Selection For A Given System".
 
 For a load that must accelerate at ``a_spec`` while moving at ``V_spec``, the scales are

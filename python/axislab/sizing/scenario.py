@@ -31,7 +31,7 @@ Keys (every quantity a string with units, read by pint; unknown keys are errors)
 
 ``"2.5 g"`` is read as 2.5 standard gravities: pint's ``g`` is the gram, which cannot be an
 acceleration, so no meaning is lost (``g0`` and ``g_n`` work too). Source of the method:
-``000_d1b398e48f52e3ca.txt`` ch. 2.
+``Pasch (1984)`` ch. 2.
 """
 
 from __future__ import annotations

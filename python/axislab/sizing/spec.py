@@ -2,7 +2,7 @@
 
 A move is a symmetric trapezoidal (bang-coast-bang) profile over ``distance``, given either by its
 ``acceleration`` and top ``speed`` (the thesis's design case: 2-3 g and 2 m/s,
-``000_d1b398e48f52e3ca.txt`` section 3.2) or by its ``time``. When the top speed cannot be reached
+``Pasch (1984)`` section 3.2) or by its ``time``. When the top speed cannot be reached
 within the distance the move is triangular, peaking at ``sqrt(a d)``: that is reported, not an error.
 The cycle is the move followed by ``dwell`` (or the move is ``duty_cycle`` of the cycle); a return move
 is the mirror image and has the same RMS torque, so one move per cycle is representative.

@@ -1,6 +1,6 @@
 """Discrete transmissions: ball-screw leads and belt pulleys, and the best of them for a motor.
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2. A ball screw of lead ``p`` [m per revolution] has
+Source: ``Pasch (1984)`` ch. 2. A ball screw of lead ``p`` [m per revolution] has
 ``r = p / 2π`` [m/rad]; a belt pulley or a pinion of pitch radius ``ρ`` has ``r = ρ``. Ball-screw leads
 come in discrete steps, which "is not a serious disadvantage" because ``a*(r*) = 2/(r* + 1/r*)`` is flat
 near ``r* = 1`` (Fig 2): :func:`best_available_ratio` reports that penalty. The inertia ``J_s`` of each

@@ -1,6 +1,6 @@
 """Optimal ratio for speed-limited incremental moves (eqs 21-27, Figs 9-12).
 
-Source: ``000_d1b398e48f52e3ca.txt`` ch. 2, "Determining Optimal Lead For Velocity Limited Systems".
+Source: ``Pasch (1984)`` ch. 2, "Determining Optimal Lead For Velocity Limited Systems".
 A constant-torque motor (``T``, ``J``), speed-limited to ``w_max``, drives ``M`` through ratio ``r``
 over a distance ``d`` in a symmetric bang-coast-bang move: acceleration ``a = T/(J/r + M r)`` (eq 1) up
 to the top speed ``v = r w_max``, coast, and the mirror-image stop.

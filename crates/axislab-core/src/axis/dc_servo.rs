@@ -1,6 +1,6 @@
 //! DC motor with a current amplifier and tachometer feedback: one axis of the UBC test bench.
 //!
-//! Figures 3.3-3.5 and appendix 3 (`rdyn.m`) of 002_6f8d73fbcd9e10e2.txt:
+//! Figures 3.3-3.5 and appendix 3 (`rdyn.m`) of Seethaler (1993):
 //! `I = sat((V - Ktsa ω) Ka, ±Imax)`, `dω/dt = (Kt I - Td)/Je`, `dθ/dt = Ke ω` with θ in encoder
 //! counts (BLU). The amplifier may have a first-order bandwidth, `dI/dt = (sat(...) - I)/τ`.
 //! The D/A converter and the encoder quantise; a disturbance torque is tabulated against time or

@@ -1,4 +1,4 @@
-//! The hybrid air-motor / magnetic-particle-brake actuator (000_d1b398e48f52e3ca.txt ch. 3, 4 and 6).
+//! The hybrid air-motor / magnetic-particle-brake actuator (Pasch 1984, ch. 3, 4 and 6).
 //!
 //! A vane air motor supplies torque in the direction its solenoid valve selects; a particle brake on
 //! the same shaft takes torque away, so the brake current modulates the net torque (Figs 21-24). The

@@ -1,6 +1,6 @@
 //! A discrete transfer function run as a difference equation (direct form II transposed).
 //!
-//! This is how a compensator designed in continuous time and mapped to z (ZOH, Tustin 003 eq 4.1,
+//! This is how a compensator designed in continuous time and mapped to z (ZOH, Tustin, Oei 1996 eq 4.1,
 //! the rectangular rules, matched pole-zero) runs against a plant in the core.
 
 use crate::error::{finite, invalid, Result};

@@ -1,4 +1,4 @@
-//! The slave's digital lead-lag filter `F(z) = Kp (z - A)/(z + B)` (002_6f8d73fbcd9e10e2.txt, eq 3.3).
+//! The slave's digital lead-lag filter `F(z) = Kp (z - A)/(z + B)` (Seethaler 1993, eq 3.3).
 //!
 //! As a difference equation (eq 3.2 and `position.m`): `o_k = Kp (e_k - A e_{k-1}) - B o_{k-1}`.
 //! The coefficients come from `K (s + a)/(s + b)` by forward differences (eq 3.4) or Tustin's rule; the

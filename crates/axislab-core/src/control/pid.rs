@@ -1,5 +1,5 @@
 //! The PID position loop with velocity and acceleration feedforward, as motion controllers ship it
-//! (002_6f8d73fbcd9e10e2.txt section 2.4, the reference controllers of Table 4.7):
+//! (Seethaler 1993, section 2.4, the reference controllers of Table 4.7):
 //! `u = Kp e + Ki T Σe + Kd (e − e_prev)/T + FF1 ṙ + FF2 r̈`, with anti-windup: the integral stops
 //! accumulating while the output is beyond the actuator's limit in the direction the error pushes.
 

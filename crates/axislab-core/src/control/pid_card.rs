@@ -1,4 +1,4 @@
-//! The servo card's "proportional, accumulator, difference" filter (003_423b5882813b39a9.txt eq 4.3).
+//! The servo card's "proportional, accumulator, difference" filter (Oei 1996, eq 4.3).
 //!
 //! `y[n] = Kp e[n] + Ki Σ_{m=0}^{lim} e[n-m] / 256 + Kd (e[n] - e[n-1])`, in integer arithmetic: the
 //! gains are integers in the card's range, the sum runs over a finite window of `lim + 1` samples
@@ -8,7 +8,7 @@
 
 use crate::error::{invalid, Result};
 
-/// The largest gain the card accepts (003 section 4.3: "any integer value between 0 and 25000"
+/// The largest gain the card accepts (Oei 1996 section 4.3: "any integer value between 0 and 25000"
 /// for Kp and Kd; the card's registers are 16-bit signed, so 32767 is the hard limit).
 pub const MAX_GAIN: i64 = 32767;
 /// The 16-bit signed limits of the card's accumulator and output.

@@ -1,4 +1,4 @@
-//! Full state feedback realised by backward differences (000_d1b398e48f52e3ca.txt appendix ii).
+//! Full state feedback realised by backward differences (Pasch 1984, appendix ii).
 //!
 //! The feedback path `1 + Kv s + Ka s²` (eq ii1) under the backward rectangular rule
 //! `s = (1 - z⁻¹)/τ` (eq ii2 with its sign corrected) becomes eq ii3:
