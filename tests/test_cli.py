@@ -16,26 +16,29 @@ GOOD = (EXAMPLES / "ubc-corner-500rpm.toml").read_text()
 def test_json_has_the_promised_keys(capsys):
     assert main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert len(out["runs"]) == 6
-    for row in out["runs"]:
-        for key in ("strategy", "status", "traverse_time_s", "max_path_error", "rms_path_error", "hold_time_s",
-                    "max_path_error_master", "eta", "peak_current_a"):
+    assert out["command"] == "contour" and len(out["results"]) == 6
+    for row in out["results"]:
+        for key in ("controller", "path", "status", "traverse_time_s", "max_path_error_blu", "rms_path_error_blu",
+                    "hold_time_s", "max_path_error_master_blu", "eta_per_s", "peak_current_a"):
             assert key in row
 
 
 def test_table_and_plots(tmp_path, capsys):
     out = tmp_path / "plots"
-    assert main(["contour", str(EXAMPLES / "ubc-disturbance.toml"), "--out", str(out)]) == 0
+    # The clamp holds y for good: the velocity spline holds the feed until the timeout, so exit 3.
+    assert main(["contour", str(EXAMPLES / "ubc-disturbance.toml"), "--out", str(out)]) == 3
     text = capsys.readouterr().out
     assert "velocity spline" in text and "feed_hold_timeout (y" in text
     pngs = sorted(p.name for p in out.glob("*.png"))
     assert "line-65-rpm-xy-all.png" in pngs and len(pngs) == 1 + 2 * 3
     assert all((out / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     assert not list(tmp_path.glob(".axislab-*"))
+    assert "plots written to" in text
 
 
-def test_console_script_runs():
-    p = subprocess.run([sys.executable, "-m", "axislab.cli", "contour", str(EXAMPLES / "ubc-corner-500rpm.toml")],
+@pytest.mark.parametrize("module", ["axislab", "axislab.cli"])
+def test_python_m_runs(module):
+    p = subprocess.run([sys.executable, "-m", module, "contour", str(EXAMPLES / "ubc-corner-500rpm.toml")],
                        capture_output=True, text=True)
     assert p.returncode == 0 and "simple servo" in p.stdout
 
@@ -71,8 +74,8 @@ def test_bad_input_exits_2_with_one_message(tmp_path, capsys, old, new, words):
 def test_missing_file_and_unknown_strategy(tmp_path, capsys):
     assert main(["contour", str(tmp_path / "nope.toml")]) == 2
     assert "nope.toml" in capsys.readouterr().err
-    assert main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--strategy", "bogus"]) == 2
-    assert "--strategy" in capsys.readouterr().err
+    assert main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--controller", "bogus"]) == 2
+    assert "--controller" in capsys.readouterr().err
 
 
 def test_debug_shows_traceback(tmp_path, capsys):

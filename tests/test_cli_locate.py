@@ -1,32 +1,18 @@
-"""``axislab locate``: the table, the JSON scripts rely on, the plots, and bad input (exit code 2).
+"""``axislab locate``: the table, the JSON scripts rely on, the plots, and bad input (exit code 2)."""
 
-Works whether or not ``cli.py`` registers ``locate`` yet: if it does not, the test adds it to the parser.
-"""
-
-import argparse
 import json
 import pathlib
 
 import pytest
 
-from axislab import cli, cli_locate
+from axislab import cli
 
 EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / "examples" / "locate-casing.toml"
 GOOD = EXAMPLE.read_text()
 
 
 @pytest.fixture
-def main(monkeypatch):
-    build = cli.build_parser
-
-    def with_locate():
-        p = build()
-        sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
-        if "locate" not in sub.choices:
-            cli_locate.add_parser(sub, cli._common)
-        return p
-
-    monkeypatch.setattr(cli, "build_parser", with_locate)
+def main():
     return cli.main
 
 

@@ -1,6 +1,6 @@
 """``axislab size``: the table, JSON and plots for the thesis case, and bad input (exit code 2).
 
-The design case is Pasch 1984 (Pasch 1984) section 3.2: 60 lb, 2-3 g, 2 m/s.
+The design case is Pasch (1984) section 3.2: 60 lb, 2-3 g, 2 m/s.
 """
 
 import json

@@ -15,21 +15,21 @@ EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / "examples" / "compare
 @pytest.fixture(scope="module")
 def rows():
     scen = cp.read(EXAMPLE)
-    return cp.compare(scen.machine, scen.paths, scen.controllers)[0]
+    return [r.to_dict() for r in cp.compare(scen.machine, scen.paths, scen.controllers)]
 
 
 def test_rows_have_the_promised_keys(rows):
     assert len(rows) == 3 * 11
     for row in rows:
-        for key in ("controller", "path", "status", "traverse_time_s", "max_path_error", "rms_path_error", "eta",
-                    "peak_current_a", "saturated_time_s"):
+        for key in ("controller", "path", "status", "traverse_time_s", "max_path_error_blu", "rms_path_error_blu",
+                    "eta_per_s", "peak_current_a", "saturated_time_s"):
             assert key in row
 
 
 def test_state_line_rows_match_table_4_1(rows):
     # The state-line rows are the contour command's: 0.224 s / 510 BLU and 0.2855 s / 78.6 BLU (docs/contour.md).
     r = {(x["controller"], x["path"]): x for x in rows}
-    assert r[("simple servo", "corner 500 rpm")]["max_path_error"] == pytest.approx(510.0, abs=0.5)
+    assert r[("simple servo", "corner 500 rpm")]["max_path_error_blu"] == pytest.approx(510.0, abs=0.5)
     assert r[("velocity spline", "corner 500 rpm")]["traverse_time_s"] == pytest.approx(0.2855)
 
 
@@ -38,9 +38,8 @@ def test_cross_coupling_reduces_contour_error_on_a_circle(machine):
     # laws run independently.
     circle = CirclePath([0, 0], 5000, 3.0, ramp=0.25)
     specs = (cp.ControllerSpec("independent", "pid_ff", {}), cp.ControllerSpec("coupled", "ccc", {}))
-    rows, _ = cp.compare(machine, (circle,), specs)
-    independent, coupled = rows
-    assert coupled["status"] == "ok" and coupled["max_path_error"] < 0.75 * independent["max_path_error"]
+    independent, coupled = cp.compare(machine, (circle,), specs)
+    assert coupled.status == "ok" and coupled.max_path_error < 0.75 * independent.max_path_error
 
 
 def test_a_failed_design_is_reported_and_the_others_run(machine, monkeypatch):
@@ -51,15 +50,15 @@ def test_a_failed_design_is_reported_and_the_others_run(machine, monkeypatch):
 
     monkeypatch.setattr(cp.rf, "strategy", broken)
     specs = (cp.ControllerSpec("P", "p", {}), cp.ControllerSpec("simple", "simple_servo", {}))
-    rows, runs = cp.compare(machine, (circle,), specs)
-    assert rows[0]["status"].startswith("design failed") and runs[0] is None
-    assert rows[1]["status"] == "ok"
+    failed, ran = cp.compare(machine, (circle,), specs)
+    assert failed.status == "design_failed" and "no model" in failed.message and not hasattr(failed, "path_error")
+    assert ran.status == "ok"
 
 
 def test_json_and_bad_input(tmp_path, capsys):
     assert main(["compare", str(EXAMPLE), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert len(data["rows"]) == 33
+    assert data["command"] == "compare" and len(data["results"]) == 33
     bad = tmp_path / "bad.toml"
     bad.write_text(EXAMPLE.read_text().replace('kind = "pid_ff"', 'kind = "lqr"'))
     assert main(["compare", str(bad)]) == 2

@@ -446,7 +446,8 @@ def test_gcode_scenario_reproduces_the_corner_experiment(capsys):
 
     scenario = pathlib.Path(__file__).resolve().parent.parent / "examples" / "ubc-gcode.toml"
     assert main(["contour", str(scenario), "--json"]) == 0
-    runs = {(r["path"], r["strategy"]): r for r in json.loads(capsys.readouterr().out)["runs"]}
+    runs = {(r["path"], r["controller"]): r for r in json.loads(capsys.readouterr().out)["results"]}
     simple = runs[("corner program", "simple servo")]
-    assert simple["traverse_time_s"] == pytest.approx(0.224) and simple["max_path_error"] == pytest.approx(510.0, abs=0.5)
+    assert simple["traverse_time_s"] == pytest.approx(0.224)
+    assert simple["max_path_error_blu"] == pytest.approx(510.0, abs=0.5)
     assert runs[("part program", "velocity spline")]["status"] == "ok"

@@ -10,10 +10,9 @@ A compare scenario is a contour scenario (``docs/scenario.md``: ``[machine]``, `
   on a model ``model_inertia_scale`` off;
 - ``planned_feed``: the path's feed planned ahead of time, then run by the simple servo.
 
-Each row of :func:`compare` has ``controller``, ``path``, ``status``, ``traverse_time_s``,
-``max_path_error``, ``rms_path_error``, ``eta`` (eq 4.9), ``peak_current_a`` and
-``saturated_time_s``. A controller whose design fails is reported in its row's status; the other rows
-still run.
+:func:`compare_report` runs them all (``axislab compare``): a :class:`~axislab.contour.run.Run` per
+path and controller, or a :class:`FailedRun` where a controller's design fails, while the others still
+run.
 """
 
 from __future__ import annotations
@@ -24,17 +23,16 @@ import os
 
 import numpy as np
 
-from axislab import _core
 from axislab.contour import reference as rf
 from axislab.contour.scenario import parse
 from axislab.contour.strategies import PRESETS, Strategy, preset
 from axislab.exceptions import InputError, ScenarioError
+from axislab.results import Result
 from axislab.scenario import Table, load
+from axislab.tables import fixed
 
 REFERENCE_KINDS = ("p", "pid", "pid_ff", "ccc", "zpetc", "ikf", "planned_feed")
 KINDS = tuple(PRESETS) + REFERENCE_KINDS
-ROW_KEYS = ("controller", "path", "status", "traverse_time_s", "max_path_error", "rms_path_error", "eta",
-            "peak_current_a", "saturated_time_s")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -125,20 +123,42 @@ def _strategy(spec, machine):
     return Strategy(spec.name), plan
 
 
-def _row(spec, path, summary=None, status=None):
-    row = {"controller": spec.name, "kind": spec.kind, "path": path.name}
-    if summary is None:
-        row.update({k: None for k in ROW_KEYS if k not in row})
-        row["status"] = status
-        return row
-    for k in ROW_KEYS[2:]:
-        row[k] = summary.get(k)
-    return row
+@dataclasses.dataclass(eq=False)
+class FailedRun(Result):
+    """A controller that could not be run on a path (its design or plan failed); the others still run."""
+
+    controller: str
+    path_name: str
+    status: str
+    message: str
+
+    @property
+    def name(self):
+        """``path: controller``."""
+        return f"{self.path_name}: {self.controller}"
+
+    def status_text(self):
+        """The status and why."""
+        return f"{self.status}: {self.message}"
+
+    def to_dict(self):
+        """``controller``, ``path``, ``status`` and ``message``; the measures of a run are absent."""
+        return {"controller": self.controller, "path": self.path_name, "status": self.status,
+                "message": self.message}
+
+    def table(self):
+        """One line."""
+        return f"{self.name}: {self.status_text()}"
 
 
 def compare(machine, paths, controllers, *, progress=None):
-    """Run every controller on every path; returns ``(rows, runs)`` (a run is None where it failed)."""
-    rows, runs = [], []
+    """Run every controller on every path, paths outermost.
+
+    Returns a list with a :class:`~axislab.contour.run.Run` per pair, or a :class:`FailedRun` where the
+    controller's design or plan failed. A planned path's run is judged against the slave reference of
+    the path it was planned from, the same measure as every other row.
+    """
+    results = []
     pairs = [(p, c) for p in paths for c in controllers]
     for n, (path, spec) in enumerate(pairs):
         if progress:
@@ -149,27 +169,48 @@ def compare(machine, paths, controllers, *, progress=None):
             if plan is not None:
                 planned = plan(path)
                 if getattr(planned, "status", "ok") != "ok":
-                    rows.append(_row(spec, path, status=planned.status))
-                    runs.append(None)
+                    results.append(FailedRun(spec.name, path.name, "plan_failed", planned.status))
                     continue
                 run_path = getattr(planned, "path", planned)
             run = machine.run(run_path, strategy)
         except (InputError, ValueError, ArithmeticError, ImportError) as e:
-            rows.append(_row(spec, path, status=f"design failed: {e}"))
-            runs.append(None)
+            results.append(FailedRun(spec.name, path.name, "design_failed", str(e)))
             continue
-        summary = run.summary()
         if run_path is not path:
-            # A planned path is judged against the slave reference of the path it was planned from (the
-            # same measure as every other row), not against its own.
-            nominal = machine.reference(np.asarray(path.master_samples(machine.master_period), float), strategy)[0]
-            d = _core.distance_to_polyline(np.ascontiguousarray(run.position, float), np.ascontiguousarray(nominal))
-            summary["max_path_error"] = float(np.max(d))
-            summary["rms_path_error"] = float(np.sqrt(np.mean(d * d)))
-            speed = summary.get("path_speed")
-            summary["eta"] = speed / summary["max_path_error"] if speed and summary["max_path_error"] > 0 else None
-        rows.append(_row(spec, path, summary))
-        runs.append(run)
+            master = np.asarray(path.master_samples(machine.master_period), float)
+            nominal = machine.reference(master, strategy)[0]
+            run = dataclasses.replace(run, path=path, master=master, slave_reference=nominal)
+        results.append(run)
     if progress:
         progress(len(pairs), len(pairs), "done")
-    return rows, runs
+    return results
+
+
+COMPARE_NOTE = "eta = path velocity / path error (eq 4.9); errors against the programmed slave reference path."
+
+
+def compare_report(scenario, *, progress=None):
+    """Every ``[[controller]]`` of a compare scenario on every ``[[path]]`` (Seethaler 1993, Table 4.7).
+
+    Parameters
+    ----------
+    scenario : str, path or CompareScenario
+    progress : callable, optional
+        ``progress(i, n, label)`` before each run.
+
+    Returns
+    -------
+    ContourReport
+        A :class:`~axislab.contour.run.Run` or :class:`FailedRun` per path × controller.
+    """
+    from axislab.contour.report import ContourReport, RUN_COLUMNS
+
+    path = None
+    if not isinstance(scenario, CompareScenario):
+        path = str(scenario)
+        scenario = read(scenario)
+    results = compare(scenario.machine, scenario.paths, scenario.controllers, progress=progress)
+    columns = [c for c in RUN_COLUMNS if c[1] not in ("max_path_error_master_blu", "hold_time_s")]
+    columns.append(("saturated [s]", "saturated_time_s", fixed(3)))
+    return ContourReport("compare", path, scenario.title, results, note=COMPARE_NOTE, columns=columns,
+                         corner_overlays=True)

@@ -139,14 +139,29 @@ def current_figure(run):
     return fig
 
 
-def plot_run(run, out_dir=None, prefix="run"):
-    """The three figures of one run; written as ``PREFIX-xy.png``, ``-errors.png``, ``-currents.png``."""
-    figs = {"errors": error_figure(run), "currents": current_figure(run)}
+def run_figures(run):
+    """The figures of one run: ``xy`` (two or more axes), ``errors`` and ``currents``."""
+    figs = {}
     if run.n_axes >= 2:
-        figs = {"xy": xy_figure([run], f"{run.path.name}: {run.strategy.name}"), **figs}
-    if out_dir is None:
-        return list(figs.values())
-    return [save(f, os.path.join(out_dir, f"{prefix}-{k}.png")) for k, f in figs.items()]
+        figs["xy"] = xy_figure([run], f"{run.path.name}: {run.strategy.name}")
+    figs["errors"] = error_figure(run)
+    figs["currents"] = current_figure(run)
+    return figs
+
+
+def path_figures(runs):
+    """Every figure of a set of runs: an overlay of all runs per path (``PATH-xy-all``), then each
+    run's figures as ``PATH-CONTROLLER-KIND``."""
+    figs, by_path = {}, {}
+    for r in runs:
+        by_path.setdefault(r.path.name, []).append(r)
+    for name, rs in by_path.items():
+        if rs[0].n_axes >= 2:
+            figs[f"{name}-xy-all"] = xy_figure(rs, name)
+        for r in rs:
+            for kind, fig in run_figures(r).items():
+                figs[f"{name}-{r.strategy.name}-{kind}"] = fig
+    return figs
 
 
 def write_all(runs, out_dir):

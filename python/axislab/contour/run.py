@@ -12,10 +12,11 @@ from functools import cached_property
 import numpy as np
 
 from axislab import _core
+from axislab.results import Result
 
 
 @dataclass(frozen=True, eq=False)
-class Run:
+class Run(Result):
     """Time series of a run, one row per slave period, one column per axis.
 
     Attributes
@@ -148,42 +149,81 @@ class Run:
         limits = np.asarray(self.current_limits) * (1 - 1e-9)
         return float(np.count_nonzero(np.any(np.abs(self.current) >= limits, axis=1)) * self.slave_period)
 
-    def summary(self):
-        """The run's measures as a JSON-ready dict.
+    @property
+    def name(self):
+        """``path: controller``, the run's label in tables and file names."""
+        return f"{self.path.name}: {self.strategy.name}"
 
-        Keys: ``strategy``, ``status``, ``status_axis``, ``status_time_s``, ``traverse_time_s``,
-        ``programmed_time_s``, ``max_path_error``, ``rms_path_error`` (against the slave reference path),
-        ``max_path_error_master``, ``rms_path_error_master`` (against the master polyline),
-        ``hold_time_s``, ``eta``, ``path_speed``, ``peak_current_a``, ``saturated_time_s``, ``steps``.
+    @property
+    def ok(self):
+        """Whether the run ended as asked (``status == "ok"``)."""
+        return self.status == "ok"
+
+    def to_dict(self):
+        """The run's measures as a JSON-ready dict (docs/results.md for the unit suffixes).
+
+        Keys: ``controller``, ``path``, ``status``, ``status_axis``, ``status_time_s``,
+        ``traverse_time_s``, ``programmed_time_s``, ``max_path_error_blu``, ``rms_path_error_blu``
+        (against the slave reference path), ``max_path_error_master_blu``,
+        ``rms_path_error_master_blu`` (against the master polyline), ``hold_time_s``, ``eta_per_s``
+        (eq 4.9; ``None`` for a run without path error), ``path_speed_blu_s``, ``peak_current_a``,
+        ``saturated_time_s``, ``steps``.
         """
         return {
-            "strategy": self.strategy.name,
+            "controller": self.strategy.name,
+            "path": self.path.name,
             "status": self.status,
             "status_axis": self.status_axis,
             "status_time_s": self.status_time,
             "traverse_time_s": self.traverse_time,
             "programmed_time_s": self.programmed_time,
-            "max_path_error": self.max_path_error,
-            "rms_path_error": self.rms_path_error,
-            "max_path_error_master": self.max_path_error_master,
-            "rms_path_error_master": self.rms_path_error_master,
+            "max_path_error_blu": self.max_path_error,
+            "rms_path_error_blu": self.rms_path_error,
+            "max_path_error_master_blu": self.max_path_error_master,
+            "rms_path_error_master_blu": self.rms_path_error_master,
             "hold_time_s": self.hold_time,
-            "eta": self.eta,
-            "path_speed": self.path_speed,
+            "eta_per_s": self.eta,
+            "path_speed_blu_s": self.path_speed,
             "peak_current_a": self.peak_current,
             "saturated_time_s": self.saturated_time,
             "steps": int(len(self.time)),
         }
 
-    def plot(self, out_dir=None, *, prefix="run"):
-        """Draw the X-Y path (with an enlargement of the worst corner), errors and state line, currents.
+    def status_text(self):
+        """The status with the axis and time where it applies: ``feed_hold_timeout (y at 0.512 s)``."""
+        if self.ok:
+            return "ok"
+        where = [w for w in (self.status_axis, None if self.status_time is None else f"at {self.status_time:.3f} s") if w]
+        return f"{self.status} ({' '.join(where)})" if where else self.status
 
-        Returns the matplotlib figures; with ``out_dir`` also writes them as PNG files and returns their
-        paths instead.
-        """
+    def table(self):
+        """The run as a one-row table (the columns of ``axislab contour``)."""
+        from axislab.contour.report import run_table
+
+        return run_table([self])
+
+    def figures(self):
+        """``{"xy": ..., "errors": ..., "currents": ...}``: the X-Y path with an enlargement of the
+        worst point (two or more axes), errors and the state line, and the currents against time."""
         from axislab.contour import plots
 
-        return plots.plot_run(self, out_dir=out_dir, prefix=prefix)
+        return plots.run_figures(self)
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
+
+    def timeseries(self):
+        """Columns ``time_s``, ``reference_index``, ``state_line``, ``path_error_blu`` and per axis
+        ``AXIS_reference_blu``, ``AXIS_position_blu``, ``AXIS_error_blu``, ``AXIS_filter_output_counts``,
+        ``AXIS_voltage_v``, ``AXIS_current_a``; one row per slave period."""
+        cols = {"time_s": self.time, "reference_index": self.reference_index, "state_line": self.state_line,
+                "path_error_blu": self.path_error}
+        for k, a in enumerate(self.axis_names):
+            for key, unit in (("reference", "blu"), ("position", "blu"), ("error", "blu"),
+                              ("filter_output", "counts"), ("voltage", "v"), ("current", "a")):
+                cols[f"{a}_{key}_{unit}"] = getattr(self, key)[:, k]
+        return cols
 
 
 def _distance(points, path):

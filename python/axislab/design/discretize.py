@@ -1,9 +1,9 @@
 """Continuous to discrete time: ZOH (step invariant), Tustin, forward and backward rules, matched pole-zero.
 
-Oei (1996) (Oei 1996): the step-invariant (zero-order-hold) transform
+Oei (1996): the step-invariant (zero-order-hold) transform
 ``P(z) = (1 - z⁻¹) Z{L⁻¹{P(s)/s}}`` (eqs 3.7-3.8), which turns eq 2.24 at T = 1e-4 s into eq 3.9; the
 bilinear transform ``s = (2/T)(1 - z⁻¹)/(1 + z⁻¹)`` (eq 4.1) used for the compensator of eq 4.2.
-Pasch (1984) (Pasch 1984), appendix ii: the backward rectangular rule
+Pasch (1984), appendix ii: the backward rectangular rule
 ``s = (z - 1)/(T z) = (1 - z⁻¹)/T`` (eq ii2 prints ``(1 - z)/(Tz)``, with the sign reversed; eq ii3 follows
 from the rule as given here). The forward rule is ``s = (z - 1)/T``.
 

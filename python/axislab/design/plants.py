@@ -1,13 +1,13 @@
 """Plant models of a servo axis: DC servo, rigid servo, compliant arm, velocity servo, and Oei's fits.
 
-Oei (1996) (Oei 1996), chapter 2: the DC servo ``Θ/T = 1/(s(Js + b))`` (eqs 2.1-2.2); the
+Oei (1996), chapter 2: the DC servo ``Θ/T = 1/(s(Js + b))`` (eqs 2.1-2.2); the
 bender arm coupled to the motor by a torsional spring ``k_c`` with a spring ``k_t`` to ground (eqs 2.3-2.8,
 2.14); its rigid limit ``1/(J_T s² + b_T s + k_t)`` (eqs 2.9-2.10); the characteristic polynomial (eq 2.11)
 and its three cases of section 2.3 (eqs 2.12-2.13); the voltage-to-angle, voltage-to-velocity and
 current-to-tachometer transfer functions ``P``, ``P'``, ``P''`` (eqs 2.15-2.17); the frequency-response fit
 (eq 2.18) and the complete model with the last pole from the steady-state error (eq 2.24).
 
-Pasch (1984) (Pasch 1984), chapter 4: the analog velocity servo "behaves much like a second
+Pasch (1984), chapter 4: the analog velocity servo "behaves much like a second
 order plant with a natural frequency of 3 Hz and a 0.2 damping ratio".
 
 All quantities are SI: inertia kg m², damping N m s/rad, stiffness N m/rad, frequencies rad/s.

@@ -2,7 +2,7 @@
 
 Every profile starts at rest at 0 at ``t = 0``, is sampled every ``period`` and evaluated in closed
 form at each sample, so that it ends exactly on its distance: the step, the half-sine and the
-trapezoidal velocity profile of Oei (Oei 1996, sections 4.3-4.4) and the jerk-limited
+trapezoidal velocity profile of Oei (1996, sections 4.3-4.4) and the jerk-limited
 S-curve. :func:`shape` convolves a profile with an input shaper (:mod:`axislab.motion.shapers`).
 """
 

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from axislab import plot
-from axislab.cli_design import _clean, _emit, _figures, _num
+from axislab.cli._legacy import _clean, _emit, _figures, _num
 
 
 def _step_rows(scen):
@@ -49,7 +49,7 @@ def cmd_actuator(args):
     """Run every ``[[step]]`` of an actuator scenario and the studies it lists."""
     from axislab.actuators import scenario as sc
     from axislab.actuators import studies as st
-    from axislab.cli import table
+    from axislab.cli._legacy import table
 
     scen = sc.read(args.scenario)
     K, kv, ka = scen.controller.gains(scen.actuator)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from axislab.cli_design import _emit, _figures, _num
+from axislab.cli._legacy import _emit, _figures, _num
 
 
 def _scenario(args):
@@ -67,7 +67,7 @@ def _scenario(args):
 def cmd_moves(args, s):
     """The arm's response to each move shape (Figs 4.3-4.9)."""
     from axislab.bending import studies
-    from axislab.cli import table
+    from axislab.cli._legacy import table
 
     rows, moves = studies.move_study(s.arm)
     low = studies.low_gain_step(s.arm)
@@ -97,7 +97,7 @@ def cmd_bend(args):
     from axislab.bending import algorithms
     from axislab.bending.batch import run_batch
     from axislab.bending.cell import BendingCell
-    from axislab.cli import table
+    from axislab.cli._legacy import table
 
     s = _scenario(args)
     if args.moves:

@@ -69,7 +69,7 @@ def _slug(name):
 
 def _figures(args, figures):
     """Write ``{name: Figure}`` as ``DIR/name.png``, all or nothing; returns a line for the table's foot."""
-    from axislab.cli import write_atomically
+    from axislab.cli._legacy import write_atomically
 
     def write(tmp):
         return [plot.save(fig, os.path.join(tmp, f"{_slug(name)}.png")) for name, fig in figures.items()]
@@ -81,7 +81,7 @@ def _figures(args, figures):
 def cmd_identify(args):
     """Fit a transfer function to a measured frequency response."""
     from axislab.identify import fit_frequency_response, read_frequency_response_csv
-    from axislab.cli import table
+    from axislab.cli._legacy import table
 
     w, mag, ph = read_frequency_response_csv(args.data)
     fit = fit_frequency_response(w, mag, ph, real_poles=args.real_poles, complex_poles=args.complex_poles,
@@ -122,7 +122,7 @@ def _loop_row(name, d):
 
 def cmd_loop(args):
     """Run every ``[[loop]]`` design of a scenario on its plant."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.design import scenario as sc
 
     scen = sc.read(args.scenario)
@@ -154,7 +154,7 @@ def _tf_text(sys_):
 
 def cmd_discretize(args):
     """Discretise the plant (and named designs) by each method of ``[discretize]``."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.design import scenario as sc
     from axislab.design.discretize import discretize
 
@@ -195,7 +195,7 @@ def cmd_discretize(args):
 
 def cmd_card(args):
     """Run the servo card's PD filter against the plant, or search for the best gains."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.design import scenario as sc
     from axislab.design.servo_card import ServoCardFilter, search_pd
 
@@ -243,7 +243,7 @@ def cmd_card(args):
 
 def cmd_third_order(args):
     """Pasch's root-choice chart: criteria, borders, constrained ITAE, families and the sample-rate rule."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.design import sample_rate, third_order, third_order_steps
 
     crit = third_order.criteria_table()

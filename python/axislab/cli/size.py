@@ -48,7 +48,7 @@ COLUMNS = [
 
 def _table(rows):
     """``axislab.cli.table`` with a left-aligned status column appended (it right-aligns numbers)."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
 
     lines = table(rows, COLUMNS).split("\n")
     status = ["status", "-" * max(6, *(len(r["status"]) for r in rows))] + [r["status"] for r in rows]
@@ -94,7 +94,7 @@ def _spec_lines(scen):
 
 
 def _figures(scen, results, out):
-    from axislab.cli import write_atomically
+    from axislab.cli._legacy import write_atomically
     from axislab.sizing import charts
 
     sp = scen.spec

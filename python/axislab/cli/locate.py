@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from axislab.cli_design import _emit, _figures
+from axislab.cli._legacy import _emit, _figures
 
 _IN = 0.0254
 
@@ -59,7 +59,7 @@ def _thesis_rows():
 
 def cmd_locate(args):
     """Scan the casing at each intensity and measure its holes with each method."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.locate import intensity_study
     from axislab.locate.scenario import read
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from axislab import plot
-from axislab.cli_design import _emit, _figures
+from axislab.cli._legacy import _emit, _figures
 
 
 def cmd_magnet(args):
     """Force against current by eq 6.24, the thesis's method and the non-linear circuit; coil figures."""
-    from axislab.cli import table
+    from axislab.cli._legacy import table
     from axislab.magnet import design as ds
     from axislab.magnet import scenario as sc
     from axislab.magnet.circuit import INCH, LBF, circuit_force, ideal_force, thesis_force

@@ -1,0 +1,8 @@
+"""``python -m axislab``: the ``axislab`` command."""
+
+import sys
+
+from axislab.cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,192 @@
+"""What every subcommand shares on the way out: the table or the JSON envelope, PNG figures, CSV (or
+Parquet) time series, output folders checked before any work and written all or nothing, and a
+progress bar on a terminal.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import re
+import shutil
+import sys
+import tempfile
+
+from axislab.exceptions import InputError
+from axislab.results import slug
+
+_TMP_PREFIX = ".axislab-tmp-"
+
+
+def progress(i, n, label, stream=None):
+    """A one-line progress bar on a terminal; silent when stderr is not a terminal."""
+    stream = stream or sys.stderr
+    if not stream.isatty():
+        return
+    width = 24
+    done = int(width * i / n) if n else width
+    stream.write(f"\r[{'#' * done}{'.' * (width - done)}] {i}/{n} {label[:40]:<40}")
+    if i == n:
+        stream.write("\n")
+    stream.flush()
+
+
+def check_output_dir(option, path, inputs=()):
+    """Refuse, before any work, an output folder that could not take the files.
+
+    ``path`` must be a non-empty name that is not an existing file, not one of ``inputs``, and inside
+    a folder that exists (or can be made) and is writable.
+    """
+    if path is None:
+        return
+    if not str(path).strip():
+        raise InputError(option, path, "a folder name (it is empty)")
+    p = os.path.abspath(path)
+    for i in inputs:
+        if i is not None and os.path.abspath(str(i)) == p:
+            raise InputError(option, path, "a folder other than the input file")
+    if os.path.exists(p) and not os.path.isdir(p):
+        raise InputError(option, path, "a folder (this is an existing file)")
+    probe = p
+    while not os.path.exists(probe):
+        parent = os.path.dirname(probe)
+        if parent == probe:
+            break
+        probe = parent
+    if not os.path.isdir(probe):
+        raise InputError(option, path, f"a folder ({probe} is a file)")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(option, path, f"a folder this user can write ({probe} is not writable)")
+
+
+def _pid_alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_stale(parent):
+    """Remove the temporary folders of axislab runs that were killed before they could clean up."""
+    try:
+        names = os.listdir(parent)
+    except OSError:
+        return
+    for n in names:
+        m = re.match(re.escape(_TMP_PREFIX) + r"(\d+)-", n)
+        if m and not _pid_alive(int(m.group(1))):
+            shutil.rmtree(os.path.join(parent, n), ignore_errors=True)
+
+
+def write_files(out, files):
+    """Write ``{file name: bytes}`` into the folder ``out``, all or nothing.
+
+    The files go into a temporary folder beside ``out`` first and are then renamed into place, so a
+    failure leaves ``out`` as it was; the temporary folder carries the process id, and a later run
+    removes the folders of runs that were killed before they could.
+    """
+    out = os.path.abspath(out)
+    parent = os.path.dirname(out)
+    os.makedirs(parent, exist_ok=True)
+    _remove_stale(parent)
+    tmp = tempfile.mkdtemp(prefix=f"{_TMP_PREFIX}{os.getpid()}-", dir=parent)
+    try:
+        for name, data in files.items():
+            with open(os.path.join(tmp, name), "wb") as f:
+                f.write(data)
+        os.makedirs(out, exist_ok=True)
+        for name in files:
+            os.replace(os.path.join(tmp, name), os.path.join(out, name))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return [os.path.join(out, n) for n in files]
+
+
+def render_figures(figures, show_progress=True):
+    """``{name: Figure}`` as ``{name.png: PNG bytes}``, with a progress bar."""
+    from axislab.plot import png_bytes
+
+    out, n = {}, len(figures)
+    for i, (name, fig) in enumerate(figures.items()):
+        if show_progress:
+            progress(i, n, f"drawing {name}")
+        base = slug(name)
+        fname, k = f"{base}.png", 2
+        while fname in out:
+            fname, k = f"{base}-{k}.png", k + 1
+        out[fname] = png_bytes(fig)
+    if show_progress and n:
+        progress(n, n, "figures drawn")
+    return out
+
+
+def csv_bytes(columns):
+    """Columns ``{name: 1-D array}`` as CSV text with a header, 17 significant digits."""
+    import numpy as np
+
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[n], float) for n in names]) if names else np.zeros((0, 0))
+    buf = io.StringIO()
+    np.savetxt(buf, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
+    return buf.getvalue().encode()
+
+
+def parquet_bytes(columns):
+    """Columns as a Parquet file (needs pyarrow)."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise InputError("--parquet", True, "pyarrow installed (pip install pyarrow)") from None
+    buf = io.BytesIO()
+    pq.write_table(pa.table({k: list(v) for k, v in columns.items()}), buf)
+    return buf.getvalue()
+
+
+def timeseries_files(series, parquet=False):
+    """``{run name: columns}`` as ``{file name: bytes}``, one CSV (or Parquet) file per run."""
+    ext, encode = (".parquet", parquet_bytes) if parquet else (".csv", csv_bytes)
+    out = {}
+    for name, cols in series.items():
+        base, k = slug(name), 2
+        fname = base + ext
+        while fname in out:
+            fname, k = f"{base}-{k}{ext}", k + 1
+        out[fname] = encode(cols)
+    return out
+
+
+def dumps(report):
+    """The JSON text of a report's envelope (strict JSON: no NaN or infinity)."""
+    return json.dumps(report.to_dict(), indent=2, allow_nan=False)
+
+
+def emit(report, args, stdout=None):
+    """Print the report (table, or JSON with ``--json``) and write ``--out`` figures and ``--csv`` series.
+
+    The text is made first and the files next, so an error in either leaves nothing half written.
+    """
+    stdout = stdout or sys.stdout
+    as_json = getattr(args, "json", False)
+    text = dumps(report) if as_json else report.table().rstrip("\n")
+    notes = []
+    out = getattr(args, "out", None)
+    if out:
+        files = write_files(out, render_figures(report.figures()))
+        notes.append(f"{len(files)} plots written to {out}")
+    csv_dir = getattr(args, "csv", None)
+    if csv_dir:
+        series = report.timeseries() or {}
+        if not series:
+            notes.append("no time series to write: this command has none")
+        else:
+            files = write_files(csv_dir, timeseries_files(series, parquet=getattr(args, "parquet", False)))
+            notes.append(f"{len(files)} time-series files written to {csv_dir}")
+    stdout.write(text + "\n")
+    for n in notes:
+        print(n, file=sys.stderr if as_json else stdout)
+    stdout.flush()

@@ -1,0 +1,88 @@
+"""Plain-text tables for the results' ``table()``, and the number formats they use.
+
+Examples
+--------
+>>> print(text_table([{"name": "x", "t": 0.25}, {"name": "yy", "t": None}],
+...                  [("axis", "name", str), ("time [s]", "t", fixed(3))]))
+axis  time [s]
+----  --------
+x        0.250
+yy           -
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def _missing(x):
+    return x is None or (isinstance(x, float) and math.isnan(x))
+
+
+def fixed(digits=1):
+    """A formatter with ``digits`` decimals; ``None``/NaN as ``-``, infinity as ``inf``."""
+    def fmt(x):
+        if _missing(x):
+            return "-"
+        if isinstance(x, str):
+            return x
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return f"{x:.{digits}f}"
+    return fmt
+
+
+def general(digits=4):
+    """A formatter with ``digits`` significant figures; ``None``/NaN as ``-``, infinity as ``inf``."""
+    def fmt(x):
+        if _missing(x):
+            return "-"
+        if isinstance(x, str):
+            return x
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return f"{x:.{digits}g}"
+    return fmt
+
+
+def percent(x):
+    """A fraction as a whole percentage (``0.25`` → ``25 %``)."""
+    return "-" if _missing(x) else f"{100 * x:.0f} %"
+
+
+def yes_no(x):
+    """``yes`` / ``no``."""
+    return "yes" if x else "no"
+
+
+def roots(r, digits=4):
+    """Roots as text, a complex pair once as ``re±imj``.
+
+    Examples
+    --------
+    >>> roots([-1.0, -2 + 3j, -2 - 3j])
+    '-1, -2±3j'
+    """
+    out = []
+    for z in np.atleast_1d(r):
+        z = complex(z)
+        if abs(z.imag) < 1e-12 * max(1.0, abs(z.real)):
+            out.append(f"{z.real:.{digits}g}")
+        elif z.imag > 0:
+            out.append(f"{z.real:.{digits}g}±{z.imag:.{digits}g}j")
+    return ", ".join(out) or "-"
+
+
+def text_table(rows, columns, *, left=2):
+    """A plain-text table: ``columns`` is a list of ``(header, key, formatter)``.
+
+    The first ``left`` columns are aligned left (names), the others right (numbers).
+    """
+    cells = [[h for h, _, _ in columns]] + [[f(r.get(k)) for _, k, f in columns] for r in rows]
+    widths = [max(len(c[i]) for c in cells) for i in range(len(columns))]
+    lines = ["  ".join(c.ljust(w) if i < left else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths))).rstrip()
+             for row in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
