@@ -19,8 +19,19 @@ import pint
 
 from axislab.exceptions import ScenarioError
 
-ureg = pint.UnitRegistry()
-ureg.define("BLU = [encoder_count] = blu = count")
+def _registry():
+    # Parsing pint's definitions takes about 0.2 s, as long as importing numpy and pint; pint's own
+    # cache (in the user's cache folder) makes it 0.02 s from the second run on. Without a writable
+    # cache folder the registry is built from the definitions every time.
+    try:
+        reg = pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # noqa: BLE001 (any failure of the cache: build without it)
+        reg = pint.UnitRegistry()
+    reg.define("BLU = [encoder_count] = blu = count")
+    return reg
+
+
+ureg = _registry()
 
 
 def quantity(key, value):

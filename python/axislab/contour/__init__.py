@@ -1,7 +1,19 @@
-"""The UBC master/slave contouring controller with its state line (Seethaler 1993)."""
+"""The UBC master/slave contouring controller with its state line (Seethaler 1993).
 
-from axislab.contour.axis import ServoAxis
-from axislab.contour.limits import CircleLimits, circle_limits, reversal_samples
-from axislab.design.ubc_filter import UbcFilter, design_filter
+:func:`contour_report` runs a scenario (``axislab contour``); :func:`compare_report` a comparison
+(``axislab compare``). The model objects are in :mod:`~axislab.contour.machine`,
+:mod:`~axislab.contour.axis` and :mod:`~axislab.contour.paths`.
+"""
 
-__all__ = ["ServoAxis", "UbcFilter", "design_filter", "CircleLimits", "circle_limits", "reversal_samples"]
+from axislab._lazy import lazy_exports
+
+_EXPORTS = {
+    "ServoAxis": "axislab.contour.axis",
+    "UbcFilter": "axislab.design.ubc_filter", "design_filter": "axislab.design.ubc_filter",
+    "CircleLimits": "axislab.contour.limits", "circle_limits": "axislab.contour.limits",
+    "reversal_samples": "axislab.contour.limits",
+    "contour_report": "axislab.contour.report", "ContourReport": "axislab.contour.report",
+    "compare_report": "axislab.contour.compare",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

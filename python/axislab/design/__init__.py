@@ -11,12 +11,16 @@
 - :mod:`~axislab.design.ubc_filter`: the UBC slave filter (Seethaler ch. 3).
 """
 
-from axislab.design.discretize import Discretisation, discretize
-from axislab.design.loop_shape import LoopDesign, lag, lead, lead_lag, pi, proportional_for_phase_margin
-from axislab.design.plants import CompliantArm, DcServo, RigidServo, VelocityServo, section_2_3_cases
-from axislab.design.servo_card import ServoCardFilter, search_pd
-from axislab.design.ubc_filter import UbcFilter, design_filter
+from axislab._lazy import lazy_exports
 
-__all__ = ["CompliantArm", "DcServo", "Discretisation", "LoopDesign", "RigidServo", "ServoCardFilter",
-           "UbcFilter", "VelocityServo", "design_filter", "discretize", "lag", "lead", "lead_lag", "pi",
-           "proportional_for_phase_margin", "search_pd", "section_2_3_cases"]
+_EXPORTS = {
+    "Discretisation": "axislab.design.discretize", "discretize": "axislab.design.discretize",
+    **{n: "axislab.design.loop_shape" for n in ("LoopDesign", "lag", "lead", "lead_lag", "pi",
+                                                  "proportional_for_phase_margin")},
+    **{n: "axislab.design.plants" for n in ("CompliantArm", "DcServo", "RigidServo", "VelocityServo",
+                                              "section_2_3_cases")},
+    "ServoCardFilter": "axislab.design.servo_card", "search_pd": "axislab.design.servo_card",
+    "UbcFilter": "axislab.design.ubc_filter", "design_filter": "axislab.design.ubc_filter",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

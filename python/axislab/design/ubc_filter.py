@@ -9,7 +9,6 @@ eq 3.8 in the s-domain and eqs A1.1-A1.5 in the z-domain.
 import math
 from dataclasses import dataclass
 
-import control
 import numpy as np
 
 from axislab import _validate as v
@@ -104,10 +103,14 @@ class UbcFilter:
 
     def transfer_function(self):
         """The discrete filter ``Kp (z - A)/(z + B)`` as a python-control ``TransferFunction``."""
+        import control  # only here: the contour command must start without python-control
+
         return control.tf([self.Kp, -self.Kp * self.A], [1.0, self.B], self.slave_period)
 
     def loop_transfer_function(self, axis):
         """Open position loop ``F(z) P(z)`` with the plant ``Kd Kss Ke / (s (τ1 s + 1))`` held by a ZOH."""
+        import control
+
         tau = axis.velocity_loop_time_constant
         plant = control.tf([axis.dac_gain * axis.velocity_loop_gain * axis.encoder_gain], [tau, 1.0, 0.0])
         return self.transfer_function() * control.c2d(plant, self.slave_period, "zoh")
