@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from axislab.design.discretize import METHODS, _substitute, discretize
+from axislab.design.discretisation import METHODS, _substitute, discretize
 from axislab.design.plants import CompliantArm, DcServo, oei_bender_plant
 from axislab.exceptions import InputError
 

@@ -156,7 +156,7 @@ def cmd_discretize(args):
     """Discretise the plant (and named designs) by each method of ``[discretize]``."""
     from axislab.cli._legacy import table
     from axislab.design import scenario as sc
-    from axislab.design.discretize import discretize
+    from axislab.design.discretisation import discretize
 
     scen = sc.read(args.scenario)
     spec = sc.read_discretize(scen)

@@ -2,7 +2,7 @@
 
 - :mod:`~axislab.design.plants`: the plant models of Oei ch. 2 and Pasch's velocity servo.
 - :mod:`~axislab.design.loop_shape`: proportional, lead, lag, PI and lead-lag design (Oei ch. 3).
-- :mod:`~axislab.design.discretize`: ZOH, Tustin (with prewarp), rectangular rules, matched pole-zero.
+- :mod:`~axislab.design.discretisation`: ZOH, Tustin (with prewarp), rectangular rules, matched pole-zero.
 - :mod:`~axislab.design.servo_card`: the servo card's PID filter (Oei eqs 4.3-4.8).
 - :mod:`~axislab.design.third_order`, :mod:`~axislab.design.sample_rate`,
   :mod:`~axislab.design.third_order_steps`: Pasch's third-order root choice, gains and sampling (ch. 5,
@@ -14,7 +14,7 @@
 from axislab._lazy import lazy_exports
 
 _EXPORTS = {
-    "Discretisation": "axislab.design.discretize", "discretize": "axislab.design.discretize",
+    "Discretisation": "axislab.design.discretisation", "discretize": "axislab.design.discretisation",
     **{n: "axislab.design.loop_shape" for n in ("LoopDesign", "lag", "lead", "lead_lag", "pi",
                                                   "proportional_for_phase_margin")},
     **{n: "axislab.design.plants" for n in ("CompliantArm", "DcServo", "RigidServo", "VelocityServo",

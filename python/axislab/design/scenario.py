@@ -201,7 +201,7 @@ class DiscretizeSpec:
 
 def read_discretize(scen: DesignScenario):
     """The ``[discretize]`` table of ``scen``; ``systems`` names ``plant`` or earlier loops."""
-    from axislab.design.discretize import METHODS
+    from axislab.design.discretisation import METHODS
 
     if "discretize" not in scen.data:
         raise ScenarioError("discretize", "missing", "a [discretize] table")
