@@ -31,7 +31,7 @@ from axislab import _core
 from axislab.contour import ServoAxis, design_filter
 from axislab.contour.machine import Machine, MachineAxis
 from axislab.contour.paths import CornerPath
-from axislab.contour.strategies import preset
+from axislab.contour.controllers import preset
 from timing import best_of  # benches/timing.py: the shared timing helper
 
 HERE = os.path.dirname(os.path.abspath(__file__))

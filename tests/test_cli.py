@@ -51,7 +51,7 @@ BAD = [
     ('master_period = "16 ms"', 'master_period = "16.2 ms"', ["machine.master_period", "whole multiple"]),
     ('current_limit = "10 A"', 'current_limit = "10 s"', ["current_limit", "10 s", "[current]"]),
     ('torque_constant = "0.2967 N*m/A"', 'torque_constant = "nan N*m/A"', ["torque_constant", "finite"]),
-    ('kind = "velocity_spline"', 'kind = "velocity_splin"', ["strategy[3].kind", "velocity_splin", "one of"]),
+    ('kind = "velocity_spline"', 'kind = "velocity_splin"', ["controller[3].kind", "velocity_splin", "one of"]),
     ('legs = [4, 6, 4]', 'legs = [4, 0, 4]', ["path[0].legs", "[4, 0, 4]"]),
 ]
 

@@ -48,7 +48,7 @@ def test_a_failed_design_is_reported_and_the_others_run(machine, monkeypatch):
     def broken(*a, **k):
         raise ValueError("no model")
 
-    monkeypatch.setattr(cp.rf, "strategy", broken)
+    monkeypatch.setattr(cp.rf, "controller", broken)
     specs = (cp.ControllerSpec("P", "p", {}), cp.ControllerSpec("simple", "simple_servo", {}))
     failed, ran = cp.compare(machine, (circle,), specs)
     assert failed.status == "design_failed" and "no model" in failed.message and not hasattr(failed, "path_error")

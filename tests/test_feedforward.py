@@ -9,7 +9,7 @@ import pytest
 from axislab.contour.feedforward import (IkfPrefilter, ZpetcPrefilter, closed_loop, following_error,
                                          ikf_filter, ikf_taps, zpetc_filter)
 from axislab.contour.paths import CornerPath, ExplicitPath
-from axislab.contour.strategies import Strategy, preset
+from axislab.contour.controllers import Controller, preset
 from axislab.exceptions import InputError
 
 T = 0.5e-3
@@ -115,7 +115,7 @@ def test_ikf_taps_are_a_linear_phase_low_pass(machine, gcl):
 def test_zpetc_cuts_the_following_error_in_the_machine(machine):
     path = s_curve()
     base = machine.run(path, preset("simple_servo"))
-    runs = {k: machine.run(path, Strategy(k, prefilter=p)) for k, p in (
+    runs = {k: machine.run(path, Controller(k, prefilter=p)) for k, p in (
         ("zpetc", ZpetcPrefilter()), ("zpetc 20% off", ZpetcPrefilter(inertia_scale=1.2)),
         ("ikf", IkfPrefilter()))}
     e0 = np.max(np.abs(following_error(base)))
@@ -133,8 +133,8 @@ def test_zpetc_cuts_the_following_error_in_the_machine(machine):
 
 def test_ikf_lowers_the_peak_command_on_the_corner(machine):
     corner = CornerPath(533, [4, 6, 4], [1066, 1066])
-    z = machine.run(corner, Strategy("zpetc", prefilter=ZpetcPrefilter()))
-    i = machine.run(corner, Strategy("ikf", prefilter=IkfPrefilter()))
+    z = machine.run(corner, Controller("zpetc", prefilter=ZpetcPrefilter()))
+    i = machine.run(corner, Controller("ikf", prefilter=IkfPrefilter()))
     peak = {k: np.max(np.abs(r.filter_output)) for k, r in (("z", z), ("i", i))}
     assert peak["i"] < 0.95 * peak["z"]               # measured 4148 against 4707 counts
 

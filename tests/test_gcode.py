@@ -15,7 +15,7 @@ from axislab.contour.gcode import GcodeError, Move, Program, parse, read
 from axislab.contour.gcode_sample import GcodePath, GcodeWarning, sample
 from axislab.contour.machine import Machine, MachineAxis
 from axislab.contour.paths import CirclePath, CornerPath, LinePath
-from axislab.contour.strategies import preset
+from axislab.contour.controllers import preset
 from axislab.exceptions import InputError
 
 # Arcs at feeds too coarse for the chord tolerance warn (GcodeWarning); the tests that check it say so.

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from axislab.contour import UbcFilter
 from axislab.contour.machine import Machine, MachineAxis
 from axislab.contour.paths import CornerPath, ExplicitPath, LinePath
-from axislab.contour.strategies import preset
+from axislab.contour.controllers import preset
 
 
 @settings(max_examples=40, deadline=None)

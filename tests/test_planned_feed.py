@@ -7,7 +7,7 @@ import pytest
 
 from axislab.contour.paths import CirclePath, CornerPath, LinePath
 from axislab.contour.planned_feed import axis_limits, path_deviation, planned_path
-from axislab.contour.strategies import preset
+from axislab.contour.controllers import preset
 from axislab.exceptions import InputError
 
 pytest.importorskip("toppra")

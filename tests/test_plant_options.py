@@ -10,7 +10,7 @@ import pytest
 from axislab.contour import design_filter
 from axislab.contour.machine import Disturbance, Machine, MachineAxis
 from axislab.contour.paths import CornerPath, ExplicitPath, LinePath
-from axislab.contour.strategies import preset
+from axislab.contour.controllers import preset
 
 
 def one_axis(servo, filt, **kw):

@@ -10,7 +10,7 @@ from axislab import InputError
 
 from axislab.contour.machine import Machine, MachineAxis, contour_normals
 from axislab.contour.paths import CornerPath
-from axislab.contour.strategies import Strategy
+from axislab.contour.controllers import Controller
 
 
 @pytest.fixture(scope="module")
@@ -25,15 +25,15 @@ def test_pid_with_only_kp_is_the_proportional_filter(p_machine):
     # Section 2.4.1: the P controller. The PID law with Ki = Kd = FF = 0 must give the same run as the
     # lead-lag filter reduced to its gain.
     path = CornerPath(533, [4, 6, 4], [1066, 1066])
-    a = p_machine.run(path, Strategy("P filter"))
-    b = p_machine.run(path, Strategy("P law", pid=(5.0, 0.0, 0.0, 0.0, 0.0)))
+    a = p_machine.run(path, Controller("P filter"))
+    b = p_machine.run(path, Controller("P law", pid=(5.0, 0.0, 0.0, 0.0, 0.0)))
     assert np.array_equal(a.position, b.position)
 
 
 def test_zero_gain_cross_coupling_changes_nothing(p_machine):
     path = CornerPath(533, [4, 6, 4], [1066, 1066])
-    a = p_machine.run(path, Strategy("P law", pid=(5.0, 0.0, 0.0, 0.0, 0.0)))
-    b = p_machine.run(path, Strategy("CCC off", pid=(5.0, 0.0, 0.0, 0.0, 0.0), cross_coupling=(0, 0, 0, 0, 0)))
+    a = p_machine.run(path, Controller("P law", pid=(5.0, 0.0, 0.0, 0.0, 0.0)))
+    b = p_machine.run(path, Controller("CCC off", pid=(5.0, 0.0, 0.0, 0.0, 0.0), cross_coupling=(0, 0, 0, 0, 0)))
     assert np.array_equal(a.position, b.position)
 
 
@@ -51,4 +51,4 @@ def test_contour_normals_of_a_line_and_a_circle():
 
 def test_bad_law_gains_name_the_strategy():
     with pytest.raises(InputError, match="pid"):
-        Strategy("bad", pid=(1.0, 2.0))
+        Controller("bad", pid=(1.0, 2.0))

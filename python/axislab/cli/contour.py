@@ -18,7 +18,7 @@ def add_parser(sub, common):
                                    "(Seethaler 1993, Table 4.1; scenario keys in docs/scenario.md).")
     p.add_argument("scenario", help="contour scenario TOML (axislab examples DIR copies the examples)")
     p.add_argument("--controller", action="append", metavar="NAME", help="run only this controller (repeatable)")
-    p.add_argument("--strategy", action="append", dest="controller", help=argparse.SUPPRESS)
+    p.add_argument("--strategy", action="append", dest="controller", help=argparse.SUPPRESS)  # the older word
     common(p, csv=True)
     p.set_defaults(func=run)
     return p

@@ -2,7 +2,7 @@
 (Seethaler 1993, chapter 2 and Table 4.7).
 
 A compare scenario is a contour scenario (``docs/scenario.md``: ``[machine]``, ``[axis_defaults]``,
-``[[axis]]``, ``[[path]]``) whose ``[[strategy]]`` list is replaced by ``[[controller]]``:
+``[[axis]]``, ``[[path]]``) whose ``[[controller]]`` tables may also name the reference controllers:
 
 - the state-line strategies by their preset names (``simple_servo``, ``velocity_spline``, ...);
 - ``p``, ``pid``, ``pid_ff`` (section 2.4) and ``ccc`` (section 2.6), gains from :mod:`reference`;
@@ -25,7 +25,7 @@ import numpy as np
 
 from axislab.contour import reference as rf
 from axislab.contour.scenario import parse
-from axislab.contour.strategies import PRESETS, Strategy, preset
+from axislab.contour.controllers import PRESETS, Controller, preset
 from axislab.exceptions import InputError, ScenarioError
 from axislab.results import Result
 from axislab.scenario import Table, load
@@ -92,26 +92,26 @@ def read(path):
         raise ScenarioError("strategy", "...", "[[controller]] tables in a compare scenario")
     controllers = _controllers(data.get("controller"))
     contour = {k: v for k, v in data.items() if k != "controller"}
-    contour["strategy"] = [{"kind": "simple_servo"}]
+    contour["controller"] = [{"kind": "simple_servo"}]
     scen = parse(copy.deepcopy(contour), str(path), os.path.dirname(os.path.abspath(str(path))))
     return CompareScenario(scen.title, scen.machine, scen.paths, controllers)
 
 
-def _strategy(spec, machine):
+def _controller(spec, machine):
     servo = machine.axes[0].servo
     o = spec.options
     if spec.kind in PRESETS:
         return preset(spec.kind).with_options(name=spec.name), None
     if spec.kind in ("p", "pid", "pid_ff", "ccc"):
         extra = {k: o[k] for k in ("zeta", "scale", "variable_gain") if k in o}
-        return rf.strategy(spec.kind, servo, spec.name, **extra), None
+        return rf.controller(spec.kind, servo, spec.name, **extra), None
     if spec.kind in ("zpetc", "ikf"):
         from axislab.contour import feedforward as ff
 
         scale = o.get("model_inertia_scale", 1.0)
         pre = ff.ZpetcPrefilter(inertia_scale=scale) if spec.kind == "zpetc" else \
             ff.IkfPrefilter(order=o.get("order"), cutoff=o.get("cutoff"), inertia_scale=scale)
-        return Strategy(spec.name, prefilter=pre), None
+        return Controller(spec.name, prefilter=pre), None
     from axislab.contour import planned_feed as pf
 
     def plan(path):
@@ -120,7 +120,7 @@ def _strategy(spec, machine):
         return pf.planned_path(path, machine, velocity_scale=o.get("velocity_scale", 1.0), jerk=o.get("jerk"),
                                acceleration_scale=o.get("acceleration_scale", 1.0), min_duration=programmed,
                                name=path.name)
-    return Strategy(spec.name), plan
+    return Controller(spec.name), plan
 
 
 @dataclasses.dataclass(eq=False)
@@ -164,7 +164,7 @@ def compare(machine, paths, controllers, *, progress=None):
         if progress:
             progress(n, len(pairs), f"{path.name}: {spec.name}")
         try:
-            strategy, plan = _strategy(spec, machine)
+            controller, plan = _controller(spec, machine)
             run_path = path
             if plan is not None:
                 planned = plan(path)
@@ -172,13 +172,13 @@ def compare(machine, paths, controllers, *, progress=None):
                     results.append(FailedRun(spec.name, path.name, "plan_failed", planned.status))
                     continue
                 run_path = getattr(planned, "path", planned)
-            run = machine.run(run_path, strategy)
+            run = machine.run(run_path, controller)
         except (InputError, ValueError, ArithmeticError, ImportError) as e:
             results.append(FailedRun(spec.name, path.name, "design_failed", str(e)))
             continue
         if run_path is not path:
             master = np.asarray(path.master_samples(machine.master_period), float)
-            nominal = machine.reference(master, strategy)[0]
+            nominal = machine.reference(master, controller)[0]
             run = dataclasses.replace(run, path=path, master=master, slave_reference=nominal)
         results.append(run)
     if progress:

@@ -340,8 +340,8 @@ class ZpetcPrefilter(_Prefilter):
 
     Examples
     --------
-    >>> from axislab.contour.strategies import Strategy
-    >>> Strategy("zpetc", prefilter=ZpetcPrefilter()).prefilter.inertia_scale
+    >>> from axislab.contour.controllers import Controller
+    >>> Controller("zpetc", prefilter=ZpetcPrefilter()).prefilter.inertia_scale
     1.0
     """
 
@@ -394,11 +394,11 @@ def following_error(run, lead_in=None):
 
     ``Run.error`` is measured against what the slaves were given (the prefiltered reference); this is
     what the programmed path asked for at the same reference index, less the prefilter's lead-in
-    (default: ``run.strategy.prefilter.lead_in``, 0 without a prefilter), held at its first and last
+    (default: ``run.controller.prefilter.lead_in``, 0 without a prefilter), held at its first and last
     samples.
     """
     if lead_in is None:
-        lead_in = getattr(getattr(run.strategy, "prefilter", None), "lead_in", 0)
+        lead_in = getattr(getattr(run.controller, "prefilter", None), "lead_in", 0)
     idx = np.asarray(run.reference_index, int) - int(lead_in)
     idx = np.clip(idx, 0, len(run.slave_reference) - 1)
     return run.slave_reference[idx] - run.position

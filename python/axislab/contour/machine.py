@@ -11,7 +11,7 @@ from axislab import _validate as v
 from axislab.contour.axis import ServoAxis
 from axislab.contour.paths import LinePath
 from axislab.contour.run import Run
-from axislab.contour.strategies import Strategy
+from axislab.contour.controllers import Controller
 from axislab.design.ubc_filter import UbcFilter
 from axislab.exceptions import InputError
 
@@ -123,7 +123,7 @@ class Machine:
         """Number of axes."""
         return len(self.axes)
 
-    def master_samples(self, path, strategy):
+    def master_samples(self, path, controller):
         """The master samples for ``path``, with the mismatched-gain compensation if asked (eq 3.31).
 
         On a linear move every slower axis (larger ramp lag ``φ``) gets ``v (φ - φ_fastest)`` added to
@@ -134,9 +134,9 @@ class Machine:
         x = np.asarray(path.master_samples(self.master_period), float)
         if x.shape[1] != self.n_axes:
             raise InputError("path", getattr(path, "name", path), f"a path in {self.n_axes} axes, as the machine")
-        if strategy.compensate_mismatch:
+        if controller.compensate_mismatch:
             if not isinstance(path, LinePath):
-                raise InputError(f"strategy {strategy.name!r} compensate_mismatch", True,
+                raise InputError(f"controller {controller.name!r} compensate_mismatch", True,
                                  "a linear path (eqs 3.28-3.31 hold for linear moves)")
             if len(x) >= 3:
                 lags = np.array([a.ramp_lag for a in self.axes])
@@ -144,25 +144,25 @@ class Machine:
                 x[1:-1] += comp
         return x
 
-    def reference(self, master, strategy):
+    def reference(self, master, controller):
         """Slave reference ``(position, velocity)``, each ``(samples, n_axes)``, from the master samples."""
         m = self.steps_per_period
         pos, vel = [], []
         for i, ax in enumerate(self.axes):
-            p, w = _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, strategy.spline,
-                                     ax.servo.max_acceleration, strategy.velocity_average)
+            p, w = _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, controller.spline,
+                                     ax.servo.max_acceleration, controller.velocity_average)
             pos.append(p)
             vel.append(w)
         return np.column_stack(pos), np.column_stack(vel)
 
-    def _axis_spec(self, ax, strategy):
+    def _axis_spec(self, ax, controller):
         s, f = ax.servo, ax.filter
         d = ax.disturbance
         lag = ax.ramp_lag
-        uses_lag = strategy.criterion in ("absolute", "velocity_spline") or strategy.feedforward
+        uses_lag = controller.criterion in ("absolute", "velocity_spline") or controller.feedforward
         if uses_lag and not (math.isfinite(lag) and lag > 0):
             raise InputError(f"{s.name} filter", (f.Kp, f.A, f.B),
-                             f"a filter with a positive ramp lag (eq 3.8) for strategy {strategy.name!r}")
+                             f"a filter with a positive ramp lag (eq 3.8) for controller {controller.name!r}")
         lag = lag if uses_lag else 0.0
         return {
             "name": s.name,
@@ -180,24 +180,24 @@ class Machine:
             "kp": f.Kp,
             "a": f.A,
             "b": f.B,
-            "phase_lag": strategy.allowance * lag,
-            "delta_static": strategy.delta_static,
-            "feedforward_lag": lag if strategy.feedforward else 0.0,
+            "phase_lag": controller.allowance * lag,
+            "delta_static": controller.delta_static,
+            "feedforward_lag": lag if controller.feedforward else 0.0,
             "disturbance_variable": None if d is None else d.by,
             "disturbance_x": [] if d is None else list(d.x),
             "disturbance_y": [] if d is None else list(d.torque),
             "clamp": ax.clamp,
-            "pid": list(strategy.pid) if strategy.pid else None,
+            "pid": list(controller.pid) if controller.pid else None,
         }
 
-    def run(self, path, strategy):
-        """Simulate ``path`` under ``strategy``; returns a :class:`~axislab.contour.run.Run`.
+    def run(self, path, controller):
+        """Simulate ``path`` under ``controller``; returns a :class:`~axislab.contour.run.Run`.
 
         Examples
         --------
         >>> from axislab.contour import ServoAxis, design_filter
         >>> from axislab.contour.paths import CornerPath
-        >>> from axislab.contour.strategies import preset
+        >>> from axislab.contour.controllers import preset
         >>> sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, name="x")
         >>> f = design_filter(sx, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)
         >>> m = Machine([MachineAxis(sx, f), MachineAxis(sx.__class__(**{**sx.__dict__, "name": "y"}), f)],
@@ -206,36 +206,36 @@ class Machine:
         >>> run.status, round(run.traverse_time, 3)
         ('ok', 0.224)
         """
-        args = self.core_arguments(path, strategy)
+        args = self.core_arguments(path, controller)
         # Path error is measured against the programmed path, not the compensated commands.
         nominal = np.asarray(path.master_samples(self.master_period), float)
-        changed = strategy.compensate_mismatch or strategy.prefilter is not None
-        nominal_pos = self.reference(nominal, strategy)[0] if changed else args.reference
+        changed = controller.compensate_mismatch or controller.prefilter is not None
+        nominal_pos = self.reference(nominal, controller)[0] if changed else args.reference
         coupling = None
-        if strategy.cross_coupling is not None:
+        if controller.cross_coupling is not None:
             normals, tangents, curvature = contour_frame(args.reference)
-            if strategy.ccc_variable_gain:
-                coupling = (list(strategy.cross_coupling), normals, tangents, list(curvature))
+            if controller.ccc_variable_gain:
+                coupling = (list(controller.cross_coupling), normals, tangents, list(curvature))
             else:
-                coupling = (list(strategy.cross_coupling), normals, None, None)
+                coupling = (list(controller.cross_coupling), normals, None, None)
         try:
             raw = _core.simulate(args.axes, args.reference, args.velocity, args.config, coupling)
         except ValueError as e:  # the core names the quantity, its value and what it expected
             raise InputError("machine", None, str(e), message=str(e)) from None
-        return Run.from_core(raw, machine=self, path=path, strategy=strategy, master=nominal,
+        return Run.from_core(raw, machine=self, path=path, controller=controller, master=nominal,
                              slave_reference=nominal_pos, programmed_time=args.programmed_time)
 
-    def core_arguments(self, path, strategy):
+    def core_arguments(self, path, controller):
         """What :meth:`run` hands to ``_core.simulate``: axis dicts, slave reference, velocity, config.
 
         Returns a :class:`CoreArguments`; benchmarks call the core with it directly.
         """
-        if not isinstance(strategy, Strategy):
-            raise InputError("strategy", strategy, "a Strategy")
-        master = self.master_samples(path, strategy)
-        pos, vel = self.reference(master, strategy)
-        if strategy.prefilter is not None:
-            pos, vel = strategy.prefilter.apply(pos, vel, self)
+        if not isinstance(controller, Controller):
+            raise InputError("controller", controller, "a Controller")
+        master = self.master_samples(path, controller)
+        pos, vel = self.reference(master, controller)
+        if controller.prefilter is not None:
+            pos, vel = controller.prefilter.apply(pos, vel, self)
             pos, vel = np.ascontiguousarray(pos, float), np.ascontiguousarray(vel, float)
         programmed = (len(master) - 1) * self.master_period
         max_time = self.max_time or (20 * programmed + self.hold_timeout + self.settle_time + 1.0)
@@ -243,13 +243,13 @@ class Machine:
             "slave_period": self.slave_period,
             "substeps": self.substeps,
             "method": self.integration,
-            "criterion": strategy.criterion,
+            "criterion": controller.criterion,
             "hold_timeout": self.hold_timeout,
             "settle_time": self.settle_time,
             "max_time": max_time,
             "divergence_limit": self.divergence_limit,
         }
-        specs = [self._axis_spec(ax, strategy) for ax in self.axes]
+        specs = [self._axis_spec(ax, controller) for ax in self.axes]
         return CoreArguments(specs, pos, vel, config, programmed)
 
 

@@ -49,7 +49,7 @@ def corner_figures(runs, title=None):
         ax = fig.add_subplot()
         ax.plot(r0.master[:, 0], r0.master[:, 1], "k-", lw=1.0, label="master polyline")
         for r in runs:
-            ax.plot(r.position[:, 0], r.position[:, 1], lw=1.2, label=r.strategy.name)
+            ax.plot(r.position[:, 0], r.position[:, 1], lw=1.2, label=r.controller.name)
         ax.set_xlim(c[0] - half, c[0] + half)
         ax.set_ylim(c[1] - half, c[1] + half)
         ax.set_aspect("equal", adjustable="box")
@@ -62,7 +62,7 @@ def corner_figures(runs, title=None):
 
 def _zoom_window(runs):
     """A square window: for one run around its worst point; for several (like Figs 4.6-4.7) around the
-    path's first sharpest corner, sized by the median run's error so the better strategies stay visible."""
+    path's first sharpest corner, sized by the median run's error so the better controllers stay visible."""
     r0 = runs[0]
     span = np.ptp(r0.master[:, :2], axis=0).max() if len(r0.master) > 1 else 1.0
     corner = _sharpest_corner(r0.master) if len(runs) > 1 else None
@@ -84,7 +84,7 @@ def xy_figure(runs, title=None):
         a.plot(r0.master[:, 0], r0.master[:, 1], "k-", lw=1.0, label="master polyline")
         a.plot(r0.slave_reference[:, 0], r0.slave_reference[:, 1], "k--", lw=0.8, label="slave reference")
         for r in runs:
-            a.plot(r.position[:, 0], r.position[:, 1], lw=1.2, label=r.strategy.name)
+            a.plot(r.position[:, 0], r.position[:, 1], lw=1.2, label=r.controller.name)
         a.set_xlabel(f"{r0.axis_names[0]} [BLU]")
         a.set_ylabel(f"{r0.axis_names[1]} [BLU]")
         a.grid(True, alpha=0.3)
@@ -118,7 +118,7 @@ def error_figure(run):
     a3.set_xlabel("time [s]")
     for a in (a1, a2, a3):
         a.grid(True, alpha=0.3)
-    a1.set_title(f"{run.path.name}: {run.strategy.name} ({run.status})")
+    a1.set_title(f"{run.path.name}: {run.controller.name} ({run.status})")
     return fig
 
 
@@ -135,7 +135,7 @@ def current_figure(run):
     a.set_ylabel("current [A]")
     a.grid(True, alpha=0.3)
     a.legend(fontsize=8)
-    a.set_title(f"{run.path.name}: {run.strategy.name}")
+    a.set_title(f"{run.path.name}: {run.controller.name}")
     return fig
 
 
@@ -143,7 +143,7 @@ def run_figures(run):
     """The figures of one run: ``xy`` (two or more axes), ``errors`` and ``currents``."""
     figs = {}
     if run.n_axes >= 2:
-        figs["xy"] = xy_figure([run], f"{run.path.name}: {run.strategy.name}")
+        figs["xy"] = xy_figure([run], f"{run.path.name}: {run.controller.name}")
     figs["errors"] = error_figure(run)
     figs["currents"] = current_figure(run)
     return figs
@@ -160,7 +160,7 @@ def path_figures(runs):
             figs[f"{name}-xy-all"] = xy_figure(rs, name)
         for r in rs:
             for kind, fig in run_figures(r).items():
-                figs[f"{name}-{r.strategy.name}-{kind}"] = fig
+                figs[f"{name}-{r.controller.name}-{kind}"] = fig
     return figs
 
 
@@ -175,9 +175,9 @@ def write_all(runs, out_dir):
         if rs[0].n_axes >= 2:
             written.append(save(xy_figure(rs, name), os.path.join(out_dir, f"{_slug(name)}-xy-all.png")))
         for r in rs:
-            prefix = f"{_slug(name)}-{_slug(r.strategy.name)}"
+            prefix = f"{_slug(name)}-{_slug(r.controller.name)}"
             if r.n_axes >= 2:
-                written.append(save(xy_figure([r], f"{name}: {r.strategy.name}"),
+                written.append(save(xy_figure([r], f"{name}: {r.controller.name}"),
                                     os.path.join(out_dir, f"{prefix}-xy.png")))
             written.append(save(error_figure(r), os.path.join(out_dir, f"{prefix}-errors.png")))
             written.append(save(current_figure(r), os.path.join(out_dir, f"{prefix}-currents.png")))

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 
 from axislab._validate import non_negative, positive
-from axislab.contour.strategies import Strategy
+from axislab.contour.controllers import Controller
 
 
 def _plant_gain(servo):
@@ -61,20 +61,20 @@ def ccc_gains(servo, scale=1.0, *, integral_time=None):
     return (kp, kp / ti, 0.0, 0.0, 0.0)
 
 
-def strategy(kind, servo, name=None, **options):
-    """The :class:`Strategy` of a reference controller ``kind`` for axes like ``servo``.
+def controller(kind, servo, name=None, **options):
+    """The :class:`Controller` of a reference controller ``kind`` for axes like ``servo``.
 
     ``kind`` is ``"p"``, ``"pid"``, ``"pid_ff"`` or ``"ccc"`` (PID with feedforward on each axis plus
     the cross-coupled PID); ZPETC, IKF and the planned feed are built in :mod:`axislab.contour.compare`.
     """
     if kind == "p":
-        return Strategy(name or "P", pid=p_gains(servo, options.get("zeta", 0.707)))
+        return Controller(name or "P", pid=p_gains(servo, options.get("zeta", 0.707)))
     if kind == "pid":
-        return Strategy(name or "PID", pid=pid_gains(servo, options.get("zeta", 0.707)))
+        return Controller(name or "PID", pid=pid_gains(servo, options.get("zeta", 0.707)))
     if kind == "pid_ff":
-        return Strategy(name or "PID + feedforward", pid=pid_gains(servo, options.get("zeta", 0.707), feedforward=True))
+        return Controller(name or "PID + feedforward", pid=pid_gains(servo, options.get("zeta", 0.707), feedforward=True))
     if kind == "ccc":
-        return Strategy(name or "cross-coupled", pid=pid_gains(servo, feedforward=True),
+        return Controller(name or "cross-coupled", pid=pid_gains(servo, feedforward=True),
                         cross_coupling=ccc_gains(servo, options.get("scale", 1.0)),
                         ccc_variable_gain=bool(options.get("variable_gain", False)))
     raise ValueError(kind)

@@ -106,7 +106,7 @@ def contour_report(scenario, *, controllers=None, progress=None):
         scenario = sc.read(scenario)
     pairs = scenario.runs()
     if controllers:
-        known = {s.name for s in scenario.strategies}
+        known = {s.name for s in scenario.controllers}
         for name in controllers:
             if name not in known:
                 raise InputError("--controller", name, "one of " + ", ".join(sorted(known)))

@@ -55,7 +55,7 @@ class Run(Result):
     traverse_time: float | None
     hold_time: float
     axis_names: tuple
-    strategy: object
+    controller: object
     path: object
     master: np.ndarray
     slave_reference: np.ndarray
@@ -65,7 +65,7 @@ class Run(Result):
     current_limits: tuple = field(default=())
 
     @classmethod
-    def from_core(cls, raw, *, machine, path, strategy, master, slave_reference, programmed_time):
+    def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time):
         """Wrap the dict that ``_core.simulate`` returns."""
         names = tuple(a.name for a in machine.axes)
         axis = raw["status_axis"]
@@ -75,7 +75,7 @@ class Run(Result):
             filter_output=raw["filter_output"], voltage=raw["voltage"], current=raw["current"],
             status=raw["status"], status_axis=None if axis is None else names[axis],
             status_time=raw["status_time"], traverse_time=raw["traverse_time"], hold_time=raw["hold_time"],
-            axis_names=names, strategy=strategy, path=path, master=master, slave_reference=slave_reference,
+            axis_names=names, controller=controller, path=path, master=master, slave_reference=slave_reference,
             master_period=machine.master_period, slave_period=machine.slave_period,
             programmed_time=programmed_time,
             current_limits=tuple(a.servo.current_limit for a in machine.axes),
@@ -152,7 +152,7 @@ class Run(Result):
     @property
     def name(self):
         """``path: controller``, the run's label in tables and file names."""
-        return f"{self.path.name}: {self.strategy.name}"
+        return f"{self.path.name}: {self.controller.name}"
 
     @property
     def ok(self):
@@ -170,7 +170,7 @@ class Run(Result):
         ``saturated_time_s``, ``steps``.
         """
         return {
-            "controller": self.strategy.name,
+            "controller": self.controller.name,
             "path": self.path.name,
             "status": self.status,
             "status_axis": self.status_axis,

@@ -1,4 +1,4 @@
-"""Contour scenarios: a TOML file describing the machine, its paths and the strategies to compare.
+"""Contour scenarios: a TOML file describing the machine, its paths and the controllers to compare.
 
 See ``docs/scenario.md`` for every key and ``examples/`` for the thesis's experiments.
 """
@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from axislab.contour.axis import ServoAxis
 from axislab.contour.machine import Disturbance, Machine, MachineAxis
 from axislab.contour.paths import CirclePath, CornerPath, ExplicitPath, LinePath
-from axislab.contour.strategies import PRESETS, preset
+from axislab.contour.controllers import PRESETS, preset
 from axislab.design.ubc_filter import METHODS, UbcFilter, design_filter
 from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, load
@@ -33,16 +33,16 @@ AXIS_KEYS = {
 
 @dataclass(frozen=True)
 class ContourScenario:
-    """A parsed scenario: the machine, the named paths and the strategies."""
+    """A parsed scenario: the machine, the named paths and the controllers."""
 
     title: str
     machine: Machine
     paths: tuple
-    strategies: tuple
+    controllers: tuple
 
     def runs(self):
-        """Every ``(path, strategy)`` pair, paths outermost."""
-        return [(p, s) for p in self.paths for s in self.strategies]
+        """Every ``(path, controller)`` pair, paths outermost."""
+        return [(p, s) for p in self.paths for s in self.controllers]
 
 
 def _merged(defaults, table, key):
@@ -221,7 +221,7 @@ def _path(t, axes, master_period, base="."):
     return p
 
 
-def _strategy(t):
+def _controller(t):
     kind = t.string("kind", choices=tuple(PRESETS))
     opts = {}
     if t.has("name"):
@@ -287,12 +287,16 @@ def parse(data, where="scenario", base="."):
     names = [p.name for p in paths]
     if len(set(names)) != len(names):
         raise ScenarioError("path", names, "distinct path names")
-    strategies = tuple(_strategy(t) for t in _list_of_tables(doc, "strategy"))
-    snames = [s.name for s in strategies]
+    # [[strategy]] is the older spelling of [[controller]] (the thesis's "state line strategies").
+    if doc.has("strategy") and doc.has("controller"):
+        raise ScenarioError("strategy", "...", "[[controller]] tables only (strategy is its older name)")
+    key = "strategy" if doc.has("strategy") else "controller"
+    controllers = tuple(_controller(t) for t in _list_of_tables(doc, key))
+    snames = [s.name for s in controllers]
     if len(set(snames)) != len(snames):
-        raise ScenarioError("strategy", snames, "distinct strategy names (set name = ...)")
+        raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
     doc.done()
-    return ContourScenario(title, machine, paths, strategies)
+    return ContourScenario(title, machine, paths, controllers)
 
 
 def read(path):

@@ -1,4 +1,4 @@
-"""Feed-hold strategies of the UBC controller: which criterion pulls the state line low, and how the
+"""Feed-hold controllers of the UBC controller: which criterion pulls the state line low, and how the
 slave reference is formed (Seethaler 1993, sections 3.4, 4.1 and Table 4.1)."""
 
 from dataclasses import dataclass, replace
@@ -11,7 +11,7 @@ SPLINES = ("constant_acceleration", "constant_jerk")
 
 
 @dataclass(frozen=True)
-class Strategy:
+class Controller:
     """One way of running the machine.
 
     Parameters
@@ -66,49 +66,49 @@ class Strategy:
 
     def __post_init__(self):
         if self.criterion not in CRITERIA:
-            raise InputError(f"strategy {self.name!r} criterion", self.criterion, "one of " + ", ".join(CRITERIA))
+            raise InputError(f"controller {self.name!r} criterion", self.criterion, "one of " + ", ".join(CRITERIA))
         if self.spline not in SPLINES:
-            raise InputError(f"strategy {self.name!r} spline", self.spline, "one of " + ", ".join(SPLINES))
-        object.__setattr__(self, "allowance", v.positive(f"strategy {self.name!r} allowance", self.allowance))
+            raise InputError(f"controller {self.name!r} spline", self.spline, "one of " + ", ".join(SPLINES))
+        object.__setattr__(self, "allowance", v.positive(f"controller {self.name!r} allowance", self.allowance))
         object.__setattr__(self, "delta_static",
-                           v.non_negative(f"strategy {self.name!r} delta_static", self.delta_static))
+                           v.non_negative(f"controller {self.name!r} delta_static", self.delta_static))
         va = self.velocity_average
         if isinstance(va, bool) or not isinstance(va, int) or va < 2 or va % 2:
-            raise InputError(f"strategy {self.name!r} velocity_average", va, "an even whole number >= 2")
+            raise InputError(f"controller {self.name!r} velocity_average", va, "an even whole number >= 2")
         for key in ("pid", "cross_coupling"):
             g = getattr(self, key)
             if g is not None:
                 if len(g) != 5:
-                    raise InputError(f"strategy {self.name!r} {key}", g, "(Kp, Ki, Kd, FF1, FF2)")
-                object.__setattr__(self, key, tuple(v.finite(f"strategy {self.name!r} {key}", x) for x in g))
+                    raise InputError(f"controller {self.name!r} {key}", g, "(Kp, Ki, Kd, FF1, FF2)")
+                object.__setattr__(self, key, tuple(v.finite(f"controller {self.name!r} {key}", x) for x in g))
         for key in ("feedforward", "compensate_mismatch"):
             if not isinstance(getattr(self, key), bool):
-                raise InputError(f"strategy {self.name!r} {key}", getattr(self, key), "true or false")
+                raise InputError(f"controller {self.name!r} {key}", getattr(self, key), "true or false")
 
     def with_options(self, **options):
         """A copy with some fields changed (unknown names raise ``TypeError``)."""
         return replace(self, **options)
 
 
-#: The strategies of Table 4.1 and section 3.4.2, by key. The thesis does not give ``δ_static``; these
+#: The controllers of Table 4.1 and section 3.4.2, by key. The thesis does not give ``δ_static``; these
 #: values are inferred from its published traverse times (docs/contour.md): the static criterion allows
 #: only ``δ_static``, so the feed settles where ``φss v = δ_static``, and "a third of the original speed"
 #: (0.68 s against 0.225 s) at 500 RPM gives ``δ ≈ 33 BLU`` at steady speed, and 40 BLU reproduces the
 #: 0.68 s once the start and the corners are included; with the recommended allowance 1.25 the
 #: velocity spline takes the thesis's 0.285 s with ``δ = 10 BLU``.
 PRESETS = {
-    "simple_servo": Strategy("simple servo", "none"),
-    "static_error": Strategy("static error criterion", "static", delta_static=40.0),
-    "absolute_error": Strategy("absolute error criterion", "absolute", delta_static=10.0),
-    "velocity_spline": Strategy("velocity spline", "velocity_spline", delta_static=10.0),
-    "velocity_feedforward": Strategy("velocity feedforward", "velocity_spline", delta_static=10.0, feedforward=True),
-    "constant_jerk": Strategy("constant jerk position spline", "velocity_spline", delta_static=10.0,
+    "simple_servo": Controller("simple servo", "none"),
+    "static_error": Controller("static error criterion", "static", delta_static=40.0),
+    "absolute_error": Controller("absolute error criterion", "absolute", delta_static=10.0),
+    "velocity_spline": Controller("velocity spline", "velocity_spline", delta_static=10.0),
+    "velocity_feedforward": Controller("velocity feedforward", "velocity_spline", delta_static=10.0, feedforward=True),
+    "constant_jerk": Controller("constant jerk position spline", "velocity_spline", delta_static=10.0,
                               spline="constant_jerk"),
 }
 
 
 def preset(key, **options):
-    """The preset strategy ``key`` with optional field overrides.
+    """The preset controller ``key`` with optional field overrides.
 
     Examples
     --------
@@ -116,5 +116,5 @@ def preset(key, **options):
     2.0
     """
     if key not in PRESETS:
-        raise InputError("strategy kind", key, "one of " + ", ".join(PRESETS))
+        raise InputError("controller kind", key, "one of " + ", ".join(PRESETS))
     return PRESETS[key].with_options(**options) if options else PRESETS[key]
