@@ -67,4 +67,6 @@ def test_rk4_agrees_with_rk2(machine):
     r2 = machine.run(CornerPath(533, [4, 6, 4], [1066, 1066]), preset("simple_servo"))
     r4 = dataclasses.replace(machine, integration="rk4").run(CornerPath(533, [4, 6, 4], [1066, 1066]),
                                                             preset("simple_servo"))
-    assert np.max(np.abs(r2.position - r4.position)) < 2.0
+    # Each run ends where its axes settled, which may differ by a sample: compare the common part.
+    n = min(len(r2.time), len(r4.time))
+    assert np.max(np.abs(r2.position[:n] - r4.position[:n])) < 2.0

@@ -63,14 +63,14 @@ def test_amplifier_bandwidth_limits_the_current_slew(thesis_axis, thesis_filter)
     # saturated reversal a 0.2 ms lag still shifts the position by tens of BLU.
     r_750 = one_axis(dataclasses.replace(thesis_axis, amplifier_time_constant=1 / (2 * math.pi * 750)),
                      thesis_filter).run(reversal, preset("simple_servo"))
-    shift = lambda r: np.max(np.abs(r.position - r_ideal.position))
+    shift = lambda r: np.max(np.abs(_common(r.position, r_ideal.position)))  # noqa: E731
     assert r_750.status == "ok" and 0 < shift(r_750) < shift(r_lag)
 
 
 def test_quantisation_changes_little(thesis_axis, thesis_filter, ideal):
     q = one_axis(thesis_axis, thesis_filter).run(LinePath([0], [20000], 30000), preset("simple_servo"))
     c = one_axis(ideal, thesis_filter).run(LinePath([0], [20000], 30000), preset("simple_servo"))
-    assert 0 < np.max(np.abs(q.position - c.position)) < 2.0
+    assert 0 < np.max(np.abs(_common(q.position, c.position))) < 2.0
     # The ideal run's D/A input is not whole counts; the quantised run's voltages are.
     assert np.allclose(q.voltage / thesis_axis.dac_gain, np.round(q.voltage / thesis_axis.dac_gain))
 
@@ -108,3 +108,9 @@ def test_eq_3_31_as_printed_doubles_the_mismatch(machine, thesis_axis, thesis_fi
     right = m.run(line, preset("velocity_spline", compensate_mismatch=True)).max_path_error_between(0.15, 0.4)
     assert wrong == pytest.approx(2 * plain, rel=0.05)
     assert right * 5 < plain
+
+
+def _common(a, b):
+    """``a - b`` over the samples both runs have: each run ends where its own axes settled."""
+    n = min(len(a), len(b))
+    return a[:n] - b[:n]

@@ -285,7 +285,8 @@ pub fn simulate_coupled(
         let mut holder: Option<usize> = None;
         for i in 0..na {
             measured[i] = axes[i].encoder.measure(plants[i].theta());
-            let v = refs[i].velocity[idx];
+            // Once the last sample is issued the reference stands still: its velocity is zero.
+            let v = if finished_at.is_some() { 0.0 } else { refs[i].velocity[idx] };
             if v != 0.0 {
                 sign_v[i] = v.signum();
             }
@@ -317,7 +318,8 @@ pub fn simulate_coupled(
             if k >= f + settle_steps {
                 // Record the final instant, then stop.
                 // Record the final instant (a divergence found there sets the status itself), then stop.
-                let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, idx, t, line_high, cfg, false);
+                let now = Instant { idx, t, line_high, at_rest: true };
+                let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
                 break;
             }
         }
@@ -325,7 +327,8 @@ pub fn simulate_coupled(
             run.status = Status::TimeLimit { time: t };
             break;
         }
-        if record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, idx, t, line_high, cfg, true).is_err() {
+        let now = Instant { idx, t, line_high, at_rest: finished_at.is_some() };
+        if record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
             break;
         }
         k += 1;
@@ -334,8 +337,18 @@ pub fn simulate_coupled(
     Ok(run)
 }
 
-/// Run every slave's filter and D/A for the instant `t`, record the row, and (if `advance`) integrate the
-/// plants over the next period. A divergence sets the status and returns `Err(())` without recording.
+/// One slave instant: the reference sample issued, the time, the state line, and whether the last
+/// sample has been issued (then the reference stands still and its velocity is zero).
+#[derive(Clone, Copy)]
+struct Instant {
+    idx: usize,
+    t: f64,
+    line_high: bool,
+    at_rest: bool,
+}
+
+/// Run every slave's filter and D/A for the instant `now`, record the row, and (if `advance`) integrate
+/// the plants over the next period. A divergence sets the status and returns `Err(())` without recording.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn record_row(
@@ -346,12 +359,11 @@ fn record_row(
     filters: &mut [Law],
     ccc: &mut Option<(Pid, &CrossCoupling)>,
     measured: &[f64],
-    idx: usize,
-    t: f64,
-    line_high: bool,
+    now: Instant,
     cfg: &MachineConfig,
     advance: bool,
 ) -> std::result::Result<(), ()> {
+    let Instant { idx, t, line_high, at_rest } = now;
     let na = axes.len();
     let base = run.reference.len();
     // The contour error and its PID's correction, shared out along the coupling coefficients.
@@ -372,7 +384,7 @@ fn record_row(
     for i in 0..na {
         let r = refs[i].position[idx];
         let e = r - measured[i];
-        let v = refs[i].velocity[idx];
+        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
         let e_loop = e + axes[i].feedforward_lag * v;
         let mut o = filters[i].step(e_loop, v);
         if let Some((u, row)) = correction {

@@ -52,6 +52,7 @@ class CompareScenario:
     machine: object
     paths: tuple
     controllers: tuple
+    tolerances: dict = dataclasses.field(default_factory=dict)
 
 
 def _controllers(items):
@@ -94,7 +95,7 @@ def read(path):
     contour = {k: v for k, v in data.items() if k != "controller"}
     contour["controller"] = [{"kind": "simple_servo"}]
     scen = parse(copy.deepcopy(contour), str(path), os.path.dirname(os.path.abspath(str(path))))
-    return CompareScenario(scen.title, scen.machine, scen.paths, controllers)
+    return CompareScenario(scen.title, scen.machine, scen.paths, controllers, scen.tolerances)
 
 
 def _controller(spec, machine):
@@ -151,13 +152,15 @@ class FailedRun(Result):
         return f"{self.name}: {self.status_text()}"
 
 
-def compare(machine, paths, controllers, *, progress=None):
+def compare(machine, paths, controllers, *, progress=None, tolerances=None):
     """Run every controller on every path, paths outermost.
 
     Returns a list with a :class:`~axislab.contour.run.Run` per pair, or a :class:`FailedRun` where the
     controller's design or plan failed. A planned path's run is judged against the slave reference of
-    the path it was planned from, the same measure as every other row.
+    the path it was planned from, the same measure as every other row. ``tolerances`` maps path names to
+    their path tolerance [BLU].
     """
+    tolerances = tolerances or {}
     results = []
     pairs = [(p, c) for p in paths for c in controllers]
     for n, (path, spec) in enumerate(pairs):
@@ -172,7 +175,7 @@ def compare(machine, paths, controllers, *, progress=None):
                     results.append(FailedRun(spec.name, path.name, "plan_failed", planned.status))
                     continue
                 run_path = getattr(planned, "path", planned)
-            run = machine.run(run_path, controller)
+            run = machine.run(run_path, controller, tolerance=tolerances.get(path.name))
         except (InputError, ValueError, ArithmeticError, ImportError) as e:
             results.append(FailedRun(spec.name, path.name, "design_failed", str(e)))
             continue
@@ -209,8 +212,9 @@ def compare_report(scenario, *, progress=None):
     if not isinstance(scenario, CompareScenario):
         path = str(scenario)
         scenario = read(scenario)
-    results = compare(scenario.machine, scenario.paths, scenario.controllers, progress=progress)
-    columns = [c for c in RUN_COLUMNS if c[1] not in ("max_path_error_master_blu", "hold_time_s")]
+    results = compare(scenario.machine, scenario.paths, scenario.controllers, progress=progress,
+                      tolerances=scenario.tolerances)
+    columns = [c for c in RUN_COLUMNS if c[1] not in ("max_path_error_master_blu", "hold_time_s", "stop_error_blu")]
     columns.append(("saturated [s]", "saturated_time_s", fixed(3)))
     return ContourReport("compare", path, scenario.title, results, note=COMPARE_NOTE, columns=columns,
                          corner_overlays=True)

@@ -79,7 +79,12 @@ class Machine:
     hold_timeout : float
         A continuous feed hold longer than this [s] ends the run (status ``feed_hold_timeout``).
     settle_time : float
-        Time simulated after the reference is traversed [s].
+        The longest time simulated after the reference is traversed [s], waiting for every axis's
+        following error to stay within ``settle_band``; the run then ends where the axes settled
+        (:attr:`~axislab.contour.run.Run.settle_time`), or is ``not_settled``.
+    settle_band : float or None
+        Following error [BLU] within which an axis counts as settled (its in-position window); default
+        twice the coarsest encoder resolution (a quantised loop may hunt by a count), 2 BLU without one.
     max_time : float or None
         Limit on simulated time [s]; default 20 × the programmed time + the timeout + 1 s.
     divergence_limit : float
@@ -92,7 +97,8 @@ class Machine:
     integration: str = "rk2"
     substeps: int = 3
     hold_timeout: float = 1.0
-    settle_time: float = 0.0
+    settle_time: float = 1.0
+    settle_band: float | None = None
     max_time: float | None = None
     divergence_limit: float = 1e9
     steps_per_period: int = field(init=False)
@@ -114,6 +120,10 @@ class Machine:
             raise InputError("substeps", self.substeps, "a whole number >= 1")
         v.positive("hold_timeout", self.hold_timeout)
         v.non_negative("settle_time", self.settle_time)
+        if self.settle_band is None:
+            coarsest = max(a.servo.encoder_resolution for a in axes)
+            object.__setattr__(self, "settle_band", 2.0 * (coarsest if coarsest > 0 else 1.0))
+        v.positive("settle_band", self.settle_band)
         v.positive("divergence_limit", self.divergence_limit)
         if self.max_time is not None:
             v.positive("max_time", self.max_time)
@@ -190,8 +200,10 @@ class Machine:
             "pid": list(controller.pid) if controller.pid else None,
         }
 
-    def run(self, path, controller):
+    def run(self, path, controller, *, tolerance=None):
         """Simulate ``path`` under ``controller``; returns a :class:`~axislab.contour.run.Run`.
+
+        ``tolerance`` [BLU] holds the run's path and stop error to it (status ``out_of_tolerance``).
 
         Examples
         --------
@@ -222,8 +234,11 @@ class Machine:
             raw = _core.simulate(args.axes, args.reference, args.velocity, args.config, coupling)
         except ValueError as e:  # the core names the quantity, its value and what it expected
             raise InputError("machine", None, str(e), message=str(e)) from None
+        if tolerance is not None:
+            tolerance = v.positive("tolerance", tolerance)
         return Run.from_core(raw, machine=self, path=path, controller=controller, master=nominal,
-                             slave_reference=nominal_pos, programmed_time=args.programmed_time)
+                             slave_reference=nominal_pos, programmed_time=args.programmed_time,
+                             tolerance=tolerance)
 
     def core_arguments(self, path, controller):
         """What :meth:`run` hands to ``_core.simulate``: axis dicts, slave reference, velocity, config.

@@ -24,12 +24,15 @@ RUN_COLUMNS = [
     ("max err [BLU]", "max_path_error_blu", fixed(1)),
     ("rms err", "rms_path_error_blu", fixed(1)),
     ("max err master", "max_path_error_master_blu", fixed(1)),
+    ("stop err", "stop_error_blu", fixed(1)),
+    ("settle [s]", "settle_time_s", fixed(4)),
     ("held [s]", "hold_time_s", fixed(4)),
     ("eta [1/s]", "eta_per_s", fixed(0)),
     ("peak I [A]", "peak_current_a", fixed(1)),
 ]
 
-RUN_NOTE = "max err: distance to the slave reference path; master: to the master polyline (BLU)."
+RUN_NOTE = ("max err: distance to the slave reference path; master: to the master polyline; stop err: overshoot "
+            "past the end point (BLU). Runs go on until the axes settle (settle: time after the traverse).")
 
 
 def run_table(runs, columns=RUN_COLUMNS):
@@ -115,7 +118,7 @@ def contour_report(scenario, *, controllers=None, progress=None):
     for i, (p, s) in enumerate(pairs):
         if progress:
             progress(i, len(pairs), f"{p.name}: {s.name}")
-        runs.append(scenario.machine.run(p, s))
+        runs.append(scenario.machine.run(p, s, tolerance=scenario.tolerance(p)))
     if progress:
         progress(len(pairs), len(pairs), "done")
     return ContourReport("contour", path, scenario.title, runs)

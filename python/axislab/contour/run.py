@@ -2,8 +2,15 @@
 
 Path (contour) error is the distance from the actual position to the reference path, measured against
 two paths: the slave reference path (the splined path the slaves are given) and the master polyline (the
-straight segments between master samples). The performance factor is eq 4.9 of
-Seethaler (1993), ``η = path velocity / path error``.
+straight segments between master samples). The run goes on after the reference is traversed until the
+axes have settled on the end point, so that where a run ends never decides its error; path error is
+taken over the whole motion except the final stop's overshoot past the end point, which is the stop
+error, reported apart so that the end of a run is never mistaken for a corner. The performance factor
+is eq 4.9 of Seethaler (1993), ``η = path velocity / path error``.
+
+A run's status is the core's (``ok``, ``feed_hold_timeout``, ``diverged``, ``time_limit``), else
+``out_of_tolerance`` when a path tolerance is given and the path or stop error exceeds it, else
+``not_settled`` when the axes did not settle within the machine's settle time, else ``ok``.
 """
 
 from dataclasses import dataclass, field
@@ -28,16 +35,25 @@ class Run(Result):
         output [D/A counts], command voltage [V] and current [A].
     state_line : ndarray
         1 while the line is high, 0 while a slave holds it low.
-    status : str
-        ``"ok"``, ``"feed_hold_timeout"``, ``"diverged"`` or ``"time_limit"``.
-    status_axis : str or None
+    core_status : str
+        How the core ended the run: ``"ok"``, ``"feed_hold_timeout"``, ``"diverged"`` or
+        ``"time_limit"`` (:attr:`status` adds the tolerance and the settling).
+    core_status_axis : str or None
         The axis that held the line or diverged.
-    status_time : float or None
-        When the run was stopped [s].
+    core_status_time : float or None
+        When the core stopped the run [s].
     traverse_time : float or None
         When the last reference sample was released [s]; None if it never was.
     hold_time : float
         Time with the state line low [s].
+    settle_time : float or None
+        From the traverse until every axis's following error stays within the settle band [s];
+        None if the axes did not settle in the simulated time (or the reference was never traversed).
+    waited_to_settle : bool
+        False when the machine's settle time is 0: the run ends at the traverse, as the thesis's
+        program does (Seethaler 1993, appendix 3), and is not judged on settling.
+    tolerance : float or None
+        The path tolerance [BLU] the run is held to, if any.
     """
 
     time: np.ndarray
@@ -49,9 +65,9 @@ class Run(Result):
     filter_output: np.ndarray
     voltage: np.ndarray
     current: np.ndarray
-    status: str
-    status_axis: str | None
-    status_time: float | None
+    core_status: str
+    core_status_axis: str | None
+    core_status_time: float | None
     traverse_time: float | None
     hold_time: float
     axis_names: tuple
@@ -63,23 +79,92 @@ class Run(Result):
     slave_period: float
     programmed_time: float
     current_limits: tuple = field(default=())
+    settle_time: float | None = None
+    tolerance: float | None = None
+    waited_to_settle: bool = True
 
     @classmethod
-    def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time):
-        """Wrap the dict that ``_core.simulate`` returns."""
+    def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time,
+                  tolerance=None):
+        """Wrap the dict that ``_core.simulate`` returns, ending it where the axes settled."""
         names = tuple(a.name for a in machine.axes)
         axis = raw["status_axis"]
+        series = {k: raw[k] for k in ("time", "reference_index", "state_line", "reference", "position", "error",
+                                      "filter_output", "voltage", "current")}
+        settle = None
+        waited = machine.settle_time > 0
+        if raw["status"] == "ok" and raw["traverse_time"] is not None and waited:
+            settle, end = settling(series["time"], series["error"], raw["traverse_time"], machine.settle_band,
+                                   machine.slave_period)
+            series = {k: v[:end] for k, v in series.items()}
         return cls(
-            time=raw["time"], reference_index=raw["reference_index"], state_line=raw["state_line"],
-            reference=raw["reference"], position=raw["position"], error=raw["error"],
-            filter_output=raw["filter_output"], voltage=raw["voltage"], current=raw["current"],
-            status=raw["status"], status_axis=None if axis is None else names[axis],
-            status_time=raw["status_time"], traverse_time=raw["traverse_time"], hold_time=raw["hold_time"],
+            **series, core_status=raw["status"], core_status_axis=None if axis is None else names[axis],
+            core_status_time=raw["status_time"], traverse_time=raw["traverse_time"], hold_time=raw["hold_time"],
             axis_names=names, controller=controller, path=path, master=master, slave_reference=slave_reference,
             master_period=machine.master_period, slave_period=machine.slave_period,
             programmed_time=programmed_time,
             current_limits=tuple(a.servo.current_limit for a in machine.axes),
+            settle_time=settle, tolerance=tolerance, waited_to_settle=waited,
         )
+
+    @property
+    def status(self):
+        """``ok``, the core's status, ``out_of_tolerance`` or ``not_settled`` (see the module)."""
+        if self.core_status != "ok":
+            return self.core_status
+        if self.tolerance is not None and self.worst_error > self.tolerance:
+            return "out_of_tolerance"
+        if self.traverse_time is not None and self.settle_time is None and self.waited_to_settle:
+            return "not_settled"
+        return "ok"
+
+    @property
+    def status_axis(self):
+        """The axis that held the line or diverged, else None."""
+        return self.core_status_axis if self.core_status != "ok" else None
+
+    @property
+    def status_time(self):
+        """When the core stopped the run, where the error beyond tolerance was largest, or the end
+        of an unsettled run [s]; None for an ok run."""
+        status = self.status
+        if status == "out_of_tolerance":
+            e = np.maximum(self.path_error, 0)
+            return float(self.time[int(np.argmax(e))])
+        if status == "not_settled":
+            return float(self.time[-1])
+        return self.core_status_time
+
+    @cached_property
+    def _beyond_end(self):
+        """Which samples lie past the end of the slave reference path, nearest to its end point: the
+        overshoot of the final stop, which is the stop error and not path error."""
+        n = len(self.time)
+        ref = self.slave_reference
+        if self.traverse_time is None or n == 0 or len(ref) < 2:
+            return np.zeros(n, bool)
+        end = ref[-1]
+        d = np.diff(ref, axis=0)
+        moving = np.flatnonzero(np.linalg.norm(d, axis=1) > 0)
+        if not len(moving):
+            return np.zeros(n, bool)
+        u = d[moving[-1]] / np.linalg.norm(d[moving[-1]])
+        rel = self.position - end
+        to_end = np.linalg.norm(rel, axis=1)
+        scale = 1e-9 * max(1.0, float(np.max(np.abs(ref))))
+        after = self.time > self.traverse_time
+        return after & (rel @ u > 0) & (np.abs(self.path_error - to_end) <= scale + 1e-9 * to_end)
+
+    @property
+    def stop_error(self):
+        """Largest overshoot [BLU] past the end point of the path, after the traverse (0 if none)."""
+        e = self.path_error[self._beyond_end]
+        return float(np.max(e)) if len(e) else 0.0
+
+    @property
+    def worst_error(self):
+        """The larger of the path error and the stop error [BLU]: what a path tolerance is held to."""
+        return max(self.max_path_error, self.stop_error)
 
     @property
     def n_axes(self):
@@ -96,25 +181,33 @@ class Run(Result):
         """Distance [BLU] of each actual position from the master polyline."""
         return _distance(self.position, self.master)
 
+    def _on_path(self, e):
+        return e[~self._beyond_end]
+
     @property
     def max_path_error(self):
-        """Largest distance from the slave reference path [BLU]."""
-        return float(np.max(self.path_error)) if len(self.path_error) else 0.0
+        """Largest distance from the slave reference path over the whole motion, the final stop's
+        overshoot aside (:attr:`stop_error`) [BLU]."""
+        e = self._on_path(self.path_error)
+        return float(np.max(e)) if len(e) else 0.0
 
     @property
     def rms_path_error(self):
-        """RMS over time of the distance from the slave reference path [BLU]."""
-        return float(np.sqrt(np.mean(self.path_error**2))) if len(self.path_error) else 0.0
+        """RMS over time of the distance from the slave reference path, the final overshoot aside [BLU]."""
+        e = self._on_path(self.path_error)
+        return float(np.sqrt(np.mean(e**2))) if len(e) else 0.0
 
     @property
     def max_path_error_master(self):
-        """Largest distance from the master polyline [BLU]."""
-        return float(np.max(self.path_error_master)) if len(self.path_error_master) else 0.0
+        """Largest distance from the master polyline, the final overshoot aside [BLU]."""
+        e = self._on_path(self.path_error_master)
+        return float(np.max(e)) if len(e) else 0.0
 
     @property
     def rms_path_error_master(self):
-        """RMS distance from the master polyline [BLU]."""
-        return float(np.sqrt(np.mean(self.path_error_master**2))) if len(self.path_error_master) else 0.0
+        """RMS distance from the master polyline, the final overshoot aside [BLU]."""
+        e = self._on_path(self.path_error_master)
+        return float(np.sqrt(np.mean(e**2))) if len(e) else 0.0
 
     def max_path_error_between(self, t0, t1, *, against="slave"):
         """Largest path error [BLU] over ``t0 <= t < t1`` (e.g. the steady part of a move).
@@ -164,7 +257,8 @@ class Run(Result):
 
         Keys: ``controller``, ``path``, ``status``, ``status_axis``, ``status_time_s``,
         ``traverse_time_s``, ``programmed_time_s``, ``max_path_error_blu``, ``rms_path_error_blu``
-        (against the slave reference path), ``max_path_error_master_blu``,
+        (against the slave reference path, over the path), ``stop_error_blu`` (after the traverse),
+        ``settle_time_s`` (None: not settled), ``tolerance_blu``, ``max_path_error_master_blu``,
         ``rms_path_error_master_blu`` (against the master polyline), ``hold_time_s``, ``eta_per_s``
         (eq 4.9; ``None`` for a run without path error), ``path_speed_blu_s``, ``peak_current_a``,
         ``saturated_time_s``, ``steps``.
@@ -178,6 +272,9 @@ class Run(Result):
             "traverse_time_s": self.traverse_time,
             "programmed_time_s": self.programmed_time,
             "max_path_error_blu": self.max_path_error,
+            "stop_error_blu": self.stop_error,
+            "settle_time_s": self.settle_time,
+            "tolerance_blu": self.tolerance,
             "rms_path_error_blu": self.rms_path_error,
             "max_path_error_master_blu": self.max_path_error_master,
             "rms_path_error_master_blu": self.rms_path_error_master,
@@ -224,6 +321,32 @@ class Run(Result):
                               ("filter_output", "counts"), ("voltage", "v"), ("current", "a")):
                 cols[f"{a}_{key}_{unit}"] = getattr(self, key)[:, k]
         return cols
+
+
+def settling(time, error, traverse_time, band, period):
+    """``(settle time, end index)``: when, after the traverse, every axis's following error stays
+    within ``band`` [BLU], and where the run is cut (that instant plus a hold of at least 20 samples
+    or 10 ms, which the error must also stay within, so that a pass through zero does not count).
+
+    Returns ``(None, len(time))`` when the axes do not settle within the simulated time.
+
+    Examples
+    --------
+    >>> t = np.arange(10) * 0.5e-3
+    >>> e = np.array([[5.0], [3.0], [1.0], [0.0], [0.0], [1.0], [0.0], [0.0], [0.0], [0.0]])
+    >>> settling(t, e, 0.0, 2.0, 0.5e-3)
+    (None, 10)
+    >>> settling(np.arange(40) * 0.5e-3, np.vstack([e, np.zeros((30, 1))]), 0.0, 2.0, 0.5e-3)
+    (0.001, 22)
+    """
+    hold = max(20, int(round(0.01 / period)))
+    k0 = int(np.searchsorted(time, traverse_time - 1e-9 * max(1.0, traverse_time)))
+    within = np.all(np.abs(error[k0:]) <= band, axis=1)
+    outside = np.flatnonzero(~within)
+    i = k0 + (int(outside[-1]) + 1 if len(outside) else 0)
+    if i + hold > len(time):
+        return None, len(time)
+    return float(time[i] - traverse_time), i + hold
 
 
 def _distance(points, path):

@@ -5,7 +5,7 @@ See ``docs/scenario.md`` for every key and ``examples/`` for the thesis's experi
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from axislab.contour.axis import ServoAxis
 from axislab.contour.machine import Disturbance, Machine, MachineAxis
@@ -39,6 +39,11 @@ class ContourScenario:
     machine: Machine
     paths: tuple
     controllers: tuple
+    tolerances: dict = field(default_factory=dict)
+
+    def tolerance(self, path):
+        """The path tolerance [BLU] of ``path`` (its own, else the scenario's), or None."""
+        return self.tolerances.get(path.name)
 
     def runs(self):
         """Every ``(path, controller)`` pair, paths outermost."""
@@ -276,6 +281,8 @@ def parse(data, where="scenario", base="."):
         kw["hold_timeout"] = m.quantity("hold_timeout", "s", positive=True)
     if m.has("settle_time"):
         kw["settle_time"] = m.quantity("settle_time", "s", non_negative=True)
+    if m.has("settle_band"):
+        kw["settle_band"] = m.quantity("settle_band", "BLU", positive=True)
     if m.has("max_time"):
         kw["max_time"] = m.quantity("max_time", "s", positive=True)
     if m.has("divergence_limit"):
@@ -283,7 +290,15 @@ def parse(data, where="scenario", base="."):
     m.done()
     axes = _axes(doc, slave_period)
     machine = Machine(axes, master_period=master_period, slave_period=slave_period, **kw)
-    paths = tuple(_path(t, axes, master_period, base) for t in _list_of_tables(doc, "path"))
+    default_tol = doc.quantity("path_tolerance", "BLU", None, positive=True)
+    paths, tolerances = [], {}
+    for t in _list_of_tables(doc, "path"):
+        tol = t.quantity("tolerance", "BLU", None, positive=True)
+        p = _path(t, axes, master_period, base)
+        paths.append(p)
+        if tol is not None or default_tol is not None:
+            tolerances[p.name] = tol if tol is not None else default_tol
+    paths = tuple(paths)
     names = [p.name for p in paths]
     if len(set(names)) != len(names):
         raise ScenarioError("path", names, "distinct path names")
@@ -296,7 +311,7 @@ def parse(data, where="scenario", base="."):
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
     doc.done()
-    return ContourScenario(title, machine, paths, controllers)
+    return ContourScenario(title, machine, paths, controllers, tolerances)
 
 
 def read(path):
