@@ -461,10 +461,3 @@ def read(path):
     except OSError as e:
         raise InputError("program file", name, f"a readable G-code file ({e.strerror})") from None
     return parse(text, source=name)
-
-
-def __getattr__(name):  # the sampling side lives in gcode_sample (which imports this module)
-    if name in ("sample", "GcodePath", "GcodeSamples", "GcodeWarning"):
-        from axislab.contour import gcode_sample
-        return getattr(gcode_sample, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,36 +14,7 @@ import dataclasses
 
 from axislab.exceptions import InputError
 from axislab.results import Report
-from axislab.tables import fixed, text_table
-
-RUN_COLUMNS = [
-    ("controller", "controller", str),
-    ("path", "path", str),
-    ("status", "status_text", str),
-    ("time [s]", "traverse_time_s", fixed(4)),
-    ("max err [BLU]", "max_path_error_blu", fixed(1)),
-    ("rms err", "rms_path_error_blu", fixed(1)),
-    ("max err master", "max_path_error_master_blu", fixed(1)),
-    ("stop err", "stop_error_blu", fixed(1)),
-    ("settle [s]", "settle_time_s", fixed(4)),
-    ("held [s]", "hold_time_s", fixed(4)),
-    ("eta [1/s]", "eta_per_s", fixed(0)),
-    ("peak I [A]", "peak_current_a", fixed(1)),
-]
-
-RUN_NOTE = ("max err: distance to the slave reference path; master: to the master polyline; stop err: overshoot "
-            "past the end point (BLU). Runs go on until the axes settle (settle: time after the traverse).")
-
-
-def run_table(runs, columns=RUN_COLUMNS):
-    """The table of ``axislab contour``: one row per run."""
-    rows = []
-    for r in runs:
-        d = r.to_dict()
-        d["status_text"] = r.status_text()
-        rows.append(d)
-    return text_table(rows, columns, left=3)
-
+from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, run_table
 
 @dataclasses.dataclass(eq=False)
 class ContourReport(Report):

@@ -20,6 +20,7 @@ import numpy as np
 
 from axislab import _core
 from axislab.results import Result
+from axislab.tables import fixed, text_table
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,6 +157,12 @@ class Run(Result):
         return after & (rel @ u > 0) & (np.abs(self.path_error - to_end) <= scale + 1e-9 * to_end)
 
     @property
+    def worst_index(self):
+        """The row of the largest path error (the final stop's overshoot aside)."""
+        e = np.where(self._beyond_end, -np.inf, self.path_error)
+        return int(np.argmax(e)) if len(e) else 0
+
+    @property
     def stop_error(self):
         """Largest overshoot [BLU] past the end point of the path, after the traverse (0 if none)."""
         e = self.path_error[self._beyond_end]
@@ -165,6 +172,13 @@ class Run(Result):
     def worst_error(self):
         """The larger of the path error and the stop error [BLU]: what a path tolerance is held to."""
         return max(self.max_path_error, self.stop_error)
+
+    @property
+    def master_index(self):
+        """For each row, the master sample the slave reference is heading to (``reference_index``
+        counts slave samples, ``master_period / slave_period`` of them per master sample)."""
+        m = int(round(self.master_period / self.slave_period))
+        return -(-np.asarray(self.reference_index, int) // m)
 
     @property
     def n_axes(self):
@@ -295,8 +309,6 @@ class Run(Result):
 
     def table(self):
         """The run as a one-row table (the columns of ``axislab contour``)."""
-        from axislab.contour.report import run_table
-
         return run_table([self])
 
     def figures(self):
@@ -321,6 +333,36 @@ class Run(Result):
                               ("filter_output", "counts"), ("voltage", "v"), ("current", "a")):
                 cols[f"{a}_{key}_{unit}"] = getattr(self, key)[:, k]
         return cols
+
+
+RUN_COLUMNS = [
+    ("controller", "controller", str),
+    ("path", "path", str),
+    ("status", "status_text", str),
+    ("time [s]", "traverse_time_s", fixed(4)),
+    ("max err [BLU]", "max_path_error_blu", fixed(1)),
+    ("rms err", "rms_path_error_blu", fixed(1)),
+    ("max err master", "max_path_error_master_blu", fixed(1)),
+    ("stop err", "stop_error_blu", fixed(1)),
+    ("settle [s]", "settle_time_s", fixed(4)),
+    ("held [s]", "hold_time_s", fixed(4)),
+    ("eta [1/s]", "eta_per_s", fixed(0)),
+    ("peak I [A]", "peak_current_a", fixed(1)),
+]
+
+RUN_NOTE = ("max err: distance to the slave reference path; master: to the master polyline; stop err: overshoot "
+            "past the end point (BLU). Runs go on until the axes settle (settle: time after the traverse).")
+
+
+def run_table(runs, columns=RUN_COLUMNS):
+    """The table of ``axislab contour``: one row per run."""
+    rows = []
+    for r in runs:
+        d = r.to_dict()
+        d["status_text"] = r.status_text()
+        rows.append(d)
+    return text_table(rows, columns, left=3)
+
 
 
 def settling(time, error, traverse_time, band, period):
