@@ -28,7 +28,7 @@ def _commands(text):
         for line in block.splitlines():
             line = line.split(" #", 1)[0].strip().lstrip("$ ").strip()
             for part in line.split("&&"):
-                part = part.strip()
+                part = re.split(r"\s(?:\|\|?|>|2>|;)\s", part)[0].strip()  # the command, not its plumbing
                 if part.startswith("axislab "):
                     out.append(part)
     # Inline code that names an example is a recipe too (``axislab contour`` alone is a mention).
