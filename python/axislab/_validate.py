@@ -1,20 +1,69 @@
-"""Checks shared by the model objects: each raises :class:`~axislab.InputError` naming the field."""
+"""Checks shared by the model objects and the readers: each raises :class:`~axislab.InputError` naming the field."""
 
 import math
+import re
 
 from axislab.exceptions import InputError
 
+#: A number as the readers accept it in text (CSV cells): optional sign, digits with an optional
+#: point, optional exponent; ASCII only, no underscores, no ``nan``/``inf``, no arithmetic.
+NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_NOT_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+
+
+def too_big(key, value, error=InputError):
+    """The error (an ``error``) for an int beyond the float range, shown without its hundreds of digits.
+
+    Examples
+    --------
+    >>> print(too_big("n", -10**400))
+    n = -1000000000...000000000 (401 digits): expected a finite number (|x| < 1.8e308)
+    """
+    if value.bit_length() > 14_000:  # str() refuses ints above 4300 digits
+        shown = f"an integer of {value.bit_length()} bits"
+    else:
+        digits = str(abs(value))
+        shown = f"{'-' if value < 0 else ''}{digits[:10]}...{digits[-9:]} ({len(digits)} digits)"
+    expected = "a finite number (|x| < 1.8e308)"
+    return error(key, value, expected, message=f"{key} = {shown}: expected {expected}")
+
 
 def _number(key, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise InputError(key, value, "a number") from None
-    value = float(value)
-    if not math.isfinite(value):
+    if isinstance(value, bool):
+        raise InputError(key, value, "a number, not true/false")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise too_big(key, value) from None
+    except (TypeError, ValueError):
+        raise InputError(key, value, "a number") from None
+    if not math.isfinite(x):
         raise InputError(key, value, "a finite number")
-    return value
+    return x
+
+
+def number_text(key, text):
+    """The number written in ``text`` (a CSV cell, say), read by :data:`NUMBER` alone.
+
+    Surrounding white space is ignored. Raises :class:`~axislab.InputError` naming ``key`` for
+    anything else: an empty cell, words, ``nan``/``inf``, a number beyond the float range.
+
+    Examples
+    --------
+    >>> number_text("x", " -1.5e3 ")
+    -1500.0
+    >>> number_text("row 3", "nan")
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.InputError: row 3 = 'nan': expected a finite number
+    """
+    cell = text.strip()
+    if not NUMBER.fullmatch(cell):
+        raise InputError(key, cell, "a finite number" if _NOT_FINITE.fullmatch(cell) else "a number")
+    x = float(cell)
+    if not math.isfinite(x):
+        raise InputError(key, cell, "a finite number (|x| < 1.8e308)")
+    return x
 
 
 def positive(key, value):

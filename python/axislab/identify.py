@@ -564,7 +564,9 @@ def read_frequency_response_csv(path):
 
     Columns (any order, case-insensitive, others ignored): ``frequency_rad_s`` or ``frequency_hz``;
     ``magnitude`` (a ratio) or ``magnitude_db``; ``phase_deg``. Blank lines and lines starting with ``#``
-    are skipped. Frequencies must be > 0 and strictly increasing.
+    are skipped. Frequencies must be > 0 and strictly increasing. The file is UTF-8, with or without a
+    byte-order mark (read by :func:`axislab.textfile.read_text`); a column name used twice, an empty file,
+    a cell that is not a number (``nan`` and ``inf`` included) are errors.
 
     Parameters
     ----------
@@ -584,23 +586,31 @@ def read_frequency_response_csv(path):
     >>> w.round(4), m, ph
     (array([ 6.2832, 12.5664]), array([1. , 0.1]), array([-10., -45.]))
     """
+    import io
+
+    from axislab.textfile import read_text
+
     path = os.fspath(path)
+    text = read_text(path, "CSV file of a frequency response", key="path", allow_empty=True)
+    reader = csv.reader(io.StringIO(text, newline=""))
     try:
-        with open(path, newline="", encoding="utf-8") as f:
-            reader = csv.reader(f)
-            rows = [(reader.line_num, row) for row in reader
-                    if any(c.strip() for c in row) and not row[0].lstrip().startswith("#")]
-    except (OSError, UnicodeDecodeError, csv.Error) as e:
-        raise InputError("path", path, f"a readable UTF-8 CSV file ({e})") from None
+        rows = [(reader.line_num, row) for row in reader
+                if any(c.strip() for c in row) and not row[0].lstrip().startswith("#")]
+    except csv.Error as e:
+        raise InputError(f"{path}, line {reader.line_num}", str(e), "CSV text") from None
     wanted = "a header naming frequency_rad_s or frequency_hz, magnitude or magnitude_db, and phase_deg, once each"
     if not rows:
-        raise InputError(f"{path}, line 1", "", wanted)
+        raise InputError(f"{path}, line 1", "an empty file" if not text.strip() else "only comments", wanted)
     line, header = rows[0]
     names = [c.strip().lower() for c in header]
+    for j, name in enumerate(names):
+        if name and name in names[:j]:
+            raise InputError(f"{path}, line {line}, column {j + 1} ({header[j].strip()})", header[j].strip(),
+                             f"each column named once (column {names.index(name) + 1} has this name too)")
     cols = {}
     for quantity, options in _COLUMNS.items():
         found = [c for c in options if c in names]
-        if len(found) != 1 or names.count(found[0]) != 1:
+        if len(found) != 1:
             raise InputError(f"{path}, line {line}", ",".join(header), wanted)
         cols[quantity] = (names.index(found[0]), found[0])
     if len(rows) < 2:
@@ -610,18 +620,19 @@ def read_frequency_response_csv(path):
         if len(row) != len(names):
             raise InputError(f"{path}, line {line}", len(row), f"{len(names)} cells, as in the header")
         for q, (j, name) in cols.items():
-            key, cell = f"{path}, line {line}, column {j + 1} ({name})", row[j].strip()
-            try:
-                x = float(cell) * (2 * math.pi if name == "frequency_hz" else 1)
-            except ValueError:
-                raise InputError(key, cell, "a number") from None
+            key = f"{path}, line {line}, column {j + 1} ({name})"
+            x = v.number_text(key, row[j])
+            if name == "frequency_hz":
+                x *= 2 * math.pi
+            elif name == "magnitude_db":
+                if abs(x) > 6000:  # 10**(±300): beyond, the ratio leaves the float range
+                    raise InputError(key, row[j].strip(), "a magnitude between -6000 and 6000 dB")
+                x = 10 ** (x / 20)
             if not math.isfinite(x):
-                raise InputError(key, cell, "a finite number")
+                raise InputError(key, row[j].strip(), "a finite number")
             if q == "frequency" and (x <= 0 or (i and x <= out[q][i - 1])):
-                raise InputError(key, cell, "a frequency > 0, above the previous row's (sorted, no repeats)")
+                raise InputError(key, row[j].strip(), "a frequency > 0, above the previous row's (sorted, no repeats)")
             if name == "magnitude" and x <= 0:
-                raise InputError(key, cell, "an amplitude ratio > 0 (magnitude_db for decibels)")
+                raise InputError(key, row[j].strip(), "an amplitude ratio > 0 (magnitude_db for decibels)")
             out[q][i] = x
-    if cols["magnitude"][1] == "magnitude_db":
-        out["magnitude"] = 10 ** (out["magnitude"] / 20)
     return out["frequency"], out["magnitude"], out["phase"]

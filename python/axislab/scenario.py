@@ -4,21 +4,85 @@ Every problem raises :class:`~axislab.ScenarioError` with the dotted key, the va
 expected; unknown keys are errors, never ignored.
 """
 
+import math
+import os
+import re
 import tomllib
 
+from axislab._validate import too_big
 from axislab.exceptions import ScenarioError
+from axislab.textfile import read_text
 from axislab.units import to_si
+
+#: The deepest nesting :func:`load` reads: arrays and inline tables inside each other, and the parts of
+#: one dotted key or table header (``[a.b.c]`` has 3). Scenarios use about 5; ``tomllib`` recurses once per
+#: level (and would raise RecursionError near 400) and takes time quadratic in a dotted key's length.
+MAX_NESTING = 32
+#: The largest whole number :meth:`Table.integer` accepts.
+MAX_INTEGER = 2**63 - 1
+
+# What the nesting scan skips: strings (multi-line first) and comments, whose brackets and dots are text.
+_SKIP = re.compile(r'''"""(?:[^"\\]|\\.|"(?!""))*"{3,5}|\'\'\'(?:[^']|'(?!''))*'{3,5}|"(?:[^"\\\n]|\\.)*"|'[^'\n]*'|\#[^\n]*''',
+                   re.DOTALL)
+_SEPARATORS = re.compile(r"[=\n,\[\]{}]")
+
+
+def _nesting(text):
+    """The deepest bracket nesting and the most parts of one dotted name in TOML ``text``.
+
+    Examples
+    --------
+    >>> _nesting('a = [[1, 2], {b.c = "[[["}]  # [ \\n[x.y.z]\\n')
+    (2, 3)
+    """
+    bare = _SKIP.sub(" ", text)
+    depth = deepest = 0
+    for c in re.findall(r"[\[\]{}]", bare):
+        depth = depth + 1 if c in "[{" else max(depth - 1, 0)
+        deepest = max(deepest, depth)
+    parts = 1 + max((piece.count(".") for piece in _SEPARATORS.split(bare)), default=0)
+    return deepest, parts
 
 
 def load(path):
-    """Parse the TOML file at ``path`` into a dict, or raise ``ScenarioError`` naming the file."""
+    """Parse the TOML file at ``path`` into a dict, or raise ``ScenarioError`` naming the file.
+
+    The file is read by :func:`axislab.textfile.read_text`: UTF-8 with or without a byte-order mark;
+    a folder, a binary file, text that is not UTF-8 (with the line and column of the first bad byte)
+    and a file with no keys at all (empty, or only comments) are errors. So are nesting deeper than
+    :data:`MAX_NESTING` and TOML syntax errors, which keep tomllib's line and column.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.toml"
+    >>> _ = p.write_bytes(b'\\xef\\xbb\\xbf[machine]\\nmaster_period = "16 ms"\\n')
+    >>> load(p)
+    {'machine': {'master_period': '16 ms'}}
+    >>> _ = p.write_text("a = " + "[" * 100 + "]" * 100)
+    >>> load(p)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: scenario = '...s.toml': expected TOML nested at most 32 deep (arrays and tables here nest 100 deep)
+    """
+    text = read_text(path, "TOML file", key="scenario", error=ScenarioError)
+    shown = os.fsdecode(os.fspath(path))
+    depth, parts = _nesting(text)
+    if max(depth, parts) > MAX_NESTING:
+        what = f"arrays and tables here nest {depth} deep" if depth > MAX_NESTING else f"a dotted name here has {parts} parts"
+        raise ScenarioError("scenario", shown, f"TOML nested at most {MAX_NESTING} deep ({what})")
     try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise ScenarioError("scenario", str(path), "an existing TOML file") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise ScenarioError("scenario", str(path), f"valid TOML ({e})") from None
+        raise ScenarioError("scenario", shown, f"valid TOML ({e})") from None
+    except RecursionError:  # the scan above should have caught it: a last guard
+        raise ScenarioError("scenario", shown, f"TOML nested at most {MAX_NESTING} deep") from None
+    except ValueError as e:  # an integer of more than sys.get_int_max_str_digits() digits
+        raise ScenarioError("scenario", shown, f"valid TOML numbers ({str(e).split(';')[0]})") from None
+    if not data:
+        raise ScenarioError("scenario", shown, "a scenario with at least one key (this file has only comments); "
+                                               "a file with only a title runs with every default")
+    return data
 
 
 def check_top_keys(data, allowed):
@@ -76,17 +140,27 @@ class Table:
         return x
 
     def number(self, name, default=...):
-        """A plain number."""
+        """A plain finite number (a TOML integer or float)."""
         value = self.raw(name, default)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ScenarioError(self.key(name), value, "a number")
-        return float(value)
+        try:
+            x = float(value)
+        except OverflowError:
+            raise too_big(self.key(name), value, ScenarioError) from None
+        if not math.isfinite(x):
+            raise ScenarioError(self.key(name), value, "a finite number")
+        return x
 
     def integer(self, name, default=...):
-        """A whole number."""
+        """A whole number, at most ``2**63 - 1`` in size (the core's integers are 64-bit)."""
         value = self.raw(name, default)
         if isinstance(value, bool) or not isinstance(value, int):
             raise ScenarioError(self.key(name), value, "a whole number")
+        if abs(value) > MAX_INTEGER:
+            raise ScenarioError(self.key(name), value, "a whole number between -(2**63 - 1) and 2**63 - 1",
+                                message=f"{self.key(name)} = an integer of {value.bit_length()} bits: expected a whole "
+                                        "number between -(2**63 - 1) and 2**63 - 1")
         return value
 
     def boolean(self, name, default=...):

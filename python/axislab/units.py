@@ -1,7 +1,22 @@
-"""Physical quantities in scenario files, read with pint.
+"""Physical quantities in scenario files: a number and a unit expression, the units read by pint.
 
 Positions are in encoder counts, the basic length unit (``BLU``) of the seeds; it is its own dimension
 so that ``"5000 BLU"`` cannot be mistaken for an angle. ``rpm`` and ``rad`` come from pint.
+
+A quantity string is parsed here, never evaluated as arithmetic (pint alone would compute
+``"9**9**9 ms"`` for ever). It is a number, then optionally a unit expression::
+
+    quantity   = number [unit-expr]                 at most 100 characters, spaces allowed around each part
+    number     = [+-] digits [. digits] [(e|E) [+-] digits]   (or [+-] . digits ...), finite as a float
+    unit-expr  = factor {(* | / | · | space) factor}
+    factor     = (unit | 1 | "(" unit-expr ")") [power]      parentheses at most 3 deep
+    power      = (^ | **) [+-] digit 1-9  |  a superscript ¹ ... ⁹, optionally after ⁻
+    unit       = a letter, µ, μ, °, Ω or % then letters, digits and _   (any name pint knows)
+
+so ``"16 ms"``, ``"0.2967 N*m/A"``, ``"0.9636e-3 kg*m^2"``, ``"2e9 BLU/s^3"``, ``"3 1/s"``,
+``"5 kg·m²"`` and ``"45 deg"`` are quantities; ``"2**1000 m"``, ``"1e400 s"``, ``"m"`` (no number)
+and ``"3 m^100"`` are not. A string of only a number, or a bare TOML number, is taken in the unit
+the key asks for.
 
 Examples
 --------
@@ -11,13 +26,22 @@ Examples
 0.0005
 >>> to_si("angles[0]", 45, "deg"), to_si("angle", "90 deg", "rad") == 3.141592653589793 / 2
 (45.0, True)
+>>> to_si("machine.master_period", "9**9**9 ms", "s")
+Traceback (most recent call last):
+...
+axislab.exceptions.ScenarioError: machine.master_period = '9**9**9 ms': expected a quantity such as '16 ms' or '0.2967 N*m/A': a number, then unit names joined by *, /, · or spaces, with powers ^2 or **-1 (1 to 9) and at most 3 levels of parentheses; here '*' at column 2 cannot follow the number
 """
 
 import math
+import re
 
 import pint
 
+from axislab._validate import NUMBER, too_big
 from axislab.exceptions import ScenarioError
+
+__all__ = ["ureg", "quantity", "to_si", "angular_frequency", "parse_quantity", "MAX_CHARS"]
+
 
 def _registry():
     # Parsing pint's definitions takes about 0.2 s, as long as importing numpy and pint; pint's own
@@ -33,39 +57,201 @@ def _registry():
 
 ureg = _registry()
 
+#: The longest quantity string read [characters]; the thesis's longest is 16 ("0.9636e-3 kg*m^2").
+MAX_CHARS = 100
+#: The deepest parentheses in a unit expression.
+MAX_PARENS = 3
+#: The largest power of one factor, ``m^9``.
+MAX_POWER = 9
+
+_LETTER = r"[^\W\d¹²³⁴⁵⁶⁷⁸⁹⁰]"                       # a word character, not a digit or superscript
+_NAME = re.compile(f"(?:{_LETTER}|[°%])(?:{_LETTER}|[0-9])*")
+_POWER = re.compile(r"(?:\^|\*\*)\s*([+-]?)([0-9]+)|(⁻?)([¹²³⁴⁵⁶⁷⁸⁹])")
+_SPACE = re.compile(r"\s*")
+_NOT_FINITE = re.compile(r"[+-]?(?:nan|inf)", re.IGNORECASE)
+_EXPECTED = ("a quantity such as '16 ms' or '0.2967 N*m/A': a number, then unit names joined by *, /, · or "
+             f"spaces, with powers ^2 or **-1 (1 to {MAX_POWER}) and at most {MAX_PARENS} levels of parentheses")
+
+
+class _NotFinite(ValueError):
+    """The number is ``nan`` or ``inf``."""
+
+    def __init__(self):
+        super().__init__("the number is not finite")
+
+
+class _Refused(Exception):
+    """Why a quantity string does not follow the grammar: ``(reason, index)``."""
+
+
+def _unit_expression(text, i):
+    """Check ``text[i:]`` is a unit expression (module docstring); return the index after it."""
+    depth = 0
+    expect_factor = True
+    n = len(text)
+    while True:
+        i = _SPACE.match(text, i).end()
+        if expect_factor:
+            if i < n and text[i] == "(":
+                depth += 1
+                if depth > MAX_PARENS:
+                    raise _Refused(f"parentheses deeper than {MAX_PARENS}", i)
+                i += 1
+                continue
+            m = _NAME.match(text, i)
+            if m:
+                i = m.end()
+            elif text.startswith("1", i) and not text[i + 1:i + 2].isdigit() and text[i + 1:i + 2] not in (".", "e", "E"):
+                i += 1                                           # "1/s"
+            elif i >= n:
+                raise _Refused("it ends where a unit is expected", i)
+            else:
+                raise _Refused(f"{text[i]!r} at column {i + 1} is not a unit name", i)
+            expect_factor = False
+            continue
+        # after a factor: a power, a closing parenthesis, an operator, a space before another factor, or the end
+        m = _POWER.match(text, i)
+        if m:
+            power = m.group(2)
+            if power is not None and not (len(power) == 1 and 1 <= int(power) <= MAX_POWER):
+                raise _Refused(f"the power {power[:12]} at column {m.start(2) + 1} is not 1 to {MAX_POWER}", m.start(2))
+            i = m.end()
+            if _POWER.match(text, _SPACE.match(text, i).end()):
+                raise _Refused(f"a power of a power at column {i + 1}", i)
+            continue
+        if i >= n:
+            if depth:
+                raise _Refused("a parenthesis is not closed", i)
+            return i
+        c = text[i]
+        if c == ")":
+            if not depth:
+                raise _Refused(f"')' at column {i + 1} closes nothing", i)
+            depth -= 1
+            i += 1
+        elif c in "*/·":
+            if text.startswith("**", i):
+                raise _Refused(f"'**' at column {i + 1} is not followed by a power 1 to {MAX_POWER}", i)
+            i += 1
+            expect_factor = True
+        elif text[i - 1].isspace():
+            expect_factor = True                                 # "N m": a product
+        else:
+            raise _Refused(f"{c!r} at column {i + 1} cannot follow a unit", i)
+
+
+def parse_quantity(text):
+    """Split a quantity string into its number and its unit expression, or raise ``ValueError``.
+
+    Follows the grammar of the module docstring; nothing is evaluated. The unit expression is
+    returned as written (``""`` for none), for pint to read.
+
+    Examples
+    --------
+    >>> parse_quantity(" 0.2967 N*m/A"), parse_quantity("16ms"), parse_quantity("-1.5")
+    ((0.2967, 'N*m/A'), (16.0, 'ms'), (-1.5, ''))
+    >>> parse_quantity("1e400 s")
+    Traceback (most recent call last):
+    ...
+    ValueError: the number 1e400 is beyond the float range (about 1.8e308)
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"a quantity string, not {type(text).__name__}")
+    if len(text) > MAX_CHARS:
+        raise ValueError(f"it has {len(text)} characters, more than {MAX_CHARS}")
+    i = _SPACE.match(text).end()
+    m = NUMBER.match(text, i)
+    if not m:
+        if _NOT_FINITE.match(text, i):
+            raise _NotFinite()
+        raise ValueError("it does not start with a number" if text.strip() else "it is empty")
+    digits = m.group()
+    x = float(digits)
+    if not math.isfinite(x):
+        raise ValueError(f"the number {digits} is beyond the float range (about 1.8e308)")
+    if x == 0 and re.search(r"[1-9]", digits.partition("e")[0].partition("E")[0]):
+        raise ValueError(f"the number {digits} is too small for a float (it would read as 0)")
+    start = _SPACE.match(text, m.end()).end()
+    if start == len(text):
+        return x, ""
+    if text[start] in "*/^·)" or text.startswith("**", start):
+        raise ValueError(f"{text[start]!r} at column {start + 1} cannot follow the number")
+    try:
+        end = _unit_expression(text, start)
+    except _Refused as e:
+        raise ValueError(e.args[0]) from None
+    return x, text[start:end].rstrip()
+
 
 def quantity(key, value):
-    """Parse ``value`` (a string such as ``"16 ms"`` or a bare number) into a pint quantity."""
+    """Parse ``value`` (a string such as ``"16 ms"`` or a bare number) into a pint quantity.
+
+    Raises :class:`~axislab.ScenarioError` naming ``key`` for anything else: a string outside the
+    grammar of the module docstring, unknown units, ``true``/``false``, a non-finite number or an
+    integer beyond the float range.
+
+    Examples
+    --------
+    >>> q = quantity("k", "0.2967 N*m/A")
+    >>> q.magnitude, q.units == ureg.parse_units("N*m/A")
+    (0.2967, True)
+    >>> quantity("n", 10**400)
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: n = 1000000000...000000000 (401 digits): expected a finite number (|x| < 1.8e308)
+    """
     if isinstance(value, bool):
         raise ScenarioError(key, value, "a quantity such as '16 ms'")
     if isinstance(value, (int, float)):
-        q = ureg.Quantity(float(value), "")
-    elif isinstance(value, str):
         try:
-            q = ureg.Quantity(value)
-        except Exception:
-            raise ScenarioError(key, value, "a quantity such as '16 ms' with known units") from None
-        if not isinstance(q, ureg.Quantity):
-            q = ureg.Quantity(float(q), "")
-    else:
+            x = float(value)
+        except OverflowError:
+            raise too_big(key, value, ScenarioError) from None
+        if not math.isfinite(x):
+            raise ScenarioError(key, value, "a finite number")
+        return ureg.Quantity(x, "")
+    if not isinstance(value, str):
         raise ScenarioError(key, value, "a quantity such as '16 ms'")
-    if not math.isfinite(float(q.magnitude)):
-        raise ScenarioError(key, value, "a finite number")
-    return q
+    try:
+        x, units = parse_quantity(value)
+    except _NotFinite:
+        raise ScenarioError(key, value, "a finite number") from None
+    except ValueError as e:
+        raise ScenarioError(key, value, f"{_EXPECTED}; here {e}") from None
+    if not units:
+        return ureg.Quantity(x, "")
+    try:
+        return ureg.Quantity(x, ureg.parse_units(units))
+    except Exception:  # noqa: BLE001 (pint raises several kinds for a name it does not know)
+        raise ScenarioError(key, value, f"a quantity such as '16 ms' with units pint knows ({units!r} is not)") from None
+
+
+def _finite(key, value, x, unit):
+    if not math.isfinite(x):
+        raise ScenarioError(key, value, f"a quantity whose value in {unit} is finite (< 1.8e308)")
+    return x
 
 
 def to_si(key, value, unit):
     """Return ``value`` converted to ``unit`` as a float, or raise naming ``key``.
 
-    A bare number is taken to be in ``unit`` already.
+    A bare number, or a string of only a number, is taken to be in ``unit`` already; a string with
+    units must have the dimension of ``unit`` (an angle counts as dimensionless, as in pint).
+
+    Examples
+    --------
+    >>> to_si("t", "16 ms", "s"), to_si("t", "16", "ms"), to_si("w", "500 rpm", "rad/s") == 500 * 3.141592653589793 / 30
+    (0.016, 16.0, True)
+    >>> to_si("t", "3 A", "s")
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: t = '3 A': expected a quantity in s (dimension [time])
     """
     q = quantity(key, value)
-    # A bare number is in ``unit`` already; the test cannot be dimensionality alone, since pint
-    # counts angles ("deg", "rad") as dimensionless and would read 45 as 45 rad.
-    if isinstance(value, (int, float)) or (q.dimensionless and not ureg.Quantity(1, unit).dimensionless):
-        return float(q.magnitude)
+    if isinstance(value, (int, float)) or q.unitless:
+        return _finite(key, value, float(q.magnitude), unit)
     try:
-        return float(q.to(unit).magnitude)
+        return _finite(key, value, float(q.to(unit).magnitude), unit)
     except pint.DimensionalityError:
         raise ScenarioError(key, value, f"a quantity in {unit} (dimension {ureg.Quantity(1, unit).dimensionality})") from None
 
@@ -84,7 +270,7 @@ def angular_frequency(key, value):
     q = quantity(key, value)
     if not q.dimensionless and "hertz" in str(q.units):
         try:
-            return float(q.to("Hz").magnitude) * 2 * math.pi
+            return _finite(key, value, float(q.to("Hz").magnitude) * 2 * math.pi, "rad/s")
         except pint.DimensionalityError:
             pass
     return to_si(key, value, "rad/s")

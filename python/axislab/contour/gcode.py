@@ -446,6 +446,10 @@ def parse(text, *, source="<program>"):
 def read(path):
     """Read the part program in file ``path``; errors name the file as given.
 
+    The file is UTF-8, with or without a byte-order mark, read by :func:`axislab.textfile.read_text`:
+    a folder, a binary file, bytes that are not UTF-8 (with their line and column) and an empty file
+    (a program with no blocks) raise :class:`~axislab.InputError`.
+
     Examples
     --------
     >>> import pathlib, tempfile
@@ -454,13 +458,11 @@ def read(path):
     >>> read(f).moves[0].end
     (1.0, 0.0, 0.0)
     """
-    name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as e:
-        raise InputError("program file", name, f"a readable G-code file ({e.strerror})") from None
-    return parse(text, source=name)
+    from axislab.textfile import read_text
+
+    name = os.fsdecode(os.fspath(path))
+    # "readable G-code file": the words tests/test_gcode.py looks for in the message of a missing file
+    return parse(read_text(name, "readable G-code file", key="program file"), source=name)
 
 
 def __getattr__(name):  # the sampling side lives in gcode_sample (which imports this module)

@@ -79,26 +79,50 @@ class BHCurve:
         return (self.B[1] - self.B[0]) / (self.H[1] - self.H[0])
 
 
-def _read(lines, source):
+def _read(text, source):
+    """The curves in CSV ``text``; errors name ``source``, the row (the line of the file) and the column."""
+    import io
+
+    from axislab._validate import number_text
+
+    reader = csv.reader(io.StringIO(text, newline=""))
+    rows = []
+    try:
+        for row in reader:
+            if any(c.strip() for c in row) and not row[0].lstrip().startswith("#"):
+                rows.append((reader.line_num, [c.strip() for c in row]))
+    except csv.Error as e:
+        raise InputError(f"{source} row {reader.line_num}", str(e), "CSV text") from None
+    need = ("material", "B_T", "H_Apm")
+    if not rows:
+        raise InputError(f"{source} header", "an empty file" if not text.strip() else "only comments",
+                         "columns material, B_T, H_Apm")
+    line, header = rows[0]
+    for j, name in enumerate(header):
+        if name in header[:j]:
+            raise InputError(f"{source} row {line}, column {j + 1}", name,
+                             f"each column named once (column {header.index(name) + 1} has this name too)")
+    if not set(need) <= set(header):
+        raise InputError(f"{source} header", header, "columns material, B_T, H_Apm")
+    col = {name: header.index(name) for name in need}
     curves = {}
-    rows = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
-    reader = csv.DictReader(rows)
-    need = {"material", "B_T", "H_Apm"}
-    if not reader.fieldnames or not need <= set(reader.fieldnames):
-        raise InputError(f"{source} header", reader.fieldnames, "columns material, B_T, H_Apm")
-    for n, row in enumerate(reader, start=2):
-        try:
-            b, h = float(row["B_T"]), float(row["H_Apm"])
-        except (TypeError, ValueError):
-            raise InputError(f"{source} row {n}", row, "numbers in B_T and H_Apm") from None
-        curves.setdefault(row["material"].strip(), ([], []))
-        curves[row["material"].strip()][0].append(b)
-        curves[row["material"].strip()][1].append(h)
+    for line, row in rows[1:]:
+        if len(row) != len(header):
+            raise InputError(f"{source} row {line}", len(row), f"{len(header)} cells, as in the header")
+        b, h = (number_text(f"{source} row {line}, column {col[k] + 1} ({k})", row[col[k]]) for k in ("B_T", "H_Apm"))
+        curve = curves.setdefault(row[col["material"]], ([], []))
+        curve[0].append(b)
+        curve[1].append(h)
     return {name: BHCurve(name, tuple(b), tuple(h)) for name, (b, h) in curves.items()}
 
 
 def load_curves(path=None):
     """The B-H curves of a CSV file (the shipped ones by default) as ``{material: BHCurve}``.
+
+    The file (columns ``material, B_T, H_Apm``; ``#`` lines and blank lines skipped) is UTF-8, with or
+    without a byte-order mark (read by :func:`axislab.textfile.read_text`). An empty file, a column
+    named twice, a row of the wrong length and a cell that is not a finite number are errors naming
+    the file, the row (counted as the file's lines, as a spreadsheet does) and the column.
 
     Examples
     --------
@@ -106,10 +130,11 @@ def load_curves(path=None):
     ['1010 steel', '1018 steel', 'M-19 steel']
     """
     if path is None:
-        text = importlib.resources.files("axislab").joinpath("data/bh-curves.csv").read_text()
-        return _read(text.splitlines(), "axislab/data/bh-curves.csv")
-    try:
-        with open(path, newline="") as f:
-            return _read(f.read().splitlines(), str(path))
-    except FileNotFoundError:
-        raise InputError("B-H file", str(path), "an existing CSV file") from None
+        text = importlib.resources.files("axislab").joinpath("data/bh-curves.csv").read_text(encoding="utf-8")
+        return _read(text, "axislab/data/bh-curves.csv")
+    import os
+
+    from axislab.textfile import read_text
+
+    source = os.fsdecode(os.fspath(path))
+    return _read(read_text(source, "CSV file", key="B-H file", allow_empty=True), source)

@@ -30,6 +30,10 @@ Unknown columns are errors (a misspelt column would otherwise be silently ignore
 catalogue that lack a required figure (some makers print no speed limit or no peak torque) are skipped
 and listed in :attr:`Catalogue.skipped`; in a user file they are errors unless
 ``skip_incomplete=True``.
+
+A user file is UTF-8, with or without a byte-order mark (read by :func:`axislab.textfile.read_text`);
+a column named twice, an empty file, a cell that is not a number (``nan`` and ``inf`` included) are
+errors too.
 """
 
 from __future__ import annotations
@@ -213,28 +217,40 @@ def _shipped_text():
 
 
 def _floats(where, text):
-    try:
-        values = tuple(float(x) for x in text.split(";") if x.strip())
-    except ValueError:
-        raise InputError(where, text, "numbers separated by ';'") from None
-    if not values or not all(math.isfinite(x) for x in values):
+    from axislab._validate import NUMBER
+
+    cells = [x.strip() for x in text.split(";") if x.strip()]
+    if not cells or not all(NUMBER.fullmatch(x) for x in cells):
+        raise InputError(where, text, "numbers separated by ';'")
+    values = tuple(float(x) for x in cells)
+    if not all(math.isfinite(x) for x in values):
         raise InputError(where, text, "finite numbers separated by ';'")
     return values
 
 
 def _parse(text, name, skip_incomplete):
-    lines = text.splitlines()
+    from axislab._validate import number_text
+
+    # lines end at "\n" alone (read_text made them so), not at the form feeds splitlines() also splits at
+    lines = text.split("\n")
     body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
     if not body:
-        raise InputError(f"{name}", "empty", "a header line and at least one motor")
+        raise InputError(f"{name}", "an empty file" if not text.strip() else "only comments",
+                         "a header line and at least one motor")
     header_line, header = body[0]
     columns = [h.strip() for h in next(csv.reader([header]))]
     for j, col in enumerate(columns):
         if col not in COLUMNS:
             raise InputError(f"{name}:{header_line}: column {j + 1}", col, "one of " + ", ".join(COLUMNS))
+        if col in columns[:j]:
+            raise InputError(f"{name}:{header_line}: column {j + 1}", col,
+                             f"each column named once (column {columns.index(col) + 1} has this name too)")
     for col in REQUIRED:
         if col not in columns:
             raise InputError(f"{name}:{header_line}", ",".join(columns), f"a header with the column {col}")
+    def at(lineno, k):  # where a cell is: file:line: name (column j)
+        return f"{name}:{lineno}: {k} (column {columns.index(k) + 1})" if k in columns else f"{name}:{lineno}: {k}"
+
     motors, skipped = [], []
     for lineno, ln in body[1:]:
         cells = next(csv.reader([ln]))
@@ -246,32 +262,29 @@ def _parse(text, name, skip_incomplete):
             if skip_incomplete:
                 skipped.append(SkippedRow(lineno, row.get("model", ""), missing))
                 continue
-            raise InputError(f"{name}:{lineno}: {missing[0]}", "", "a value (required column)")
+            raise InputError(at(lineno, missing[0]), "", "a value (required column)")
         num = {}
         for k in NUMERIC:
             s = row.get(k, "")
             if not s:
                 num[k] = None
                 continue
-            try:
-                x = float(s)
-            except ValueError:
-                raise InputError(f"{name}:{lineno}: {k}", s, "a number") from None
-            if not (math.isfinite(x) and x > 0):
-                raise InputError(f"{name}:{lineno}: {k}", s, "a finite number > 0")
+            x = number_text(at(lineno, k), s)
+            if not x > 0:
+                raise InputError(at(lineno, k), s, "a finite number > 0")
             num[k] = x
         curve = (None, None)
         if row.get("curve_speed_rpm") or row.get("curve_torque_Nm"):
-            sp = _floats(f"{name}:{lineno}: curve_speed_rpm", row.get("curve_speed_rpm", ""))
-            tq = _floats(f"{name}:{lineno}: curve_torque_Nm", row.get("curve_torque_Nm", ""))
+            sp = _floats(at(lineno, "curve_speed_rpm"), row.get("curve_speed_rpm", ""))
+            tq = _floats(at(lineno, "curve_torque_Nm"), row.get("curve_torque_Nm", ""))
             if len(sp) != len(tq) or len(sp) < 2:
-                raise InputError(f"{name}:{lineno}: curve_torque_Nm", row["curve_torque_Nm"],
+                raise InputError(at(lineno, "curve_torque_Nm"), row["curve_torque_Nm"],
                                  f"as many torques as curve speeds ({len(sp)}), at least 2")
             if sp[0] < 0 or any(b <= a for a, b in zip(sp, sp[1:])):
-                raise InputError(f"{name}:{lineno}: curve_speed_rpm", row["curve_speed_rpm"],
+                raise InputError(at(lineno, "curve_speed_rpm"), row["curve_speed_rpm"],
                                  "speeds >= 0 in increasing order")
             if any(t <= 0 for t in tq):
-                raise InputError(f"{name}:{lineno}: curve_torque_Nm", row["curve_torque_Nm"], "torques > 0")
+                raise InputError(at(lineno, "curve_torque_Nm"), row["curve_torque_Nm"], "torques > 0")
             curve = (tuple(x * RPM for x in sp), tq)
         maker = row.get("manufacturer", "")
         per = lambda k: None if num[k] is None else num[k] * RPM  # noqa: E731
@@ -318,14 +331,10 @@ def load_catalogue(path=None, *, skip_incomplete=None):
     """
     if path is None:
         return _parse(_shipped_text(), "axislab/data/motors.csv", True if skip_incomplete is None else skip_incomplete)
-    name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as f:
-            text = f.read()
-    except FileNotFoundError:
-        raise InputError("catalogue", name, "an existing CSV file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError("catalogue", name, f"a readable UTF-8 CSV file ({e})") from None
+    from axislab.textfile import read_text
+
+    name = os.fsdecode(os.fspath(path))
+    text = read_text(name, "CSV file", key="catalogue", allow_empty=True)
     return _parse(text, name, bool(skip_incomplete))
 
 
