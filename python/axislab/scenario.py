@@ -80,8 +80,7 @@ def load(path):
     except ValueError as e:  # an integer of more than sys.get_int_max_str_digits() digits
         raise ScenarioError("scenario", shown, f"valid TOML numbers ({str(e).split(';')[0]})") from None
     if not data:
-        raise ScenarioError("scenario", shown, "a scenario with at least one key (this file has only comments); "
-                                               "a file with only a title runs with every default")
+        raise ScenarioError("scenario", shown, "a scenario with at least one key (this file has only comments)")
     return data
 
 

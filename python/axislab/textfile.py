@@ -47,6 +47,10 @@ _BOMS_OTHER = ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"),
                (b"\xff\xfe", "UTF-16"), (b"\xfe\xff", "UTF-16"))
 
 
+def _size(n):
+    return f"{n // 2**20} MiB" if n % 2**20 == 0 else f"{n} bytes"
+
+
 def _a(what):
     return ("an " if what[:1].lower() in "aeiou" else "a ") + what
 
@@ -172,12 +176,12 @@ def read_text(path, what, *, key="path", error=InputError, allow_empty=False):
     if not stat.S_ISREG(st.st_mode):
         raise error(key, shown, f"{_a(what)} (a regular file, not a device, pipe or socket)")
     if st.st_size > MAX_BYTES:
-        raise error(key, shown, f"{_a(what)} of at most {MAX_BYTES // 2**20} MiB (this one has {st.st_size} bytes)")
+        raise error(key, shown, f"{_a(what)} of at most {_size(MAX_BYTES)} (this one has {st.st_size} bytes)")
     try:
         with open(name, "rb") as f:
             data = f.read(MAX_BYTES + 1)
     except OSError as e:
         raise error(key, shown, f"a readable {what} ({e.strerror or e})") from None
     if len(data) > MAX_BYTES:  # grew since stat
-        raise error(key, shown, f"{_a(what)} of at most {MAX_BYTES // 2**20} MiB")
+        raise error(key, shown, f"{_a(what)} of at most {_size(MAX_BYTES)}")
     return decode_text(data, shown, what, key=key, error=error, allow_empty=allow_empty)

@@ -29,7 +29,7 @@ Examples
 >>> to_si("machine.master_period", "9**9**9 ms", "s")
 Traceback (most recent call last):
 ...
-axislab.exceptions.ScenarioError: machine.master_period = '9**9**9 ms': expected a quantity such as '16 ms' or '0.2967 N*m/A': a number, then unit names joined by *, /, · or spaces, with powers ^2 or **-1 (1 to 9) and at most 3 levels of parentheses; here '*' at column 2 cannot follow the number
+axislab.exceptions.ScenarioError: machine.master_period = '9**9**9 ms': expected a number and units such as '16 ms' or '0.2967 N*m/A' (unit names joined by *, /, · or spaces, powers ^2 or **-1 up to 9, parentheses at most 3 deep): '*' at column 2 cannot follow the number
 """
 
 import math
@@ -64,24 +64,17 @@ MAX_PARENS = 3
 #: The largest power of one factor, ``m^9``.
 MAX_POWER = 9
 
-_LETTER = r"[^\W\d¹²³⁴⁵⁶⁷⁸⁹⁰]"                       # a word character, not a digit or superscript
-_NAME = re.compile(f"(?:{_LETTER}|[°%])(?:{_LETTER}|[0-9])*")
+_LETTER = r"[^\W\d_¹²³⁴⁵⁶⁷⁸⁹⁰]"                      # a letter: a word character, not a digit, _ or superscript
+_NAME = re.compile(f"(?:{_LETTER}|[°%])(?:{_LETTER}|[0-9_])*")
 _POWER = re.compile(r"(?:\^|\*\*)\s*([+-]?)([0-9]+)|(⁻?)([¹²³⁴⁵⁶⁷⁸⁹])")
 _SPACE = re.compile(r"\s*")
 _NOT_FINITE = re.compile(r"[+-]?(?:nan|inf)", re.IGNORECASE)
-_EXPECTED = ("a quantity such as '16 ms' or '0.2967 N*m/A': a number, then unit names joined by *, /, · or "
-             f"spaces, with powers ^2 or **-1 (1 to {MAX_POWER}) and at most {MAX_PARENS} levels of parentheses")
-
-
-class _NotFinite(ValueError):
-    """The number is ``nan`` or ``inf``."""
-
-    def __init__(self):
-        super().__init__("the number is not finite")
+_GRAMMAR = ("a number and units such as '16 ms' or '0.2967 N*m/A' (unit names joined by *, /, · or spaces, "
+            f"powers ^2 or **-1 up to {MAX_POWER}, parentheses at most {MAX_PARENS} deep)")
 
 
 class _Refused(Exception):
-    """Why a quantity string does not follow the grammar: ``(reason, index)``."""
+    """Why a unit expression does not follow the grammar (the message)."""
 
 
 def _unit_expression(text, i):
@@ -95,7 +88,7 @@ def _unit_expression(text, i):
             if i < n and text[i] == "(":
                 depth += 1
                 if depth > MAX_PARENS:
-                    raise _Refused(f"parentheses deeper than {MAX_PARENS}", i)
+                    raise _Refused(f"parentheses deeper than {MAX_PARENS}")
                 i += 1
                 continue
             m = _NAME.match(text, i)
@@ -104,9 +97,9 @@ def _unit_expression(text, i):
             elif text.startswith("1", i) and not text[i + 1:i + 2].isdigit() and text[i + 1:i + 2] not in (".", "e", "E"):
                 i += 1                                           # "1/s"
             elif i >= n:
-                raise _Refused("it ends where a unit is expected", i)
+                raise _Refused("it ends where a unit is expected")
             else:
-                raise _Refused(f"{text[i]!r} at column {i + 1} is not a unit name", i)
+                raise _Refused(f"{text[i]!r} at column {i + 1} is not a unit name")
             expect_factor = False
             continue
         # after a factor: a power, a closing parenthesis, an operator, a space before another factor, or the end
@@ -114,37 +107,38 @@ def _unit_expression(text, i):
         if m:
             power = m.group(2)
             if power is not None and not (len(power) == 1 and 1 <= int(power) <= MAX_POWER):
-                raise _Refused(f"the power {power[:12]} at column {m.start(2) + 1} is not 1 to {MAX_POWER}", m.start(2))
+                raise _Refused(f"the power {power[:12]} at column {m.start(2) + 1} is not 1 to {MAX_POWER}")
             i = m.end()
             if _POWER.match(text, _SPACE.match(text, i).end()):
-                raise _Refused(f"a power of a power at column {i + 1}", i)
+                raise _Refused(f"a power of a power at column {i + 1}")
             continue
         if i >= n:
             if depth:
-                raise _Refused("a parenthesis is not closed", i)
+                raise _Refused("a parenthesis is not closed")
             return i
         c = text[i]
         if c == ")":
             if not depth:
-                raise _Refused(f"')' at column {i + 1} closes nothing", i)
+                raise _Refused(f"')' at column {i + 1} closes nothing")
             depth -= 1
             i += 1
         elif c in "*/·":
             if text.startswith("**", i):
-                raise _Refused(f"'**' at column {i + 1} is not followed by a power 1 to {MAX_POWER}", i)
+                raise _Refused(f"'**' at column {i + 1} is not followed by a power 1 to {MAX_POWER}")
             i += 1
             expect_factor = True
         elif text[i - 1].isspace():
             expect_factor = True                                 # "N m": a product
         else:
-            raise _Refused(f"{c!r} at column {i + 1} cannot follow a unit", i)
+            raise _Refused(f"{c!r} at column {i + 1} cannot follow a unit")
 
 
 def parse_quantity(text):
     """Split a quantity string into its number and its unit expression, or raise ``ValueError``.
 
     Follows the grammar of the module docstring; nothing is evaluated. The unit expression is
-    returned as written (``""`` for none), for pint to read.
+    returned as written (``""`` for none), for pint to read. The ``ValueError``'s message says what
+    was expected (and where the text departs from it), to follow ``key = value: expected``.
 
     Examples
     --------
@@ -153,33 +147,37 @@ def parse_quantity(text):
     >>> parse_quantity("1e400 s")
     Traceback (most recent call last):
     ...
-    ValueError: the number 1e400 is beyond the float range (about 1.8e308)
+    ValueError: a number within the float range (|x| < 1.8e308)
+    >>> parse_quantity("9**9**9 ms")
+    Traceback (most recent call last):
+    ...
+    ValueError: a number and units such as '16 ms' or '0.2967 N*m/A' (unit names joined by *, /, · or spaces, powers ^2 or **-1 up to 9, parentheses at most 3 deep): '*' at column 2 cannot follow the number
     """
     if not isinstance(text, str):
         raise TypeError(f"a quantity string, not {type(text).__name__}")
     if len(text) > MAX_CHARS:
-        raise ValueError(f"it has {len(text)} characters, more than {MAX_CHARS}")
+        raise ValueError(f"a quantity of at most {MAX_CHARS} characters (this one has {len(text)})")
     i = _SPACE.match(text).end()
     m = NUMBER.match(text, i)
     if not m:
         if _NOT_FINITE.match(text, i):
-            raise _NotFinite()
-        raise ValueError("it does not start with a number" if text.strip() else "it is empty")
+            raise ValueError("a finite number")
+        raise ValueError(f"{_GRAMMAR}: {'it does not start with a number' if text.strip() else 'it is empty'}")
     digits = m.group()
     x = float(digits)
     if not math.isfinite(x):
-        raise ValueError(f"the number {digits} is beyond the float range (about 1.8e308)")
-    if x == 0 and re.search(r"[1-9]", digits.partition("e")[0].partition("E")[0]):
-        raise ValueError(f"the number {digits} is too small for a float (it would read as 0)")
+        raise ValueError("a number within the float range (|x| < 1.8e308)")
+    if x == 0 and re.search(r"[1-9]", re.split("[eE]", digits)[0]):
+        raise ValueError(f"0 or a number of at least 1e-308 in size ({digits} would read as 0)")
     start = _SPACE.match(text, m.end()).end()
     if start == len(text):
         return x, ""
     if text[start] in "*/^·)" or text.startswith("**", start):
-        raise ValueError(f"{text[start]!r} at column {start + 1} cannot follow the number")
+        raise ValueError(f"{_GRAMMAR}: {text[start]!r} at column {start + 1} cannot follow the number")
     try:
         end = _unit_expression(text, start)
     except _Refused as e:
-        raise ValueError(e.args[0]) from None
+        raise ValueError(f"{_GRAMMAR}: {e.args[0]}") from None
     return x, text[start:end].rstrip()
 
 
@@ -214,10 +212,8 @@ def quantity(key, value):
         raise ScenarioError(key, value, "a quantity such as '16 ms'")
     try:
         x, units = parse_quantity(value)
-    except _NotFinite:
-        raise ScenarioError(key, value, "a finite number") from None
     except ValueError as e:
-        raise ScenarioError(key, value, f"{_EXPECTED}; here {e}") from None
+        raise ScenarioError(key, value, str(e)) from None
     if not units:
         return ureg.Quantity(x, "")
     try:
@@ -236,7 +232,8 @@ def to_si(key, value, unit):
     """Return ``value`` converted to ``unit`` as a float, or raise naming ``key``.
 
     A bare number, or a string of only a number, is taken to be in ``unit`` already; a string with
-    units must have the dimension of ``unit`` (an angle counts as dimensionless, as in pint).
+    units is converted by pint, so it must have the dimension of ``unit`` (pint counts an angle, like
+    a percentage, as dimensionless: ``"90 deg"`` converts to ``rad``, ``"3 rad"`` is no time).
 
     Examples
     --------
@@ -248,7 +245,7 @@ def to_si(key, value, unit):
     axislab.exceptions.ScenarioError: t = '3 A': expected a quantity in s (dimension [time])
     """
     q = quantity(key, value)
-    if isinstance(value, (int, float)) or q.unitless:
+    if q.units == ureg.dimensionless:  # no units written ("45 %" and "3 rad" have theirs, converted below)
         return _finite(key, value, float(q.magnitude), unit)
     try:
         return _finite(key, value, float(q.to(unit).magnitude), unit)
