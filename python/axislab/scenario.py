@@ -22,8 +22,13 @@ MAX_NESTING = 32
 MAX_INTEGER = 2**63 - 1
 
 # What the nesting scan skips: strings (multi-line first) and comments, whose brackets and dots are text.
-_SKIP = re.compile(r'''"""(?:[^"\\]|\\.|"(?!""))*"{3,5}|\'\'\'(?:[^']|'(?!''))*'{3,5}|"(?:[^"\\\n]|\\.)*"|'[^'\n]*'|\#[^\n]*''',
-                   re.DOTALL)
+_SKIP = re.compile("|".join((
+    r'"""(?:[^"\\]|\\.|"(?!""))*"{3,5}',    # multi-line basic string (up to two quotes may end its text)
+    r"'''(?:[^']|'(?!''))*'{3,5}",          # multi-line literal string
+    r'"(?:[^"\\\n]|\\.)*"',                 # basic string
+    r"'[^'\n]*'",                           # literal string
+    r"\#[^\n]*",                            # comment
+)), re.DOTALL)
 _SEPARATORS = re.compile(r"[=\n,\[\]{}]")
 
 
@@ -69,7 +74,8 @@ def load(path):
     shown = os.fsdecode(os.fspath(path))
     depth, parts = _nesting(text)
     if max(depth, parts) > MAX_NESTING:
-        what = f"arrays and tables here nest {depth} deep" if depth > MAX_NESTING else f"a dotted name here has {parts} parts"
+        what = (f"arrays and tables here nest {depth} deep" if depth > MAX_NESTING
+                else f"a dotted name here has {parts} parts")
         raise ScenarioError("scenario", shown, f"TOML nested at most {MAX_NESTING} deep ({what})")
     try:
         data = tomllib.loads(text)
@@ -157,9 +163,9 @@ class Table:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ScenarioError(self.key(name), value, "a whole number")
         if abs(value) > MAX_INTEGER:
-            raise ScenarioError(self.key(name), value, "a whole number between -(2**63 - 1) and 2**63 - 1",
-                                message=f"{self.key(name)} = an integer of {value.bit_length()} bits: expected a whole "
-                                        "number between -(2**63 - 1) and 2**63 - 1")
+            expected = "a whole number between -(2**63 - 1) and 2**63 - 1"
+            shown = repr(value) if value.bit_length() <= 128 else f"an integer of {value.bit_length()} bits"
+            raise ScenarioError(self.key(name), value, expected, message=f"{self.key(name)} = {shown}: expected {expected}")
         return value
 
     def boolean(self, name, default=...):

@@ -448,7 +448,7 @@ def read(path):
 
     The file is UTF-8, with or without a byte-order mark, read by :func:`axislab.textfile.read_text`:
     a folder, a binary file, bytes that are not UTF-8 (with their line and column) and an empty file
-    (a program with no blocks) raise :class:`~axislab.InputError`.
+    (nothing but white space) raise :class:`~axislab.InputError`.
 
     Examples
     --------

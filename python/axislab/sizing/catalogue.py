@@ -231,7 +231,7 @@ def _floats(where, text):
 def _parse(text, name, skip_incomplete):
     from axislab._validate import number_text
 
-    # lines end at "\n" alone (read_text made them so), not at the form feeds splitlines() also splits at
+    # lines end at "\n" (read_text made every line end so); splitlines() would also split at form feeds
     lines = text.split("\n")
     body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
     if not body:
@@ -248,6 +248,7 @@ def _parse(text, name, skip_incomplete):
     for col in REQUIRED:
         if col not in columns:
             raise InputError(f"{name}:{header_line}", ",".join(columns), f"a header with the column {col}")
+
     def at(lineno, k):  # where a cell is: file:line: name (column j)
         return f"{name}:{lineno}: {k} (column {columns.index(k) + 1})" if k in columns else f"{name}:{lineno}: {k}"
 
