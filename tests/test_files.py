@@ -241,8 +241,10 @@ def test_response_csv_bom_gives_the_same_fit(tmp_path, capsys, monkeypatch):
 
 CSV_HEADER = b"frequency_rad_s,magnitude,phase_deg"
 RESPONSE_BAD = BAD_BYTES + [
-    ("a column twice", lambda good: CSV_HEADER + b",magnitude\n1,2,3,4\n", ["line 1, column 4", "named once", "column 2"]),
-    ("an ignored column twice", lambda good: CSV_HEADER + b",note,note\n1,2,3,a,b\n", ["line 1, column 5", "named once"]),
+    ("a column twice", lambda good: CSV_HEADER + b",magnitude\n1,2,3,4\n",
+     ["line 1, column 4", "named once", "column 2"]),
+    ("an ignored column twice", lambda good: CSV_HEADER + b",note,note\n1,2,3,a,b\n",
+     ["line 1, column 5", "named once"]),
     ("NaN", lambda good: CSV_HEADER + b"\n1,2,3\n2,NaN,4\n", ["line 3, column 2 (magnitude)", "finite"]),
     ("inf", lambda good: CSV_HEADER + b"\n1,2,-inf\n", ["line 2, column 3 (phase_deg)", "finite"]),
     ("1e400", lambda good: CSV_HEADER + b"\n1,2,1e400\n", ["line 2, column 3 (phase_deg)", "finite"]),
@@ -285,7 +287,8 @@ def size_json(capsys, path, folder):
 
 def test_catalogue_bom_gives_the_same_ranking(tmp_path, capsys, monkeypatch):
     outs, names = [], []
-    for name, data in (("plain", CATALOGUE), ("bom", BOM + CATALOGUE), ("crlf", BOM + CATALOGUE.replace(b"\n", b"\r\n"))):
+    for name, data in (("plain", CATALOGUE), ("bom", BOM + CATALOGUE),
+                       ("crlf", BOM + CATALOGUE.replace(b"\n", b"\r\n"))):
         d = tmp_path / name
         d.mkdir()
         (d / "m.csv").write_bytes(data)
@@ -299,7 +302,8 @@ def test_catalogue_bom_gives_the_same_ranking(tmp_path, capsys, monkeypatch):
 
 CAT_HEADER = b"model,peak_torque_Nm,rotor_inertia_kgm2,max_speed_rpm"
 CATALOGUE_BAD = BAD_BYTES + [
-    ("a column twice", lambda good: CAT_HEADER + b",model\nA,1,1e-5,3000,B\n", [":1: column 5", "named once", "column 1"]),
+    ("a column twice", lambda good: CAT_HEADER + b",model\nA,1,1e-5,3000,B\n",
+     [":1: column 5", "named once", "column 1"]),
     ("NaN", lambda good: b"# c\n" + CAT_HEADER + b"\nA,nan,1e-5,3000\n", [":3: peak_torque_Nm (column 2)", "finite"]),
     ("inf", lambda good: CAT_HEADER + b"\nA,1,inf,3000\n", [":2: rotor_inertia_kgm2 (column 3)", "finite"]),
     ("1e400", lambda good: CAT_HEADER + b"\nA,1,1e-5,1e400\n", [":2: max_speed_rpm (column 4)", "finite"]),

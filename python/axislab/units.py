@@ -64,7 +64,7 @@ MAX_PARENS = 3
 #: The largest power of one factor, ``m^9``.
 MAX_POWER = 9
 
-_LETTER = r"[^\W\d_¹²³⁴⁵⁶⁷⁸⁹⁰]"                      # a letter: a word character, not a digit, _ or superscript
+_LETTER = r"[^\W\d_¹²³⁴⁵⁶⁷⁸⁹⁰]"  # a letter: a word character, not a digit, _ or superscript
 _NAME = re.compile(f"(?:{_LETTER}|[°%])(?:{_LETTER}|[0-9_])*")
 _POWER = re.compile(r"(?:\^|\*\*)\s*([+-]?)([0-9]+)|(⁻?)([¹²³⁴⁵⁶⁷⁸⁹])")
 _SPACE = re.compile(r"\s*")
@@ -94,8 +94,8 @@ def _unit_expression(text, i):
             m = _NAME.match(text, i)
             if m:
                 i = m.end()
-            elif text.startswith("1", i) and not text[i + 1:i + 2].isdigit() and text[i + 1:i + 2] not in (".", "e", "E"):
-                i += 1                                           # "1/s"
+            elif text.startswith("1", i) and not (text[i + 1:i + 2].isdigit() or text[i + 1:i + 2] in (".", "e", "E")):
+                i += 1  # "1/s"
             elif i >= n:
                 raise _Refused("it ends where a unit is expected")
             else:
@@ -219,7 +219,8 @@ def quantity(key, value):
     try:
         return ureg.Quantity(x, ureg.parse_units(units))
     except Exception:  # noqa: BLE001 (pint raises several kinds for a name it does not know)
-        raise ScenarioError(key, value, f"a quantity such as '16 ms' with units pint knows ({units!r} is not)") from None
+        raise ScenarioError(key, value,
+                            f"a quantity such as '16 ms' with units pint knows ({units!r} is not)") from None
 
 
 def _finite(key, value, x, unit):
@@ -250,7 +251,8 @@ def to_si(key, value, unit):
     try:
         return _finite(key, value, float(q.to(unit).magnitude), unit)
     except pint.DimensionalityError:
-        raise ScenarioError(key, value, f"a quantity in {unit} (dimension {ureg.Quantity(1, unit).dimensionality})") from None
+        dimension = ureg.Quantity(1, unit).dimensionality
+        raise ScenarioError(key, value, f"a quantity in {unit} (dimension {dimension})") from None
 
 
 def angular_frequency(key, value):
