@@ -383,7 +383,7 @@ def test_read_names_the_file_and_rejects_missing_files(tmp_path):
     f.write_text("G1 X1 F100\n\nG1 X2 G43\n")
     with pytest.raises(GcodeError, match=re.escape(f"{f}:3:7: G43 = unsupported")):
         read(f)
-    with pytest.raises(InputError, match="readable G-code file"):
+    with pytest.raises(InputError, match="existing G-code file"):
         read(tmp_path / "missing.ngc")
     with pytest.raises(InputError):
         parse(b"G1 X1")
