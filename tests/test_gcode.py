@@ -451,3 +451,12 @@ def test_gcode_scenario_reproduces_the_corner_experiment(capsys):
     assert simple["traverse_time_s"] == pytest.approx(0.224)
     assert simple["max_path_error_blu"] == pytest.approx(510.0, abs=0.5)
     assert runs[("part program", "velocity spline")]["status"] == "ok"
+
+
+@pytest.mark.parametrize("text", ["(only a comment)\n", "G0 X1 Y1\n", "G1 X0 Y0 F100\n"])
+def test_a_program_that_moves_nothing_is_refused(text):
+    # It would otherwise run as an empty path and report "ok" (issue 12's report).
+    from axislab.contour.gcode_sample import sample
+
+    with pytest.raises(InputError, match="no move of non-zero length"):
+        sample(parse(text), master_period=0.016, blu_per_mm=533)

@@ -86,12 +86,17 @@ def _filter(t, servo, slave_period):
     designed = [k for k in ("zeta", "phase_lag") if t.has(k)]
     if explicit and designed:
         raise ScenarioError(t.key(explicit[0]), t.raw(explicit[0]), "either Kp, A, B or zeta, phase_lag, not both")
+    # The keys are read (and checked, naming themselves) before the design, whose own errors name a
+    # parameter of design_filter that is then placed in this table.
+    if explicit:
+        values = [t.number(k) for k in ("Kp", "A", "B")]
+    else:
+        zeta, lag = t.number("zeta"), t.quantity("phase_lag", "s", positive=True)
     try:
         if explicit:
-            f = UbcFilter.from_discrete(servo, t.number("Kp"), t.number("A"), t.number("B"), slave_period, method)
+            f = UbcFilter.from_discrete(servo, *values, slave_period, method)
         else:
-            f = design_filter(servo, zeta=t.number("zeta"), phase_lag=t.quantity("phase_lag", "s", positive=True),
-                              slave_period=slave_period, method=method)
+            f = design_filter(servo, zeta=zeta, phase_lag=lag, slave_period=slave_period, method=method)
     except InputError as e:
         raise ScenarioError(t.key(e.key), e.value, e.expected) from None
     t.done()
