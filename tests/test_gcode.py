@@ -456,7 +456,5 @@ def test_gcode_scenario_reproduces_the_corner_experiment(capsys):
 @pytest.mark.parametrize("text", ["(only a comment)\n", "G0 X1 Y1\n", "G1 X0 Y0 F100\n"])
 def test_a_program_that_moves_nothing_is_refused(text):
     # It would otherwise run as an empty path and report "ok" (issue 12's report).
-    from axislab.contour.gcode_sample import sample
-
     with pytest.raises(InputError, match="no move of non-zero length"):
-        sample(parse(text), master_period=0.016, blu_per_mm=533)
+        GcodePath(text, blu_per_mm=533)

@@ -175,10 +175,6 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     _choice("chord_policy", chord_policy, CHORD_POLICIES)
     _choice("steps", steps, STEPS)
     start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids)
-    if not any(m.length > 0 for m in moves):
-        # A program that moves no axis would run as an empty path and report "ok".
-        raise InputError("program", program.source, f"a program that moves the {'/'.join(names)} axes "
-                         "(it has no move of non-zero length)")
     pts, lines = [np.asarray(start, float)[None, :]], [moves[0].line if moves else 0]
     slowed, sag_max = [], 0.0
     for m in moves:
@@ -261,7 +257,11 @@ class GcodePath:
         _choice("path.chord_policy", self.chord_policy, CHORD_POLICIES)
         _choice("path.steps", self.steps, STEPS)
         # Everything that does not need the master period is checked now, before any run.
-        _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids)
+        moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids)[1]
+        if not any(m.length > 0 for m in moves):
+            # A program that moves no axis would run as an empty path and report "ok".
+            raise InputError("program", self.program.source, f"a program that moves the {'/'.join(self.axes)} "
+                             "axes (it has no move of non-zero length beyond its opening rapids)")
 
 
     @classmethod
