@@ -101,22 +101,23 @@ def test_moves_both_ways_with_the_gain_sign_following_direction(pasch):
 def test_fig_40_no_overshoot_until_saturation(pasch):
     # Fig 40's steps on the linear model with the D/A's range: no overshoot and no reversal up to the
     # size where saturation first produces overshoot (between 1600 and 3200 counts here: 1749).
-    study, first = studies.step_size_study(actuator=pasch)
+    study = studies.step_size_study(actuator=pasch)
+    first = study.findings["first_overshooting_size_counts"]
     for row in study.rows:
-        if row["size"] < first:
-            assert row["overshoot_percent"] < 0.5 and not row["velocity_reverses"], row
+        if row["size_counts"] < first:
+            assert row["overshoot_percent"] < 0.5 and not row["reverses"], row
     assert 1600 < first < 3200
-    big = [r for r in study.rows if r["size"] > first]
+    big = [r for r in study.rows if r["size_counts"] > first]
     assert all(r["overshoot_percent"] > 0.5 for r in big)
 
 
 def test_fig_39_sample_period(pasch):
     # Fig 39: 1-4 ms. Up to 3.5 ms the equal-root loop neither overshoots nor reverses; at 4 ms it does.
     s = studies.sample_period_study(actuator=pasch)
-    rows = {r["period"]: r for r in s.rows}
+    rows = {r["period_s"]: r for r in s.rows}
     for T in (1e-3, 2e-3, 3.5e-3):
-        assert rows[T]["overshoot_percent"] < 0.1 and not rows[T]["velocity_reverses"]
-    assert rows[4e-3]["velocity_reverses"]
+        assert rows[T]["overshoot_percent"] < 0.1 and not rows[T]["reverses"]
+    assert rows[4e-3]["reverses"]
 
 
 def test_border_sensitivity_is_measured_and_ranked(pasch):
@@ -124,19 +125,21 @@ def test_border_sensitivity_is_measured_and_ranked(pasch):
     # documented in docs/actuator.md: on the no-reversal border A = B = 3 is *not* the least sensitive.
     s = studies.border_study("no_reversal", actuator=pasch)
     best = studies.least_sensitive(s)
-    assert best["rms_difference"] == min(r["rms_difference"] for r in s.rows)
+    assert best["rms_difference_percent"] == min(r["rms_difference_percent"] for r in s.rows)
     eq = s.rows[-1]
-    assert eq["A"] == pytest.approx(3.0) and eq["rms_difference"] > best["rms_difference"]
-    assert all(np.isfinite(r["rms_difference"]) for r in s.rows)
+    assert eq["A"] == pytest.approx(3.0) and eq["rms_difference_percent"] > best["rms_difference_percent"]
+    assert all(np.isfinite(r["rms_difference_percent"]) for r in s.rows)
+    assert s.findings["least_sensitive"]["A"] == best["A"]
+    assert s.findings["equal_roots_rms_difference_percent"] == eq["rms_difference_percent"]
 
 
 def test_steady_error_does_not_scale_with_step_size(pasch):
     # Fig 46: "the steady state error does not scale up with step size".
     d = studies.disturbance_study(actuator=pasch)
-    errors = [abs(r["final_error"]) for r in d["size"].rows]
+    errors = [abs(r["final_error_counts"]) for r in d["size"].rows]
     assert max(errors) <= 5.0
     # Fig 45: a brake offset that is off moves the final position.
-    off = {r["offset"]: r["final_error"] for r in d["offset"].rows}
+    off = {r["offset_error"]: r["final_error_counts"] for r in d["offset"].rows}
     assert abs(off[-0.1] - off[0.0]) > 1.0
 
 

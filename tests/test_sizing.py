@@ -6,7 +6,6 @@ never from the code under test.
 """
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -556,10 +555,8 @@ def test_vectorised_ranking_matches_one_by_one():
     opts = sz.ball_screw_options([0.005, 0.01, 0.016, 0.02, 0.025, 0.032, 0.04, 0.05])
     for spec, options in ((thesis_spec(), opts), (thesis_spec(), None),
                           (sz.SizingSpec(sz.Load(M_THESIS, force=20.0), sz.Move(0.5, time=0.35)), opts)):
-        t0 = time.perf_counter()
+        # No timing here: benches/bench_sizing.py measures this ranking (aim: under 1 s).
         res = sz.rank_motors(big, spec, options)
-        elapsed = time.perf_counter() - t0
-        assert elapsed < 2.0          # the benchmark aims at < 1 s; leave room for a busy machine
         pos = {x.motor.name: i for i, x in enumerate(res)}
         sample = [big[i] for i in np.random.default_rng(1).choice(1000, 25, replace=False)]
         singles = [sz.rank_motors([m], spec, options)[0] for m in sample]

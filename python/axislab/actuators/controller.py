@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from axislab._validate import non_negative, positive
+from axislab.actuators._checks import flag, non_negative, positive
 from axislab.design import sample_rate
+from axislab.exceptions import InputError
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,13 +55,16 @@ class DigitalController:
     quantize: bool = True
 
     def __post_init__(self):
-        positive("A", self.A)
-        positive("B", self.B)
-        positive("omega", self.omega)
-        positive("period", self.period)
-        non_negative("hold_band", self.hold_band)
+        for key in ("A", "B", "omega", "period"):
+            object.__setattr__(self, key, positive(key, getattr(self, key)))
+        object.__setattr__(self, "hold_band", non_negative("hold_band", self.hold_band))
         if self.hold_current is not None:
-            non_negative("hold_current", self.hold_current)
+            object.__setattr__(self, "hold_current", non_negative("hold_current", self.hold_current))
+        bias = non_negative("bias", self.bias)
+        if bias > 255:
+            raise InputError("bias", bias, "a D/A bias within the 8-bit range 0..255")
+        object.__setattr__(self, "bias", bias)
+        object.__setattr__(self, "quantize", flag("quantize", self.quantize))
 
     def gains(self, actuator):
         """``(K, Kv, Ka)``: eq 50 (corrected: ω³ = K Kc Ke ωn²) and eqs 51-52 for ``actuator``'s

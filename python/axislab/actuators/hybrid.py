@@ -20,10 +20,9 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import control
 import numpy as np
 
-from axislab._validate import finite, non_negative, positive
+from axislab.actuators._checks import flag, non_negative, number, positive
 from axislab.exceptions import InputError
 
 FT_LB = 1.3558179483314004          # N·m per ft·lb
@@ -52,12 +51,12 @@ class AirMotor:
     torques: tuple
 
     def __post_init__(self):
-        s = np.asarray(self.speeds, float)
-        t = np.asarray(self.torques, float)
-        if s.ndim != 1 or s.shape != t.shape or len(s) < 2:
+        if any(isinstance(x, (str, bytes)) or not hasattr(x, "__len__") for x in (self.speeds, self.torques)):
             raise InputError("motor curve", (self.speeds, self.torques), "two equal lists of at least two points")
-        if not (np.all(np.isfinite(s)) and np.all(np.isfinite(t))):
-            raise InputError("motor curve", (self.speeds, self.torques), "finite numbers")
+        if len(self.speeds) != len(self.torques) or len(self.speeds) < 2:
+            raise InputError("motor curve", (self.speeds, self.torques), "two equal lists of at least two points")
+        s = np.array([number(f"motor curve speeds[{i}]", x) for i, x in enumerate(self.speeds)])
+        t = np.array([number(f"motor curve torques[{i}]", x) for i, x in enumerate(self.torques)])
         if s[0] != 0 or np.any(np.diff(s) <= 0):
             raise InputError("motor curve speeds", self.speeds, "strictly increasing speeds starting at 0")
         if t[0] <= 0:
@@ -126,12 +125,14 @@ class ParticleBrake:
     diode: bool = True
 
     def __post_init__(self):
-        positive("brake.max_torque", self.max_torque)
+        object.__setattr__(self, "max_torque", positive("brake.max_torque", self.max_torque))
         if self.saturation_current is not None:
-            positive("brake.saturation_current", self.saturation_current)
-        non_negative("brake.hysteresis", self.hysteresis)
-        positive("brake.max_current", self.max_current)
-        non_negative("brake.coil_time_constant", self.coil_time_constant)
+            object.__setattr__(self, "saturation_current",
+                               positive("brake.saturation_current", self.saturation_current))
+        for key, check in (("hysteresis", non_negative), ("max_current", positive),
+                           ("coil_time_constant", non_negative)):
+            object.__setattr__(self, key, check(f"brake.{key}", getattr(self, key)))
+        object.__setattr__(self, "diode", flag("brake.diode", self.diode))
 
     def torque(self, current):
         """Torque magnitude at ``current`` (no hysteresis) [N·m]."""
@@ -192,14 +193,16 @@ class HybridActuator:
     brake_coulomb: bool = True
 
     def __post_init__(self):
-        positive("inertia", self.inertia)
-        non_negative("damping", self.damping)
-        non_negative("valve_delay", self.valve_delay)
-        non_negative("pressure_time_constant", self.pressure_time_constant)
-        positive("natural_frequency", self.natural_frequency)
-        positive("damping_ratio", self.damping_ratio)
-        finite("velocity_per_count", self.velocity_per_count)
-        positive("counts_per_radian", self.counts_per_radian)
+        if not isinstance(self.motor, AirMotor):
+            raise TypeError(f"motor must be an AirMotor, not {type(self.motor).__name__}")
+        if not isinstance(self.brake, ParticleBrake):
+            raise TypeError(f"brake must be a ParticleBrake, not {type(self.brake).__name__}")
+        for key, check in (("inertia", positive), ("damping", non_negative), ("valve_delay", non_negative),
+                           ("pressure_time_constant", non_negative), ("natural_frequency", positive),
+                           ("damping_ratio", positive), ("velocity_per_count", positive),
+                           ("counts_per_radian", positive)):
+            object.__setattr__(self, key, check(key, getattr(self, key)))
+        object.__setattr__(self, "brake_coulomb", flag("brake_coulomb", self.brake_coulomb))
         if self.brake.full_torque() <= self.motor.torques[0]:
             raise InputError("brake.max_torque", self.brake.max_torque,
                              f"a brake that can hold the motor's stall torque {self.motor.torques[0]:.3g} N·m")
@@ -260,6 +263,8 @@ class HybridActuator:
 
     def velocity_servo(self):
         """The linearised analog loop, D/A count → speed [rad/s], as a python-control transfer function."""
+        import control
+
         J, tau = self.inertia, self.brake.coil_time_constant
         g = self.motor.slope_at_rest() - self.damping
         k = self.brake.slope(self.offset_current())

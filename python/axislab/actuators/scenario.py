@@ -8,19 +8,24 @@ from __future__ import annotations
 
 import dataclasses
 
+from axislab.actuators import _checks as ck
 from axislab.actuators.controller import DigitalController
 from axislab.actuators.hybrid import HP, AirMotor, HybridActuator, ParticleBrake
-from axislab.exceptions import ScenarioError
+from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, check_top_keys, load
 from axislab.units import angular_frequency
 
 TOP_KEYS = {"title", "actuator", "controller", "step", "studies"}
 STUDIES = ("no_reversal_border", "three_real_border", "sample_periods", "step_sizes", "disturbance")
+#: Plant steps per controller sample of a ``[[step]]`` run.
+STEP_SUBSTEPS = 20
 
 
 @dataclasses.dataclass(frozen=True)
 class StepSpec:
-    """One ``[[step]]``: a set-point step and the conditions it runs under."""
+    """One ``[[step]]``: a set-point step [counts] of ``duration`` [s] on the ``model`` (``nonlinear`` or
+    ``linear``), with a constant ``disturbance`` torque [N·m], a relative brake ``offset_error`` and
+    optionally starting from the hold state."""
 
     name: str
     size: float
@@ -33,13 +38,14 @@ class StepSpec:
 
 @dataclasses.dataclass(frozen=True)
 class ActuatorScenario:
-    """A parsed actuator scenario."""
+    """A parsed actuator scenario: the actuator, its controller, the steps to run, the studies to make."""
 
     title: str
     actuator: HybridActuator
     controller: DigitalController
     steps: tuple
     studies: tuple
+    path: str | None = None
 
 
 def _motor(t):
@@ -107,36 +113,112 @@ def _controller(t):
     return DigitalController(**kw)
 
 
-def read(path):
-    """Parse the actuator scenario at ``path``."""
-    data = load(path)
+def _wrap(prefix, fn):
+    """Run ``fn``; an InputError of a model object becomes a ScenarioError keyed under ``prefix``."""
+    try:
+        return fn()
+    except ScenarioError:
+        raise
+    except InputError as e:
+        raise ScenarioError(f"{prefix}.{e.key}" if prefix else e.key, e.value, e.expected) from None
+
+
+def refuse_huge_integers(data, where=""):
+    """Raise ScenarioError for an integer in ``data`` too large to be a float (TOML integers have no
+    bound in Python's reader; ``1e400`` as a float is already refused as infinite).
+
+    Examples
+    --------
+    >>> refuse_huge_integers({"step": [{"size": 10**400}]})
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: step[0].size = '1000...': expected a number of magnitude <= 1e+15
+    """
+    if isinstance(data, dict):
+        for k, v in data.items():
+            refuse_huge_integers(v, f"{where}.{k}" if where else str(k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            refuse_huge_integers(v, f"{where}[{i}]")
+    elif isinstance(data, int) and not isinstance(data, bool) and abs(data) > ck.LARGEST:
+        raise ScenarioError(where, repr(data)[:4] + "..." if len(repr(data)) > 40 else data,
+                            f"a number of magnitude <= {ck.LARGEST:g}")
+
+
+def _step(t, i, controller, names):
+    size = _wrap(t.where, lambda: ck.number("size", t.number("size")))
+    if size == 0:
+        raise ScenarioError(t.key("size"), size, "a step of non-zero size [counts]")
+    model = t.string("model", "nonlinear", choices=("nonlinear", "linear"))
+    default = f"{size:g} counts, {model}"
+    if t.has("name"):
+        name = t.string("name")
+        if name in names:
+            raise ScenarioError(t.key("name"), name, "a name not used by an earlier [[step]]")
+    else:
+        name, k = default, 2
+        while name in names:
+            name, k = f"{default} #{k}", k + 1
+    duration = t.quantity("duration", "s", 0.3, positive=True)
+    _wrap("", lambda: ck.plant_steps(t.key("duration"), max(2.0, duration / controller.period), STEP_SUBSTEPS,
+                                     what=f"{duration:g} s"))
+    disturbance = _wrap(t.where, lambda: ck.number("disturbance", t.quantity("disturbance", "N*m", 0.0)))
+    offset = _wrap(t.where, lambda: ck.number("offset_error", t.number("offset_error", 0.0)))
+    if offset <= -1:
+        raise ScenarioError(t.key("offset_error"), offset, "a relative error > -1 (the offset current stays > 0)")
+    step = StepSpec(name=name, size=size, duration=duration, model=model, disturbance=disturbance,
+                    offset_error=offset, start_holding=t.boolean("start_holding", False))
+    t.done()
+    return step
+
+
+def parse(data, path=None):
+    """Build an :class:`ActuatorScenario` from parsed TOML ``data`` (keys in ``docs/actuator.md``).
+
+    Examples
+    --------
+    >>> s = parse({"controller": {"hold_band": 3}, "step": [{"size": 50}, {"size": 50, "model": "linear"}]})
+    >>> [st.name for st in s.steps], s.controller.hold_band
+    (['50 counts, nonlinear', '50 counts, linear'], 3.0)
+    """
+    if not isinstance(data, dict):
+        raise ScenarioError("scenario", data, "a TOML table")
     check_top_keys(data, TOP_KEYS)
+    refuse_huge_integers(data)
     top = Table(data, "")
-    title = top.string("title", str(path))
-    actuator = _actuator(top.table("actuator", {}))
-    controller = _controller(top.table("controller", {}))
-    steps = []
+    title = top.string("title", str(path) if path is not None else "hybrid actuator")
+    actuator = _wrap("actuator", lambda: _actuator(top.table("actuator", {})))
+    controller = _wrap("controller", lambda: _controller(top.table("controller", {})))
+    steps, names = [], set()
     raw_steps = data.get("step", [{"size": 50}])
     if not isinstance(raw_steps, list):
         raise ScenarioError("step", raw_steps, "a list of [[step]] tables")
     for i, raw in enumerate(raw_steps):
-        t = Table(raw, f"step[{i}]")
-        size = t.number("size")
-        if size == 0:
-            raise ScenarioError(t.key("size"), size, "a step of non-zero size [counts]")
-        model = t.string("model", "nonlinear", choices=("nonlinear", "linear"))
-        steps.append(StepSpec(
-            name=t.string("name", f"{size:g} counts, {model}"), size=size,
-            duration=t.quantity("duration", "s", 0.3, positive=True), model=model,
-            disturbance=t.quantity("disturbance", "N*m", 0.0), offset_error=t.number("offset_error", 0.0),
-            start_holding=t.boolean("start_holding", False)))
-        t.done()
+        step = _step(Table(raw, f"step[{i}]"), i, controller, names)
+        names.add(step.name)
+        steps.append(step)
     studies = top.raw("studies", [])
     if not isinstance(studies, list):
         raise ScenarioError("studies", studies, "a list of study names")
     for i, s in enumerate(studies):
         if s not in STUDIES:
             raise ScenarioError(f"studies[{i}]", s, "one of " + ", ".join(STUDIES))
+        if s in studies[:i]:
+            raise ScenarioError(f"studies[{i}]", s, "a study not listed before")
     top.raw("step", None)
     top.done()
-    return ActuatorScenario(title, actuator, controller, tuple(steps), tuple(studies))
+    return ActuatorScenario(title, actuator, controller, tuple(steps), tuple(studies),
+                            None if path is None else str(path))
+
+
+def read(path):
+    """Parse the actuator scenario at ``path`` (TOML), or raise ScenarioError naming the key.
+
+    Examples
+    --------
+    >>> read("no-such-file.toml")
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: scenario = 'no-such-file.toml': expected an existing TOML file
+    """
+    return parse(load(path), path)

@@ -11,7 +11,8 @@
 - :mod:`~axislab.sizing.spec`, :mod:`~axislab.sizing.checks`, :mod:`~axislab.sizing.rank`: an axis's
   requirements, the checks, and the ranking of a catalogue;
 - :mod:`~axislab.sizing.charts`: Figs 2-12 as matplotlib figures;
-- :mod:`~axislab.sizing.scenario`: the ``axislab size`` TOML file.
+- :mod:`~axislab.sizing.scenario`: the ``axislab size`` TOML file;
+- :mod:`~axislab.sizing.report`: :func:`size_report`, what ``axislab size`` runs.
 
 Units are SI throughout: N·m, kg·m², kg, rad/s, and ``r`` in m/rad (a lead ``p`` per revolution is
 ``r = p/2π``).
@@ -27,6 +28,7 @@ from axislab.sizing.rank import MotorResult, check_motor, rank_motors
 from axislab.sizing.ratio import (dimensionless_acceleration, dimensionless_ratio, figure_of_merit,
                                   max_acceleration, optimal_ratio, optimal_top_speed, payload_acceleration,
                                   payload_peak, peak_acceleration, ratio_band, transmission_inertia_factor)
+from axislab.sizing.report import SizingReport, size_report
 from axislab.sizing.requirements import (MotorRequirements, acceleration_for_fixed_ratio,
                                          fixed_ratio_coefficients, motor_requirements, required_torque,
                                          speed_scale, torque_for_fixed_ratio, torque_scale)
@@ -41,7 +43,8 @@ from axislab.sizing.velocity_limited import (VelocityLimitedMove, dimensionless_
 
 __all__ = [
     "Catalogue", "Check", "FIG6_CASES", "Limits", "Load", "Motor", "MotorRequirements", "MotorResult", "Move",
-    "MoveProfile", "RatioChoice", "SizingSpec", "SkippedRow", "TransmissionOption", "VelocityLimitedMove",
+    "MoveProfile", "RatioChoice", "SizingReport", "SizingSpec", "SkippedRow", "TransmissionOption",
+    "VelocityLimitedMove",
     "acceleration_for_fixed_ratio", "acceleration_with_losses", "ball_screw_options", "belt_options",
     "best_available_ratio", "check_motor", "dimensionless_acceleration", "dimensionless_move_time",
     "dimensionless_ratio", "figure_of_merit", "fixed_ratio_coefficients", "full_speed_distance",
@@ -50,7 +53,7 @@ __all__ = [
     "optimal_ratio", "optimal_ratio_star_for_distance", "optimal_ratio_star_with_losses",
     "optimal_ratio_with_losses", "optimal_top_speed", "payload_acceleration", "payload_peak",
     "peak_acceleration", "rank_motors", "ratio_band", "ratio_options", "reaches_top_speed",
-    "required_torque", "speed_scale", "time_scale", "torque_for_fixed_ratio", "torque_scale",
+    "required_torque", "size_report", "speed_scale", "time_scale", "torque_for_fixed_ratio", "torque_scale",
     "transmission_inertia_factor", "trapezoid", "travel_time", "velocity_limited_move",
     "velocity_limited_ratio", "write_catalogue",
 ]

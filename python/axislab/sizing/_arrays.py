@@ -2,40 +2,126 @@
 
 Every formula of :mod:`axislab.sizing` takes floats or numpy arrays (so that a catalogue can be
 evaluated at once) and returns a float when every input was a scalar.
+
+The domain: every figure (in SI units, or a dimensionless ratio) has a magnitude of at most
+:data:`LARGEST`, and a figure that must be > 0 is at least :data:`SMALLEST`. The formulas multiply up to
+about ten such figures together (``w_max² r (J + M r²) / T``, the squares of torques in the RMS); with
+figures inside ``[1e-15, 1e15]`` every intermediate stays within double precision (about ``1e±308``),
+so no result is a silent infinity, zero or NaN. Any physical machine axis is many decades inside.
+
+Examples
+--------
+>>> positive("mass", 2), positive("mass", np.array([1.0, 2.0]))
+(2.0, array([1., 2.]))
+>>> positive("mass", 10**400)
+Traceback (most recent call last):
+...
+axislab.exceptions.InputError: mass = 1000...: expected a finite number <= 1e+15
 """
+
+import numbers
 
 import numpy as np
 
-from axislab import _validate as v
 from axislab.exceptions import InputError
 
+#: The largest magnitude of any figure the sizing functions accept (SI units).
+LARGEST = 1e15
+#: The smallest figure accepted where a figure must be > 0 (SI units).
+SMALLEST = 1e-15
 
-def _check(key, value, ok, expected, scalar_check):
+
+def _show(value):
+    """A short repr of a bad value (a 400-digit integer is shown by its first digits)."""
+    text = repr(value)
+    return text if len(text) <= 40 else text[:4] + "..."
+
+
+def _scalar(key, value):
+    """``value`` (a real number, not a bool or a string) as a finite float within ±LARGEST, else InputError."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise InputError(key, value, "a number")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise InputError(key, value, f"a finite number <= {LARGEST:g}",
+                         message=f"{key} = {_show(value)}: expected a finite number <= {LARGEST:g}") from None
+    except (TypeError, ValueError):
+        raise InputError(key, value, "a number") from None
+    if not np.isfinite(x):
+        raise InputError(key, x, "a finite number")
+    if abs(x) > LARGEST:
+        raise InputError(key, x, f"a number of magnitude <= {LARGEST:g} (the sizing functions' domain)")
+    return x
+
+
+def _check(key, value, ok, expected):
     if np.ndim(value) == 0 and not isinstance(value, np.ndarray):
-        return scalar_check(key, value)
+        x = _scalar(key, value)
+        if not ok(np.float64(x)):
+            raise InputError(key, x, expected)
+        return x
     try:
         arr = np.asarray(value, dtype=float)
+    except OverflowError:
+        raise InputError(key, _show(value), f"numbers of magnitude <= {LARGEST:g}") from None
     except (TypeError, ValueError):
         raise InputError(key, value, "a number or an array of numbers") from None
-    bad = ~(np.isfinite(arr) & ok(arr))
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.isfinite(arr) & (np.abs(arr) <= LARGEST) & ok(arr))
     if bad.any():
         raise InputError(key, float(arr[bad].flat[0]), expected)
     return arr
 
 
 def positive(key, value):
-    """``value`` as a float (or float array) whose elements are finite and > 0, else InputError."""
-    return _check(key, value, lambda a: a > 0, "finite numbers > 0", v.positive)
+    """``value`` as a float (or float array) whose elements are in ``[SMALLEST, LARGEST]``, else InputError."""
+    return _check(key, value, lambda a: a >= SMALLEST,
+                  f"finite numbers > 0 (between {SMALLEST:g} and {LARGEST:g})")
 
 
 def non_negative(key, value):
-    """``value`` as a float (or float array) whose elements are finite and >= 0, else InputError."""
-    return _check(key, value, lambda a: a >= 0, "finite numbers >= 0", v.non_negative)
+    """``value`` as a float (or float array) whose elements are in ``[0, LARGEST]``, else InputError."""
+    return _check(key, value, lambda a: a >= 0, f"finite numbers >= 0 (at most {LARGEST:g})")
 
 
 def finite(key, value):
-    """``value`` as a float (or float array) whose elements are finite, else InputError."""
-    return _check(key, value, lambda a: np.ones(a.shape, bool), "finite numbers", v.finite)
+    """``value`` as a float (or float array) whose elements are in ``[-LARGEST, LARGEST]``, else InputError."""
+    return _check(key, value, lambda a: np.ones(np.shape(a), bool), f"finite numbers of magnitude <= {LARGEST:g}")
+
+
+def _one(key, value):
+    if np.ndim(value) != 0:
+        raise InputError(key, value, "one number (not a list or an array)")
+    return value.item() if isinstance(value, np.ndarray) else value
+
+
+def positive_number(key, value):
+    """One number in ``[SMALLEST, LARGEST]`` as a float (the model objects' fields), else InputError."""
+    return positive(key, _one(key, value))
+
+
+def non_negative_number(key, value):
+    """One number in ``[0, LARGEST]`` as a float, else InputError."""
+    return non_negative(key, _one(key, value))
+
+
+def optional_positive(key, value):
+    """``None``, or one number checked by :func:`positive_number`."""
+    return None if value is None else positive_number(key, value)
+
+
+def count(key, value, largest, what):
+    """``value`` as an int ``1 <= value <= largest``: a wrong type is a TypeError, a count out of range
+    an InputError saying what it would need."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{key} must be a whole number, not {type(value).__name__}")
+    n = int(value)
+    if n < 1:
+        raise InputError(key, n, f"a count >= 1 of {what}")
+    if n > largest:
+        raise InputError(key, _show(n), f"at most {largest:,} {what}")
+    return n
 
 
 def out(x):

@@ -40,17 +40,23 @@ import functools
 import importlib.resources
 import io
 import math
+import numbers
 import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from axislab.exceptions import InputError
+from axislab.sizing import _arrays as c
 
 __all__ = ["Motor", "Catalogue", "SkippedRow", "load_catalogue", "write_catalogue", "jittered_catalogue",
-           "COLUMNS"]
+           "COLUMNS", "MAX_MOTORS"]
 
 RPM = 2 * math.pi / 60
+#: The most motors one catalogue holds: each motor is a Python object of about 1 kB and a ranking
+#: keeps a result of a few kB per motor, so this bounds a ranking at a few hundred MB. Makers'
+#: catalogues have hundreds to a few thousand motors.
+MAX_MOTORS = 100_000
 REQUIRED = ("model", "peak_torque_Nm", "rotor_inertia_kgm2", "max_speed_rpm")
 NUMERIC = ("rated_torque_Nm", "peak_torque_Nm", "rotor_inertia_kgm2", "rated_speed_rpm", "max_speed_rpm",
            "torque_constant_NmA", "resistance_ohm", "rated_current_A")
@@ -110,6 +116,28 @@ class Motor:
     rated_current: float | None = None
     curve_speed: tuple | None = None
     curve_torque: tuple | None = None
+
+    def __post_init__(self):
+        for k in ("name", "family", "source"):
+            if not isinstance(getattr(self, k), str):
+                raise TypeError(f"Motor.{k} must be a str, not {type(getattr(self, k)).__name__}")
+        for k in ("peak_torque", "rotor_inertia", "max_speed"):
+            object.__setattr__(self, k, c.positive_number(f"{self.name}: {k}", getattr(self, k)))
+        for k in ("continuous_torque", "torque_constant", "resistance", "rated_speed", "rated_current"):
+            object.__setattr__(self, k, c.optional_positive(f"{self.name}: {k}", getattr(self, k)))
+        if (self.curve_speed is None) != (self.curve_torque is None):
+            raise InputError(f"{self.name}: curve_torque", self.curve_torque,
+                             "a torque-speed curve with both speeds and torques, or neither")
+        if self.curve_speed is not None:
+            sp = c.non_negative(f"{self.name}: curve_speed", np.asarray(self.curve_speed, dtype=object))
+            tq = c.positive(f"{self.name}: curve_torque", np.asarray(self.curve_torque, dtype=object))
+            if sp.ndim != 1 or sp.shape != tq.shape or len(sp) < 2:
+                raise InputError(f"{self.name}: curve_torque", self.curve_torque,
+                                 f"as many torques as curve speeds ({np.size(sp)}), at least 2")
+            if np.any(np.diff(sp) <= 0):
+                raise InputError(f"{self.name}: curve_speed", self.curve_speed, "speeds in increasing order")
+            object.__setattr__(self, "curve_speed", tuple(map(float, sp)))
+            object.__setattr__(self, "curve_torque", tuple(map(float, tq)))
 
     @property
     def figure_of_merit(self):
@@ -171,6 +199,11 @@ class Catalogue:
 
     def __init__(self, motors, skipped=(), path=None):
         self.motors = tuple(motors)
+        for i, m in enumerate(self.motors):
+            if not isinstance(m, Motor):
+                raise TypeError(f"catalogue[{i}] must be a Motor, not {type(m).__name__}")
+        if len(self.motors) > MAX_MOTORS:
+            raise InputError("catalogue", f"{len(self.motors):,} motors", f"at most {MAX_MOTORS:,} motors")
         self.skipped = tuple(skipped)
         self.path = path
 
@@ -393,10 +426,18 @@ def jittered_catalogue(catalogue, n, *, spread=0.2, seed=0):
     >>> len(cat), cat[0].name.endswith("#0")
     (50, True)
     """
+    n = c.count("n", n, MAX_MOTORS, "motors")
+    spread = c.non_negative_number("spread", spread)
+    if spread > 2:
+        raise InputError("spread", spread, "a spread <= 2 (a factor exp(2 N(0, 1)) already spans 1e-5 to 1e5)")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise TypeError(f"seed must be a whole number >= 0, not {seed!r}")
+    base = list(catalogue.motors if isinstance(catalogue, Catalogue) else Catalogue(catalogue).motors)
+    if not base:
+        raise InputError("catalogue", "no motors", "at least one motor to draw from")
     rng = np.random.default_rng(seed)
-    base = list(catalogue)
-    picks = rng.integers(0, len(base), size=int(n))
-    factors = np.exp(spread * rng.standard_normal((int(n), 6)))
+    picks = rng.integers(0, len(base), size=n)
+    factors = np.exp(spread * rng.standard_normal((n, 6)))
     out = []
     for i, (k, f) in enumerate(zip(picks, factors)):
         m = base[k]

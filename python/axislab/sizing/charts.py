@@ -16,7 +16,7 @@ from axislab.sizing.spec import G
 
 __all__ = ["fig2_acceleration", "fig3_catalogue", "fig4_transmission_inertia", "fig5_payload",
            "fig6_generalised_impedance", "fig7_requirements", "fig8_fixed_ratio", "fig10_ratio_vs_distance",
-           "fig11_time_vs_distance", "fig12_velocity_limited", "ratio_choice_chart"]
+           "fig11_time_vs_distance", "fig12_velocity_limited", "ratio_choice_chart", "size_figures"]
 
 _RSTAR = np.geomspace(0.1, 10, 400)
 
@@ -327,3 +327,44 @@ def fig12_velocity_limited(catalogue, mass, distance, times=None, highlight=()):
     ax.set_ylim(0, ymax)
     ax.legend(fontsize=7)
     return fig
+
+
+def size_figures(scenario, results, highlight=5):
+    """The figures of ``axislab size --out``: Fig 3 and Fig 12 for the scenario's load, and the ratio choice.
+
+    ``fig3-catalogue``: the catalogue on Fig 3 with lines of constant acceleration for the scenario's
+    mass and eq 7's line for its top speed at the best motor's speed limit; ``fig12-velocity-limited``:
+    Fig 12 for its mass and distance; ``ratio-choice``: Fig 2 with the first eight motors' chosen ``r*``
+    (:func:`ratio_choice_chart`). The first ``highlight`` motors are labelled.
+
+    Parameters
+    ----------
+    scenario : SizingScenario
+        From :func:`axislab.sizing.scenario.read`.
+    results : list of MotorResult
+        Ranked, best first (:func:`~axislab.sizing.rank_motors`).
+    highlight : int
+        How many of the first motors to label.
+
+    Returns
+    -------
+    dict
+        ``{name: Figure}``.
+
+    Examples
+    --------
+    >>> from axislab.sizing import rank_motors, scenario as sc
+    >>> s = sc.parse({"load": {"mass": "60 lb"}, "move": {"distance": "0.5 m", "time": "0.3 s"}})
+    >>> sorted(size_figures(s, rank_motors(s.catalogue, s.spec, s.options)))
+    ['fig12-velocity-limited', 'fig3-catalogue', 'ratio-choice']
+    """
+    sp = scenario.spec
+    top = [r.motor.name for r in results[:highlight]]
+    speeds = [sp.move.speed] if sp.move.speed else None
+    w = results[0].motor.max_speed if results else None
+    return {
+        "fig3-catalogue": fig3_catalogue(scenario.catalogue, sp.load.mass, top_speeds=speeds, w_max=w, highlight=top),
+        "fig12-velocity-limited": fig12_velocity_limited(scenario.catalogue, sp.load.mass, sp.move.distance,
+                                                         highlight=top),
+        "ratio-choice": ratio_choice_chart(results),
+    }

@@ -26,20 +26,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from axislab.exceptions import InputError
+from axislab.results import Result
+from axislab.sizing import _arrays as ca
 from axislab.sizing.catalogue import Catalogue, Motor
-from axislab.sizing.checks import Check, Context, evaluate
+from axislab.sizing.checks import RAMP_FRACTIONS, Check, Context, evaluate
 from axislab.sizing.spec import G, MoveProfile, SizingSpec
-from axislab.sizing.transmission import TransmissionOption
+from axislab.sizing.transmission import MAX_OPTIONS, TransmissionOption
 
 __all__ = ["MotorResult", "rank_motors", "check_motor"]
 
 _UNITS = {"peak_torque": "N*m", "rms_torque": "N*m", "speed": "rad/s", "inertia_ratio": "",
           "dissipation": "W", "move_time": "s"}
 _RPM = 60 / (2 * math.pi)
+_SCAN = 33                    # log-spaced ratios of the continuous scan
+#: Motors are evaluated in chunks of at most this many grid points (motors × options × ramp fractions):
+#: a chunk's temporaries then take some tens of MB.
+GRID_BUDGET = 500_000
 
 
-@dataclass(frozen=True)
-class MotorResult:
+@dataclass(frozen=True, eq=False)
+class MotorResult(Result):
     """One motor at its chosen ratio, with its checks.
 
     Attributes
@@ -50,9 +56,10 @@ class MotorResult:
     option : TransmissionOption or None
         The chosen option (``None`` for a continuous ratio).
     ratio, r_prime, r_star : float
-        Chosen ``r`` [m/rad], ``r' = sqrt(J/M)`` with every inertia at the motor, and ``r/r'``.
+        Chosen ``r`` [m/rad], ``r' = sqrt(J/M)`` with every inertia at the motor (Pasch 1984, eq 2),
+        and ``r/r'`` (eq 3).
     a_star : float
-        ``2/(r* + 1/r*)`` (eqs 3-5): acceleration kept against ``r'`` (for a pure inertia).
+        ``2/(r* + 1/r*)`` (Pasch 1984, eqs 3-5): acceleration kept against ``r'`` (for a pure inertia).
     acceleration : float
         Achievable acceleration at this ratio [m/s²] (eq 10 at the move's peak speed; in time mode the
         fastest move's).
@@ -71,12 +78,19 @@ class MotorResult:
     mode : str
         ``"acceleration"`` or ``"time"``.
 
+    A motor that fails a check is a ranking outcome, not a failed run: its ``status`` is
+    ``"infeasible"`` (``"ok"`` when feasible), and :func:`~axislab.sizing.size_report` is ok as long as
+    one motor is feasible.
+
     Examples
     --------
     >>> from axislab.sizing import Motor, SizingSpec, Load, Move
     >>> res = check_motor(Motor("m", "", 10.0, 3.0, 1e-4, 600.0), SizingSpec(Load(10.0), Move(0.5, time=0.4)), 0.005)
-    >>> res.feasible, res.mode, round(res.move_time, 4)
-    (True, 'time', 0.1877)
+    >>> res.status, res.mode, round(res.move_time, 4)
+    ('ok', 'time', 0.1877)
+    >>> d = res.to_dict()
+    >>> d["motor"], round(d["r_star"], 3), round(d["speed_use_percent"], 1)
+    ('m', 1.581, 62.2)
     """
 
     rank: int
@@ -95,6 +109,16 @@ class MotorResult:
     reasons: tuple
     mode: str
 
+    @property
+    def name(self):
+        """The motor's name (figure keys and file names)."""
+        return self.motor.name
+
+    @property
+    def status(self):
+        """``"ok"`` if every check passes, else ``"infeasible"`` (the reasons say why)."""
+        return "ok" if self.feasible else "infeasible"
+
     def check(self, name):
         """The :class:`Check` called ``name``.
 
@@ -111,49 +135,70 @@ class MotorResult:
                 return c
         raise KeyError(name)
 
-    def summary(self):
-        """A flat dict for tables and JSON (SI units unless the key says otherwise).
+    def _use_percent(self, name):
+        u = self.check(name).use
+        return None if u is None else 100.0 * u
 
-        Examples
-        --------
-        >>> from axislab.sizing import Motor, SizingSpec, Load, Move
-        >>> spec = SizingSpec(Load(10.0), Move(0.5, time=0.4))
-        >>> res = check_motor(Motor("m", "", 10.0, 3.0, 1e-4, 600.0), spec, 0.005)
-        >>> s = res.summary()
-        >>> s["motor"], s["feasible"], round(s["r_star"], 3)
-        ('m', True, 1.581)
+    @property
+    def option_label(self):
+        """The chosen transmission as text: ``"lead 40 mm"``, or ``"r = 3.183 mm/rad"`` (continuous)."""
+        return self.option.label if self.option else f"r = {self.ratio * 1e3:.4g} mm/rad"
+
+    def to_dict(self):
+        """The motor's ranking as a JSON-ready dict (unit suffixes of :data:`axislab.results.UNIT_SUFFIXES`).
+
+        Keys: ``rank``, ``motor``, ``family``, ``status`` (``ok`` or ``infeasible``), ``mode``,
+        ``option``, ``ratio_m_per_rad``, ``lead_mm`` (ball screws and continuous ratios, else ``None``),
+        ``r_prime_m_per_rad``, ``r_star``, ``a_star``, ``acceleration_m_s2``, ``acceleration_g``,
+        ``move_time_s``, ``cycle_time_s``, ``peak_torque_nm``, ``peak_torque_use_percent``,
+        ``rms_torque_nm``, ``rms_torque_use_percent``, ``motor_speed_rpm``, ``speed_use_percent``,
+        ``inertia_ratio``, ``dissipation_w``, ``profile`` (``acceleration_m_s2``, ``peak_speed_m_s``,
+        ``accel_time_s``, ``cruise_time_s``, ``move_time_s``, ``triangular``), ``feasible``, ``reasons``
+        and ``checks`` (``name``, ``required``, ``limit``, ``unit``, ``passed``, ``use_percent``). A use
+        is required over available in percent; unknown values are ``None``.
         """
         opt = self.option
-        u = lambda n: self.check(n).use  # noqa: E731
-        out = {
-            "motor": self.motor.name, "family": self.motor.family, "rank": self.rank,
-            "option": opt.label if opt else f"r = {self.ratio * 1e3:.4g} mm/rad",
+        p = self.profile
+        return {
+            "rank": self.rank, "motor": self.motor.name, "family": self.motor.family, "status": self.status,
+            "mode": self.mode, "option": self.option_label,
             "ratio_m_per_rad": self.ratio,
             "lead_mm": self.ratio * 2 * math.pi * 1e3 if (opt is None or opt.kind == "ball_screw") else None,
             "r_prime_m_per_rad": self.r_prime, "r_star": self.r_star, "a_star": self.a_star,
             "acceleration_m_s2": self.acceleration, "acceleration_g": self.acceleration / G,
             "move_time_s": self.move_time, "cycle_time_s": self.cycle_time,
-            "peak_torque_Nm": self.check("peak_torque").required, "peak_torque_use": u("peak_torque"),
-            "rms_torque_Nm": self.check("rms_torque").required, "rms_torque_use": u("rms_torque"),
-            "motor_speed_rpm": self.check("speed").required * _RPM, "speed_use": u("speed"),
+            "peak_torque_nm": self.check("peak_torque").required,
+            "peak_torque_use_percent": self._use_percent("peak_torque"),
+            "rms_torque_nm": self.check("rms_torque").required,
+            "rms_torque_use_percent": self._use_percent("rms_torque"),
+            "motor_speed_rpm": self.check("speed").required * _RPM, "speed_use_percent": self._use_percent("speed"),
             "inertia_ratio": self.check("inertia_ratio").required,
-            "dissipation_W": self.check("dissipation").required,
-            "profile": {"acceleration_m_s2": self.profile.acceleration, "peak_speed_m_s": self.profile.peak_speed,
-                        "move_time_s": self.profile.move_time, "triangular": self.profile.triangular},
+            "dissipation_w": self.check("dissipation").required,
+            "profile": {"acceleration_m_s2": p.acceleration, "peak_speed_m_s": p.peak_speed,
+                        "accel_time_s": p.accel_time, "cruise_time_s": p.cruise_time,
+                        "move_time_s": p.move_time, "triangular": p.triangular},
             "feasible": self.feasible, "reasons": list(self.reasons),
             "checks": [{"name": c.name, "required": c.required, "limit": c.limit, "unit": c.unit,
-                        "passed": c.passed, "use": c.use} for c in self.checks],
+                        "passed": c.passed, "use_percent": None if c.use is None else 100.0 * c.use}
+                       for c in self.checks],
         }
-        return out
+
+    def table(self):
+        """The motor as a one-row table (the columns of ``axislab size``), with its reasons if infeasible."""
+        from axislab.sizing.report import motor_table
+
+        text = motor_table([self])
+        return text if self.feasible else text + "\n  " + "; ".join(self.reasons)
 
 
 def _as_catalogue(catalogue):
-    if isinstance(catalogue, Catalogue):
-        return catalogue
-    motors = list(catalogue)
-    if not motors or not all(isinstance(m, Motor) for m in motors):
-        raise InputError("catalogue", catalogue, "a Catalogue or a non-empty sequence of Motor")
-    return Catalogue(motors)
+    if not isinstance(catalogue, Catalogue):
+        if isinstance(catalogue, (str, bytes)) or not hasattr(catalogue, "__iter__"):
+            raise TypeError(f"catalogue must be a Catalogue or a sequence of Motor, not {type(catalogue).__name__}")
+        catalogue = Catalogue(list(catalogue))
+    if not len(catalogue):
+        raise InputError("catalogue", "no motors", "a Catalogue or a non-empty sequence of Motor")
+    return catalogue
 
 
 def _golden_max(f, lo, hi, iters=60):
@@ -185,11 +230,11 @@ def _optimal_ratios(ctx):
         d_star = ctx.move.distance * Tpk * math.sqrt(ctx.M) / (2 * ctx.wmax ** 2 * J0 ** 1.5)
         lo, hi = rp / 30, 30 * rp * np.maximum(1.0, np.cbrt(d_star))
     f = lambda x: ctx.objective(np.exp(x), 0.0)  # noqa: E731
-    grid = np.log(lo) + (np.log(hi) - np.log(lo)) * np.linspace(0, 1, 33)[None, :]
+    grid = np.log(lo) + (np.log(hi) - np.log(lo)) * np.linspace(0, 1, _SCAN)[None, :]
     vals = np.nan_to_num(ctx.objective(np.exp(grid), 0.0), nan=-np.inf)
     i = np.argmax(vals, axis=1)
     left = np.take_along_axis(grid, np.maximum(i - 1, 0)[:, None], 1)
-    right = np.take_along_axis(grid, np.minimum(i + 1, 32)[:, None], 1)
+    right = np.take_along_axis(grid, np.minimum(i + 1, _SCAN - 1)[:, None], 1)
     x = _golden_max(lambda z: np.nan_to_num(f(z), nan=-np.inf), left, right)
     best_grid = np.take_along_axis(grid, i[:, None], 1)
     # Keep the scan's point if the search somehow ended lower (a plateau of -inf, say).
@@ -235,7 +280,7 @@ def _reason(c):
     return f"fastest move {c.required:.4g} s > {c.limit:.4g} s"
 
 
-def _results(ctx, cat, picked, options, idx, spec):
+def _results(cat, picked, options, idx, spec):
     lim, mv = spec.limits, spec.move
     n = len(cat)
     order_obj = np.nan_to_num(picked["objective"], nan=-np.inf)
@@ -300,14 +345,45 @@ def rank_motors(catalogue, spec, options=None):
     (True, 'lead 40 mm')
     """
     if not isinstance(spec, SizingSpec):
-        raise InputError("spec", spec, "a SizingSpec")
+        raise TypeError(f"spec must be a SizingSpec, not {type(spec).__name__}")
     cat = _as_catalogue(catalogue)
-    ctx = Context(list(cat), cat.arrays(), spec)
-    n = len(cat)
     if options is not None:
+        if isinstance(options, (str, bytes, TransmissionOption)) or not hasattr(options, "__iter__"):
+            raise TypeError(f"options must be a list of TransmissionOption, not {type(options).__name__}")
         options = list(options)
-        if not options or not all(isinstance(o, TransmissionOption) for o in options):
-            raise InputError("options", options, "a non-empty list of TransmissionOption")
+        if not options:
+            raise InputError("options", options, "a non-empty list of TransmissionOption (or None: any ratio)")
+        if len(options) > MAX_OPTIONS:
+            raise InputError("options", f"{len(options):,} options", f"at most {MAX_OPTIONS:,} options")
+        for i, o in enumerate(options):
+            if not isinstance(o, TransmissionOption):
+                raise TypeError(f"options[{i}] must be a TransmissionOption, not {type(o).__name__}")
+    # Evaluate a chunk of motors at a time, so that memory stays bounded whatever the catalogue's size.
+    per_motor = max(_SCAN, len(options) if options else 1) * (len(RAMP_FRACTIONS) if spec.move.mode == "time" else 1)
+    chunk = max(1, GRID_BUDGET // per_motor)
+    arrays = cat.arrays()
+    picked, idx = [], []
+    try:
+        with np.errstate(over="raise"):
+            for a in range(0, len(cat), chunk):
+                b = min(a + chunk, len(cat))
+                ctx = Context(list(cat.motors[a:b]), {k: v[a:b] for k, v in arrays.items()}, spec)
+                p, j = _evaluate_chunk(ctx, options)
+                picked.append(p)
+                idx.append(j)
+    except FloatingPointError as e:
+        # Each figure is within the domain (axislab.sizing._arrays), but their combination is not.
+        raise InputError("spec", "the load, the move and the motors' figures together",
+                         f"figures whose products stay within double precision (the checks overflowed: {e})") from None
+    merged = {k: ({n: np.concatenate([p[k][n] for p in picked]) for n in picked[0][k]} if isinstance(picked[0][k], dict)
+                  else np.concatenate([p[k] for p in picked])) for k in picked[0]}
+    return _results(cat, merged, options, np.concatenate(idx), spec)
+
+
+def _evaluate_chunk(ctx, options):
+    """The picked figures and the chosen option's index of every motor of ``ctx``."""
+    n = len(ctx.motors)
+    if options is not None:
         r = np.broadcast_to(np.array([[o.ratio for o in options]]), (n, len(options)))
         Js = np.array([[o.inertia for o in options]])
         ev = evaluate(ctx, r, Js)
@@ -315,7 +391,7 @@ def rank_motors(catalogue, spec, options=None):
     else:
         ev = evaluate(ctx, _optimal_ratios(ctx), 0.0)
         idx = np.zeros(n, dtype=int)
-    return _results(ctx, cat, _pick(ev, idx), options, idx, spec)
+    return _pick(ev, idx), idx
 
 
 def check_motor(motor, spec, ratio, *, transmission_inertia=0.0):
@@ -343,10 +419,14 @@ def check_motor(motor, spec, ratio, *, transmission_inertia=0.0):
     >>> res.feasible, round(res.check("peak_torque").required, 2)
     (True, 3.66)
     """
+    if not isinstance(motor, Motor):
+        raise TypeError(f"motor must be a Motor, not {type(motor).__name__}")
     if not isinstance(spec, SizingSpec):
-        raise InputError("spec", spec, "a SizingSpec")
-    option = ratio if isinstance(ratio, TransmissionOption) else TransmissionOption(
-        float(ratio), float(transmission_inertia), f"r = {float(ratio) * 1e3:.4g} mm/rad")
-    if not (option.ratio > 0 and math.isfinite(option.ratio)):
-        raise InputError("ratio", option.ratio, "a ratio > 0")
+        raise TypeError(f"spec must be a SizingSpec, not {type(spec).__name__}")
+    if isinstance(ratio, TransmissionOption):
+        option = ratio
+    else:
+        r = ca.positive_number("ratio", ratio)
+        option = TransmissionOption(r, ca.non_negative_number("transmission_inertia", transmission_inertia),
+                                    f"r = {r * 1e3:.4g} mm/rad")
     return rank_motors(Catalogue([motor]), spec, [option])[0]

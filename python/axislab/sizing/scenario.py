@@ -43,11 +43,12 @@ from dataclasses import dataclass
 from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, check_top_keys, load
 from axislab.sizing import transmission as tr
+from axislab.sizing._arrays import LARGEST
 from axislab.sizing.catalogue import Catalogue, load_catalogue
 from axislab.sizing.spec import G, Limits, Load, Move, SizingSpec
 from axislab.units import to_si
 
-__all__ = ["SizingScenario", "read", "parse"]
+__all__ = ["SizingScenario", "read", "parse", "refuse_huge_integers"]
 
 TOP_KEYS = ("title", "load", "move", "transmission", "limits", "catalogue")
 KINDS = ("ball_screw", "belt", "ratio", "continuous")
@@ -95,14 +96,15 @@ def _acceleration(t, name):
     return to_si(t.key(name), value, "m/s^2")
 
 
-def _wrap(fn):
-    """Run ``fn``; re-raise an InputError from the model objects as a ScenarioError with its key."""
+def _wrap(fn, prefix=""):
+    """Run ``fn``; re-raise an InputError from the model objects as a ScenarioError with its key
+    (under ``prefix``, the table's dotted name)."""
     try:
         return fn()
     except ScenarioError:
         raise
     except InputError as e:
-        raise ScenarioError(e.key, e.value, e.expected) from None
+        raise ScenarioError(f"{prefix}.{e.key}" if prefix else e.key, e.value, e.expected) from None
 
 
 def _options(t, kind):
@@ -122,7 +124,29 @@ def _options(t, kind):
             if x < 0:
                 raise ScenarioError(f"{t.key('inertias')}[{i}]", t.data["inertias"][i], "a quantity >= 0 kg*m^2")
     make = {"ball_screw": tr.ball_screw_options, "belt": tr.belt_options, "ratio": tr.ratio_options}[kind]
-    return make(values, inertias)
+    return _wrap(lambda: make(values, inertias), t.where)
+
+
+def refuse_huge_integers(data, where=""):
+    """Raise ScenarioError for an integer in ``data`` beyond the sizing domain (Python's TOML reader
+    gives integers of any size, which no float can hold).
+
+    Examples
+    --------
+    >>> refuse_huge_integers({"load": {"mass": 10**400}})
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: load.mass = '1000...': expected a number of magnitude <= 1e+15
+    """
+    if isinstance(data, dict):
+        for k, v in data.items():
+            refuse_huge_integers(v, f"{where}.{k}" if where else str(k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            refuse_huge_integers(v, f"{where}[{i}]")
+    elif isinstance(data, int) and not isinstance(data, bool) and abs(data) > LARGEST:
+        raise ScenarioError(where, repr(data)[:4] + "..." if len(repr(data)) > 40 else data,
+                            f"a number of magnitude <= {LARGEST:g}")
 
 
 def parse(data, path=None):
@@ -136,8 +160,10 @@ def parse(data, path=None):
     >>> round(s.spec.load.mass, 3), round(s.spec.move.acceleration, 3), [o.label for o in s.options]
     (27.216, 24.517, ['lead 10 mm', 'lead 20 mm'])
     """
-    if isinstance(data, dict):
-        check_top_keys(data, TOP_KEYS)
+    if not isinstance(data, dict):
+        raise ScenarioError("scenario", data, "a TOML table")
+    check_top_keys(data, TOP_KEYS)
+    refuse_huge_integers(data)
     top = Table(data, "")
     title = top.string("title", "") if top.has("title") else ""
     lt = top.table("load")

@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from axislab import _validate as v
 from axislab.exceptions import InputError
+from axislab.sizing import _arrays as c
 
 __all__ = ["Load", "Move", "Limits", "SizingSpec", "MoveProfile", "trapezoid"]
 
@@ -57,9 +57,9 @@ class Load:
     damping: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", v.positive("load.mass", self.mass))
+        object.__setattr__(self, "mass", c.positive_number("load.mass", self.mass))
         for k in ("motor_side_inertia", "static_torque", "viscous_torque", "force", "damping"):
-            object.__setattr__(self, k, v.non_negative(f"load.{k}", getattr(self, k)))
+            object.__setattr__(self, k, c.non_negative_number(f"load.{k}", getattr(self, k)))
 
 
 @dataclass(frozen=True)
@@ -120,9 +120,9 @@ def trapezoid(distance, acceleration, speed):
     >>> trapezoid(0.1, 24.5, 2.0).triangular
     True
     """
-    d = v.positive("move.distance", distance)
-    a = v.positive("move.acceleration", acceleration)
-    s = v.positive("move.speed", speed)
+    d = c.positive_number("move.distance", distance)
+    a = c.positive_number("move.acceleration", acceleration)
+    s = c.positive_number("move.speed", speed)
     if s * s >= a * d:
         vp = math.sqrt(a * d)
         return MoveProfile(d, a, vp, vp / a, 0.0, s * s > a * d)
@@ -162,23 +162,23 @@ class Move:
     duty_cycle: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "distance", v.positive("move.distance", self.distance))
+        object.__setattr__(self, "distance", c.positive_number("move.distance", self.distance))
         given = (self.acceleration is not None, self.speed is not None)
         if self.time is not None:
             if any(given):
                 raise InputError("move.time", self.time, "either time or acceleration and speed, not both")
-            object.__setattr__(self, "time", v.positive("move.time", self.time))
+            object.__setattr__(self, "time", c.positive_number("move.time", self.time))
         elif not all(given):
             missing = "move.acceleration" if not given[0] else "move.speed"
             raise InputError(missing, "missing", "acceleration and speed (or time) for the move")
         else:
-            object.__setattr__(self, "acceleration", v.positive("move.acceleration", self.acceleration))
-            object.__setattr__(self, "speed", v.positive("move.speed", self.speed))
-        object.__setattr__(self, "dwell", v.non_negative("move.dwell", self.dwell))
+            object.__setattr__(self, "acceleration", c.positive_number("move.acceleration", self.acceleration))
+            object.__setattr__(self, "speed", c.positive_number("move.speed", self.speed))
+        object.__setattr__(self, "dwell", c.non_negative_number("move.dwell", self.dwell))
         if self.duty_cycle is not None:
             if self.dwell:
                 raise InputError("move.duty_cycle", self.duty_cycle, "either dwell or duty_cycle, not both")
-            dc = v.positive("move.duty_cycle", self.duty_cycle)
+            dc = c.positive_number("move.duty_cycle", self.duty_cycle)
             if dc > 1:
                 raise InputError("move.duty_cycle", dc, "a fraction 0 < duty_cycle <= 1")
             object.__setattr__(self, "duty_cycle", dc)
@@ -235,9 +235,9 @@ class Limits:
     max_dissipation: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "max_inertia_ratio", v.positive("limits.inertia_ratio", self.max_inertia_ratio))
+        object.__setattr__(self, "max_inertia_ratio", c.positive_number("limits.inertia_ratio", self.max_inertia_ratio))
         if self.max_dissipation is not None:
-            object.__setattr__(self, "max_dissipation", v.positive("limits.dissipation", self.max_dissipation))
+            object.__setattr__(self, "max_dissipation", c.positive_number("limits.dissipation", self.max_dissipation))
 
 
 @dataclass(frozen=True)
@@ -254,3 +254,8 @@ class SizingSpec:
     load: Load
     move: Move
     limits: Limits = Limits()
+
+    def __post_init__(self):
+        for name, kind in (("load", Load), ("move", Move), ("limits", Limits)):
+            if not isinstance(getattr(self, name), kind):
+                raise TypeError(f"SizingSpec.{name} must be a {kind.__name__}, not {type(getattr(self, name)).__name__}")

@@ -15,12 +15,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from axislab import _validate as v
 from axislab.exceptions import InputError
+from axislab.sizing import _arrays as c
 from axislab.sizing import velocity_limited as vl
 
 __all__ = ["TransmissionOption", "ball_screw_options", "belt_options", "ratio_options", "RatioChoice",
-           "best_available_ratio"]
+           "best_available_ratio", "MAX_OPTIONS"]
+
+#: The kinds of :class:`TransmissionOption`.
+KINDS = ("ball_screw", "belt", "ratio")
+#: The most transmission options one ranking takes (a catalogue of screws has dozens).
+MAX_OPTIONS = 10_000
 
 
 @dataclass(frozen=True)
@@ -49,14 +54,36 @@ class TransmissionOption:
     label: str = ""
     kind: str = "ratio"
 
+    def __post_init__(self):
+        object.__setattr__(self, "ratio", c.positive_number("ratio", self.ratio))
+        object.__setattr__(self, "inertia", c.non_negative_number("inertia", self.inertia))
+        if not isinstance(self.label, str):
+            raise TypeError(f"TransmissionOption.label must be a str, not {type(self.label).__name__}")
+        if self.kind not in KINDS:
+            raise InputError("kind", self.kind, "one of " + ", ".join(KINDS))
+
+
+def _values(key, values, what):
+    """``values`` as a list of 1 to MAX_OPTIONS items (a str or a lone number is a TypeError)."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise TypeError(f"{key} must be a list of {what}, not {type(values).__name__}")
+    out = []
+    for x in values:
+        out.append(x)
+        if len(out) > MAX_OPTIONS:
+            raise InputError(key, f"more than {MAX_OPTIONS:,} values", f"at most {MAX_OPTIONS:,} {what}")
+    if not out:
+        raise InputError(key, out, f"at least one of the {what}")
+    return out
+
 
 def _inertias(key, inertias, n):
     if inertias is None:
         return [0.0] * n
-    inertias = list(inertias)
+    inertias = _values(key, inertias, "inertias")
     if len(inertias) != n:
         raise InputError(key, inertias, f"{n} inertias, one per option")
-    return [v.non_negative(f"{key}[{i}]", x) for i, x in enumerate(inertias)]
+    return [c.non_negative_number(f"{key}[{i}]", x) for i, x in enumerate(inertias)]
 
 
 def ball_screw_options(leads, inertias=None):
@@ -75,11 +102,9 @@ def ball_screw_options(leads, inertias=None):
     >>> [round(x.ratio * 1e3, 4) for x in o], o[1].label
     ([0.7958, 3.1831], 'lead 20 mm')
     """
-    leads = list(leads)
-    if not leads:
-        raise InputError("leads", leads, "at least one lead")
+    leads = _values("leads", leads, "leads")
     js = _inertias("inertias", inertias, len(leads))
-    return [TransmissionOption(v.positive(f"leads[{i}]", p) / (2 * math.pi), j, f"lead {p * 1e3:g} mm",
+    return [TransmissionOption(c.positive_number(f"leads[{i}]", p) / (2 * math.pi), j, f"lead {p * 1e3:g} mm",
                                "ball_screw") for i, (p, j) in enumerate(zip(leads, js))]
 
 
@@ -91,11 +116,9 @@ def belt_options(radii, inertias=None):
     >>> belt_options([0.0125])[0]
     TransmissionOption(ratio=0.0125, inertia=0.0, label='radius 12.5 mm', kind='belt')
     """
-    radii = list(radii)
-    if not radii:
-        raise InputError("radii", radii, "at least one radius")
+    radii = _values("radii", radii, "radii")
     js = _inertias("inertias", inertias, len(radii))
-    return [TransmissionOption(v.positive(f"radii[{i}]", p), j, f"radius {p * 1e3:g} mm", "belt")
+    return [TransmissionOption(c.positive_number(f"radii[{i}]", p), j, f"radius {p * 1e3:g} mm", "belt")
             for i, (p, j) in enumerate(zip(radii, js))]
 
 
@@ -107,16 +130,14 @@ def ratio_options(ratios, inertias=None):
     >>> ratio_options([0.003])[0].label
     'r = 3 mm/rad'
     """
-    ratios = list(ratios)
-    if not ratios:
-        raise InputError("ratios", ratios, "at least one ratio")
+    ratios = _values("ratios", ratios, "ratios")
     js = _inertias("inertias", inertias, len(ratios))
-    return [TransmissionOption(v.positive(f"ratios[{i}]", r), j, f"r = {r * 1e3:g} mm/rad", "ratio")
+    return [TransmissionOption(c.positive_number(f"ratios[{i}]", r), j, f"r = {r * 1e3:g} mm/rad", "ratio")
             for i, (r, j) in enumerate(zip(ratios, js))]
 
 
 def _as_options(ratios, inertias=None):
-    ratios = list(ratios)
+    ratios = _values("ratios", ratios, "ratios or options")
     if ratios and all(isinstance(x, TransmissionOption) for x in ratios):
         if inertias is not None:
             raise InputError("inertias", inertias, "None when the options carry their own inertia")
@@ -210,17 +231,17 @@ def best_available_ratio(ratios, J, M, *, T=None, d=None, w_max=None, inertias=N
     'lead 32 mm'
     """
     opts = _as_options(ratios, inertias)
-    J, M = v.positive("J", J), v.positive("M", M)
+    J, M = c.positive_number("J", J), c.positive_number("M", M)
     r = np.array([o.ratio for o in opts])
     Jt = J + np.array([o.inertia for o in opts])
     rs = r * np.sqrt(M / Jt)
     a_star = 2 / (rs + 1 / rs)
     acc = t = None
     if T is not None:
-        T = v.positive("T", T)
+        T = c.positive_number("T", T)
         acc = T / (Jt / r + M * r)
     if T is not None and d is not None and w_max is not None:
-        t = vl.move_time(T, Jt, M, r, v.positive("d", d), v.positive("w_max", w_max))
+        t = vl.move_time(T, Jt, M, r, c.positive_number("d", d), c.positive_number("w_max", w_max))
         i, crit = int(np.argmin(t)), "move_time"
     elif acc is not None:
         i, crit = int(np.argmax(acc)), "acceleration"
