@@ -139,8 +139,8 @@ def test_steady_error_does_not_scale_with_step_size(pasch):
     errors = [abs(r["final_error_counts"]) for r in d["size"].rows]
     assert max(errors) <= 5.0
     # Fig 45: a brake offset that is off moves the final position.
-    off = {r["offset_error"]: r["final_error_counts"] for r in d["offset"].rows}
-    assert abs(off[-0.1] - off[0.0]) > 1.0
+    off = {r["member"]: r["final_error_counts"] for r in d["offset"].rows}
+    assert abs(off["offset=-0.1"] - off["offset=0"]) > 1.0
 
 
 def test_operating_region_jumps_when_backdriven(pasch):

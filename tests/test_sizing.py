@@ -5,7 +5,11 @@ independently in this file (the bang-coast-bang move, eq 10 written out), or fro
 never from the code under test.
 """
 
+import dataclasses
+import itertools
+import json
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -13,11 +17,13 @@ from scipy.optimize import brentq, minimize_scalar
 
 from axislab import sizing as sz
 from axislab.exceptions import InputError
+from axislab.results import has_unit_suffix, jsonable, names_a_quantity
 from axislab.sizing import charts
 
 G = 9.80665
 RPM = 2 * math.pi / 60
 M_THESIS = 60 * 0.45359237          # "weight 60lbs" (section 3.2)
+EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / "examples" / "mit-robot-axis.toml"
 
 
 def argmax_log(f, lo, hi):
@@ -579,3 +585,176 @@ def test_charts_all_draw():
             charts.fig10_ratio_vs_distance(), charts.fig11_time_vs_distance(),
             charts.fig12_velocity_limited(cat, 27.2, 0.5)]
     assert all(len(f.axes) == 1 for f in figs)
+
+
+# --- the result protocol and the report --------------------------------------------------------
+
+#: Keys that name a quantity word but hold a pure number: a ratio of two inertias.
+PURE_NUMBERS = {"inertia_ratio"}
+
+
+def assert_unit_suffixes(d):
+    """Every key naming a quantity ends in a unit suffix (docs/results.md), recursively."""
+    if isinstance(d, dict):
+        for k, v in d.items():
+            assert k in PURE_NUMBERS or not names_a_quantity(k) or has_unit_suffix(k), k
+            assert_unit_suffixes(v)
+    elif isinstance(d, list):
+        for v in d:
+            assert_unit_suffixes(v)
+
+
+
+def test_motor_result_protocol():
+    res = sz.rank_motors(sz.load_catalogue(), thesis_spec(), sz.ball_screw_options([0.01, 0.02, 0.04]))
+    best, worst = res[0], res[-1]
+    assert best.name == best.motor.name and best.status == "ok" and best.ok
+    assert worst.status == "infeasible" and not worst.ok
+    for r in (best, worst):
+        d = r.to_dict()
+        assert json.loads(json.dumps(jsonable(d), allow_nan=False))["motor"] == r.motor.name
+        assert_unit_suffixes(d)
+        assert d["status"] == r.status and d["rank"] == r.rank
+        assert r.motor.name in r.table() and r.figures() == {} and r.timeseries() is None
+    assert "; ".join(worst.reasons) in worst.table()
+    assert not hasattr(best, "summary")
+
+
+def test_size_report_from_path_and_from_a_parsed_scenario():
+    from axislab.sizing import scenario as sc
+
+    by_path = sz.size_report(EXAMPLE)
+    parsed = sz.size_report(sc.read(EXAMPLE))
+    assert by_path.to_dict()["results"] == parsed.to_dict()["results"]
+    assert by_path.command == "size" and by_path.status == "ok" and by_path.exit_code == 0
+    assert [r.rank for r in by_path.results] == list(range(1, 19))
+    top = sz.size_report(EXAMPLE, top=2)
+    assert [r.motor.name for r in top.results] == [r.motor.name for r in by_path.results[:2]] and top.not_shown == 16
+    text = by_path.table()
+    assert text.startswith("Largest axis") and "transmissions: lead 5 mm" in text
+    assert sorted(top.figures()) == ["fig12-velocity-limited", "fig3-catalogue", "ratio-choice"]
+
+
+def test_report_status_is_no_feasible_motor_only_when_none_passes():
+    from axislab.sizing import scenario as sc
+
+    s = sc.read(EXAMPLE)
+    none = dataclasses.replace(s, spec=dataclasses.replace(s.spec, limits=sz.Limits(max_inertia_ratio=1e-6)))
+    report = sz.size_report(none)
+    assert {r.status for r in report.results} == {"infeasible"}
+    assert report.status == "no_feasible_motor" and report.exit_code == 3
+    # Some infeasible motors alone do not make the report fail.
+    some = sz.size_report(s)
+    assert any(not r.ok for r in some.results) and some.status == "ok" and some.exit_code == 0
+
+
+def test_chunked_ranking_equals_one_chunk(monkeypatch):
+    from axislab.sizing import rank
+
+    big = sz.jittered_catalogue(sz.load_catalogue(), 300, seed=3)
+    opts = sz.ball_screw_options([0.005, 0.01, 0.02, 0.04])
+    for spec, options in ((thesis_spec(), opts), (sz.SizingSpec(sz.Load(M_THESIS), sz.Move(0.5, time=0.35)), None)):
+        whole = [r.to_dict() for r in sz.rank_motors(big, spec, options)]
+        monkeypatch.setattr(rank, "GRID_BUDGET", 1000)      # chunks of a handful of motors
+        chunked = [r.to_dict() for r in sz.rank_motors(big, spec, options)]
+        monkeypatch.undo()
+        assert chunked == whole                              # the same arithmetic, motor by motor
+
+
+def test_overflow_in_the_checks_is_an_input_error(monkeypatch):
+    from axislab.sizing import rank
+
+    def overflowing(ctx, options):
+        return np.float64(1e300) * np.float64(1e300), None
+
+    monkeypatch.setattr(rank, "_evaluate_chunk", overflowing)
+    with pytest.raises(InputError, match="spec"):
+        sz.rank_motors(sz.load_catalogue(), thesis_spec())
+
+
+NAN = float("nan")
+MOVE = sz.Move(0.5, acceleration=20.0, speed=2.0)
+
+
+@pytest.mark.parametrize("call,error,key", [
+    (lambda: sz.Load(1e300), InputError, "load.mass"),
+    (lambda: sz.Load(10**400), InputError, "load.mass"),
+    (lambda: sz.Load(1e-300), InputError, "load.mass"),
+    (lambda: sz.Load(NAN), InputError, "load.mass"),
+    (lambda: sz.Load("10 kg"), InputError, "load.mass"),
+    (lambda: sz.Load(np.array([1.0, 2.0])), InputError, "load.mass"),
+    (lambda: sz.Load(10.0, force=1e300), InputError, "load.force"),
+    (lambda: sz.Move(0.0, time=0.3), InputError, "move.distance"),
+    (lambda: sz.Move(1e300, time=0.3), InputError, "move.distance"),
+    (lambda: sz.Move(0.5, time=1e-300), InputError, "move.time"),
+    (lambda: sz.Move(0.5, acceleration=1e300, speed=2.0), InputError, "move.acceleration"),
+    (lambda: sz.Move(0.5, time=0.3, duty_cycle=1e-300), InputError, "move.duty_cycle"),
+    (lambda: sz.SizingSpec("load", MOVE), TypeError, "load"),
+    (lambda: sz.Motor("m", "", NAN, None, 1e-4, 600.0), InputError, "m: peak_torque"),
+    (lambda: sz.Motor("m", "", 1.0, None, -1e-4, 600.0), InputError, "m: rotor_inertia"),
+    (lambda: sz.Motor("m", "", 1.0, None, 1e-4, 10**400), InputError, "m: max_speed"),
+    (lambda: sz.Motor("m", "", 1.0, 0.0, 1e-4, 600.0), InputError, "m: continuous_torque"),
+    (lambda: sz.Motor("m", "", 1.0, None, 1e-4, 600.0, curve_speed=(0.0, NAN), curve_torque=(1.0, 1.0)),
+     InputError, "m: curve_speed"),
+    (lambda: sz.Motor("m", "", 1.0, None, 1e-4, 600.0, curve_speed=(0.0, 1.0)), InputError, "m: curve_torque"),
+    (lambda: sz.Motor(5, "", 1.0, None, 1e-4, 600.0), TypeError, "name"),
+    (lambda: sz.Catalogue([1, 2]), TypeError, "catalogue[0]"),
+    (lambda: sz.TransmissionOption(NAN), InputError, "ratio"),
+    (lambda: sz.TransmissionOption(0.01, -1.0), InputError, "inertia"),
+    (lambda: sz.TransmissionOption(0.01, kind="gear"), InputError, "kind"),
+    (lambda: sz.ball_screw_options([10**400]), InputError, "leads[0]"),
+    (lambda: sz.ball_screw_options([]), InputError, "leads"),
+    (lambda: sz.ball_screw_options(0.01), TypeError, "leads"),
+    (lambda: sz.ratio_options(range(10**9)), InputError, "ratios"),     # refused at the 10,001st value
+    (lambda: sz.rank_motors([], sz.SizingSpec(sz.Load(10.0), MOVE)), InputError, "catalogue"),
+    (lambda: sz.rank_motors(sz.Catalogue([]), sz.SizingSpec(sz.Load(10.0), MOVE)), InputError, "catalogue"),
+    (lambda: sz.rank_motors("motors.csv", sz.SizingSpec(sz.Load(10.0), MOVE)), TypeError, "catalogue"),
+    (lambda: sz.rank_motors(sz.load_catalogue(), None), TypeError, "spec"),
+    (lambda: sz.rank_motors(sz.load_catalogue(), sz.SizingSpec(sz.Load(10.0), MOVE), []), InputError, "options"),
+    (lambda: sz.rank_motors(sz.load_catalogue(), sz.SizingSpec(sz.Load(10.0), MOVE), [0.01]), TypeError, "options[0]"),
+    (lambda: sz.check_motor(None, sz.SizingSpec(sz.Load(10.0), MOVE), 0.01), TypeError, "motor"),
+    (lambda: sz.check_motor(sz.load_catalogue()[0], sz.SizingSpec(sz.Load(10.0), MOVE), "a"), InputError, "ratio"),
+    (lambda: sz.check_motor(sz.load_catalogue()[0], sz.SizingSpec(sz.Load(10.0), MOVE), 10**400), InputError,
+     "ratio"),
+    (lambda: sz.check_motor(sz.load_catalogue()[0], sz.SizingSpec(sz.Load(10.0), MOVE), 0.01,
+                            transmission_inertia=NAN), InputError, "transmission_inertia"),
+    (lambda: sz.jittered_catalogue(sz.load_catalogue(), -1), InputError, "n"),
+    (lambda: sz.jittered_catalogue(sz.load_catalogue(), 10**12), InputError, "n"),   # 7 TB: refused up front
+    (lambda: sz.jittered_catalogue(sz.load_catalogue(), 2.5), TypeError, "n"),
+    (lambda: sz.jittered_catalogue(sz.load_catalogue(), 3, spread=NAN), InputError, "spread"),
+    (lambda: sz.jittered_catalogue(sz.load_catalogue(), 3, spread=1e300), InputError, "spread"),
+    (lambda: sz.optimal_ratio(1e300, 1e-300), InputError, "J"),
+    (lambda: sz.peak_acceleration(1e300, 1e-300, 1e300, 1e300), InputError, "T"),
+    (lambda: sz.move_time(1e300, 1e300, 1e300, 1e300, 1e300, 1e300), InputError, "T"),
+    (lambda: sz.payload_acceleration(10**400, 1), InputError, "r_star"),
+    (lambda: sz.ratio_band(1e-300), InputError, "a_star"),
+    (lambda: sz.velocity_limited_move(14.7, 2e-4, 27.2, np.array([NAN]), 628.3), InputError, "d"),
+    (lambda: sz.size_report(EXAMPLE, top=-1), InputError, "top"),
+    (lambda: sz.size_report(EXAMPLE, top=2.0), TypeError, "top"),
+    (lambda: sz.size_report(42), TypeError, "scenario"),
+])
+def test_bad_input_is_refused_naming_the_parameter(call, error, key):
+    with pytest.raises(error) as e:
+        call()
+    assert key in (e.value.key if isinstance(e.value, InputError) else str(e.value))
+
+
+def test_huge_integers_in_a_scenario_name_the_key():
+    from axislab.sizing import scenario as sc
+
+    with pytest.raises(InputError) as e:
+        sc.parse({"load": {"mass": 10**400}, "move": {"distance": "0.5 m", "time": "0.3 s"}})
+    assert e.value.key == "load.mass"
+
+
+def test_figures_of_the_domain_corners_are_finite_or_documented():
+    """At the corners of the domain (every figure 1e-15 or 1e15) the ranking raises nothing and every
+    number it reports is finite, except the move time of a motor that cannot move the load at all
+    (inf, ``null`` in JSON)."""
+    E, e = 1e15, 1e-15
+    for M, d, t, T, J, w in itertools.product((E, e), repeat=6):
+        spec = sz.SizingSpec(sz.Load(M, force=1.0, viscous_torque=1.0), sz.Move(d, time=t, dwell=1.0))
+        r = sz.rank_motors([sz.Motor("m", "", T, T, J, w, 1.0, 1.0)], spec)[0]
+        for k, x in r.to_dict().items():
+            if isinstance(x, float) and not math.isfinite(x):
+                assert k in ("move_time_s", "cycle_time_s") and not r.feasible, (k, M, d, t, T, J, w)

@@ -39,6 +39,11 @@ def _show(value):
     return text if len(text) <= 40 else text[:4] + "..."
 
 
+def count_text(n):
+    """A count as text: ``1,000,000``, or ``about 1e400`` for one too long to print."""
+    return f"{n:,}" if n < 10**15 else f"about 1e{len(str(int(n))) - 1}"
+
+
 def number(key, value):
     """``value`` (a real number, not a bool or a string) as a float of magnitude <= LARGEST."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -92,7 +97,10 @@ def plant_steps(key, samples, substeps, *, what=""):
     ``samples`` may be a float (a duration over a period): it is compared before it is rounded, so a
     duration of 1e300 s is refused, not overflowed.
     """
-    steps = float(samples) * float(substeps)
+    try:
+        steps = float(samples) * float(substeps)
+    except OverflowError:
+        steps = math.inf
     if not steps <= MAX_PLANT_STEPS:
         need = f"{steps:.3g} plant steps ({steps * BYTES_PER_STEP / 1e9:.3g} GB of signals)"
         raise InputError(key, what or _show(samples),

@@ -28,7 +28,8 @@ def run_figure(run):
     axes[0].plot(run.time, run.position, label="position")
     axes[0].step(run.sample_time, run.reference, where="post", ls=":", color="0.4", label="set point")
     axes[0].set_ylabel("counts")
-    axes[0].set_title(f"{run.name} ({run.model}): {run.status}")
+    label = run.name if run.model in run.name else f"{run.name} ({run.model} model)"
+    axes[0].set_title(f"{label}: {run.status}")
     axes[0].legend(fontsize=8)
     axes[1].plot(run.time, run.speed)
     axes[1].set_ylabel("speed [rad/s]")

@@ -118,8 +118,10 @@ class ActuatorRun(Result):
     def step_measures(self):
         """``rise_time_s`` (10-90 %), ``overshoot_percent`` (of the set point), ``settling_time_s``
         (:attr:`settling_time`) and ``steady_state_error_counts`` (set point minus the mean of the last
-        5 %); ``None`` where the run does not reach them (or the set point is 0)."""
-        info = step_info(self.time, self.position, self.set_point)
+        5 %); ``None`` where the run does not reach them (or the set point is 0), and all ``None`` for a
+        run that diverged (its numbers would mean nothing)."""
+        n = len(self.time) if self.simulation_status == "ok" else 0
+        info = step_info(self.time[:n], self.position[:n], self.set_point)
         return {"rise_time_s": info["rise_time"], "overshoot_percent": info["overshoot_percent"],
                 "settling_time_s": self.settling_time, "steady_state_error_counts": info["steady_state_error"]}
 
@@ -259,7 +261,7 @@ def simulate(actuator, controller, reference, *, disturbance=0.0, substeps=20, o
     if isinstance(reference, (str, bytes)) or not hasattr(reference, "__len__"):
         raise InputError("reference", reference, "a list of set points [counts], one per sample")
     n_ref = np.size(reference) if isinstance(reference, np.ndarray) else len(reference)
-    ck.plant_steps("reference", n_ref, substeps, what=f"{n_ref:,} samples × {substeps:,} substeps")
+    ck.plant_steps("reference", n_ref, substeps, what=f"{n_ref:,} samples × {ck.count_text(substeps)} substeps")
     reference = np.ascontiguousarray(_array("reference", reference))
     if reference.ndim != 1 or reference.size == 0:
         raise InputError("reference", f"an array of shape {reference.shape}", "a non-empty 1-D list of set points")

@@ -161,7 +161,7 @@ def _step(t, i, controller, names):
             name, k = f"{default} #{k}", k + 1
     duration = t.quantity("duration", "s", 0.3, positive=True)
     _wrap("", lambda: ck.plant_steps(t.key("duration"), max(2.0, duration / controller.period), STEP_SUBSTEPS,
-                                     what=f"{duration:g} s"))
+                                     what=f"{duration:g} s at a {controller.period:g} s period"))
     disturbance = _wrap(t.where, lambda: ck.number("disturbance", t.quantity("disturbance", "N*m", 0.0)))
     offset = _wrap(t.where, lambda: ck.number("offset_error", t.number("offset_error", 0.0)))
     if offset <= -1:

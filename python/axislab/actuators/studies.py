@@ -325,15 +325,17 @@ def disturbance_study(*, actuator=None, torques=(0.0, 0.05, 0.1, 0.2, 0.4), offs
     -------
     dict
         Three :class:`ActuatorStudy` objects, ``torque``, ``offset`` and ``size`` (named
-        ``disturbance_torque``, ...), whose rows have ``member``, ``torque_nm`` / ``offset_error`` /
-        ``size_counts``, ``size_counts``, ``final_error_counts``, ``overshoot_percent`` and ``status``.
+        ``disturbance_torque``, ...), whose rows have ``member``, ``torque_nm`` /
+        ``offset_error_percent`` / ``size_counts``, ``size_counts``, ``final_error_counts``,
+        ``overshoot_percent`` and ``status``.
     """
     act = _actuator(actuator)
     ctrl = DigitalController(hold_band=ck.non_negative("hold_band", hold_band))
     duration = ck.positive("duration", duration)
     values = {"torque": _members("torques", torques, ck.number), "offset": _members("offsets", offsets, _offset),
               "size": _members("sizes", sizes, _size)}
-    keys = {"torque": "torque_nm", "offset": "offset_error", "size": "size_counts"}
+    keys = {"torque": "torque_nm", "offset": "offset_error_percent", "size": "size_counts"}
+    scale = {"torque": 1.0, "offset": 100.0, "size": 1.0}
     _steps(50.0, duration, ctrl.period)
     out = {}
     for kind in ("torque", "offset", "size"):
@@ -342,11 +344,11 @@ def disturbance_study(*, actuator=None, torques=(0.0, 0.05, 0.1, 0.2, 0.4), offs
             size = v if kind == "size" else 50.0
             r = simulate(act, ctrl, _steps(size, duration, ctrl.period), disturbance=v if kind == "torque" else 0.0,
                          offset_error=v if kind == "offset" else 0.0)
-            rows.append({"member": f"{kind}={v:g}", keys[kind]: v, "size_counts": size,
+            rows.append({"member": f"{kind}={v:g}", keys[kind]: scale[kind] * v, "size_counts": size,
                          "final_error_counts": float(size - r.position[-1]),
                          "overshoot_percent": r.step_measures()["overshoot_percent"], "status": r.status})
             runs.append(r)
-        headline = "final error " + "; ".join(f"{r[keys[kind]]:g} → {r['final_error_counts']:.2f}" for r in rows)
+        headline = "final error " + "; ".join(f"{v:g} → {r['final_error_counts']:.2f}" for v, r in zip(values[kind], rows))
         columns = (("member", "member", str), ("final error [counts]", "final_error_counts", fixed(2)),
                    ("overshoot [%]", "overshoot_percent", general(3)), ("status", "status", str))
         out[kind] = ActuatorStudy(f"disturbance_{kind}", f"final error against {kind} (Figs 44-46)", tuple(rows),

@@ -16,7 +16,7 @@ Examples
 >>> positive("mass", 10**400)
 Traceback (most recent call last):
 ...
-axislab.exceptions.InputError: mass = 1000...: expected a finite number <= 1e+15
+axislab.exceptions.InputError: mass = 1000...: expected a number of magnitude <= 1e+15 (the sizing functions' domain)
 """
 
 import numbers
@@ -41,17 +41,17 @@ def _scalar(key, value):
     """``value`` (a real number, not a bool or a string) as a finite float within ±LARGEST, else InputError."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise InputError(key, value, "a number")
+    domain = f"a number of magnitude <= {LARGEST:g} (the sizing functions' domain)"
     try:
         x = float(value)
     except OverflowError:
-        raise InputError(key, value, f"a finite number <= {LARGEST:g}",
-                         message=f"{key} = {_show(value)}: expected a finite number <= {LARGEST:g}") from None
+        raise InputError(key, value, domain, message=f"{key} = {_show(value)}: expected {domain}") from None
     except (TypeError, ValueError):
         raise InputError(key, value, "a number") from None
     if not np.isfinite(x):
         raise InputError(key, x, "a finite number")
     if abs(x) > LARGEST:
-        raise InputError(key, x, f"a number of magnitude <= {LARGEST:g} (the sizing functions' domain)")
+        raise InputError(key, x, domain)
     return x
 
 
