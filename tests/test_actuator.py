@@ -1,5 +1,6 @@
 """The hybrid air-motor / particle-brake actuator (Pasch 1984, ch. 3-6, appendix iii)."""
 
+import json
 import math
 
 import control
@@ -8,9 +9,11 @@ import pytest
 
 from axislab import InputError
 from axislab.actuators import AirMotor, DigitalController, HybridActuator, ParticleBrake, simulate
-from axislab.actuators import linear_model, studies
+from axislab.actuators import ActuatorStudy, actuator_report, linear_model, run_step, run_study, studies
+from axislab.actuators.scenario import StepSpec
 from axislab.actuators.hybrid import FT_LB, HP, SLUG_FT2
 from axislab.design.third_order_steps import ThirdOrderLoop
+from axislab.results import has_unit_suffix, jsonable, names_a_quantity
 
 
 @pytest.fixture(scope="module")
@@ -184,3 +187,137 @@ def test_reversal_waits_for_the_valve_and_the_pressure(pasch):
     assert t_first >= pasch.valve_delay
     assert (run.valve[200:205] == -1).all()
     assert abs(run.position[-1]) <= 4
+
+
+# --- the result protocol ------------------------------------------------------------------------
+
+def assert_unit_suffixes(d):
+    """Every key naming a quantity ends in a unit suffix (docs/results.md), recursively."""
+    if isinstance(d, dict):
+        for k, v in d.items():
+            assert not names_a_quantity(k) or has_unit_suffix(k), k
+            assert_unit_suffixes(v)
+    elif isinstance(d, list):
+        for v in d:
+            assert_unit_suffixes(v)
+
+
+def test_run_protocol(pasch):
+    run = simulate(pasch, DigitalController(hold_band=3), [50.0] * 150)
+    d = run.to_dict()
+    assert_unit_suffixes(d)
+    assert json.loads(json.dumps(jsonable(d), allow_nan=False)) == jsonable(d)
+    assert d["status"] == run.status == "ok" and d["set_point_counts"] == 50.0 and d["duration_s"] == pytest.approx(0.3)
+    cols = run.timeseries()
+    assert list(cols)[0] == "time_s" and all(len(c) == len(run.time) == 150 * 20 for c in cols.values())
+    assert all(k in ("holding", "valve", "pressure") or has_unit_suffix(k) for k in cols)
+    # The controller's signals are held over each sample: the reference column is the set points.
+    assert np.all(cols["reference_counts"] == 50.0) and np.array_equal(cols["dac_counts"][::20], run.dac)
+    assert list(run.figures()) == ["response"] and len(run.plot()) == 1
+    assert run.table().splitlines()[2].startswith("run   nonlinear  ok") and not hasattr(run, "summary")
+
+
+def test_settling_band_and_statuses(pasch):
+    ctrl = DigitalController(hold_band=3)
+    # The band is the widest of 2 % of the step, the hold band and one count.
+    assert simulate(pasch, ctrl, [50.0] * 10).settling_band() == 3.0
+    assert simulate(pasch, ctrl, [800.0] * 10).settling_band() == pytest.approx(16.0)
+    assert simulate(pasch, DigitalController(), [10.0] * 10).settling_band() == 1.0
+    # 20 ms is far too short for a 50-count step: not settled, and its settling time is None.
+    short = simulate(pasch, ctrl, [50.0] * 10)
+    assert short.status == "not_settled" and short.settling_time is None
+    # A disturbance of 1e9 N·m runs the shaft away: the core stops the run.
+    wild = simulate(pasch, ctrl, [50.0] * 50, disturbance=1e9)
+    assert wild.simulation_status == "diverged" and wild.status == "diverged"
+    assert all(v is None for v in wild.step_measures().values())
+
+
+def test_study_protocol_and_names(pasch):
+    s = studies.sample_period_study((2e-3, 4e-3), actuator=pasch, duration=0.2)
+    assert isinstance(s, ActuatorStudy) and s.name == "sample_periods" and s.status == "ok"
+    d = s.to_dict()
+    assert_unit_suffixes(d)
+    assert d["study"] == "sample_periods" and [r["member"] for r in d["rows"]] == ["T=2 ms", "T=4 ms"]
+    assert "T=4 ms" in s.table() and list(s.figures()) == ["responses"]
+    # One class per name across the package: locate has its own Study.
+    assert not hasattr(studies, "Study")
+
+
+def test_report_and_its_figures():
+    from axislab.actuators.scenario import parse
+
+    report = actuator_report(parse({"controller": {"hold_band": 3}, "step": [{"size": 50}, {"size": -50}],
+                                    "studies": ["sample_periods"]}))
+    assert [r.name for r in report.results] == ["50 counts, nonlinear", "-50 counts, nonlinear", "sample_periods"]
+    assert report.status == "ok" and report.exit_code == 0
+    assert sorted(report.figures()) == ["operating-region", "step--50 counts, nonlinear", "step-50 counts, nonlinear",
+                                        "study-sample_periods"]
+    assert sorted(report.timeseries()) == ["-50 counts, nonlinear", "50 counts, nonlinear"]
+    text = report.table()
+    assert "K = 0.7436" in text and "sample period" in text
+
+
+def test_run_step_and_run_study(pasch):
+    step = StepSpec("up", 50.0, 0.3, "linear", 0.0, 0.0, False)
+    run = run_step(step, pasch, DigitalController(hold_band=3))
+    # The linear model runs without the hold mode and with exact counts.
+    assert run.name == "up" and run.model == "linear" and run.controller.hold_band == 0 and not run.controller.quantize
+    out = run_study("disturbance", pasch, DigitalController(hold_band=3))
+    assert [s.name for s in out] == ["disturbance_torque", "disturbance_offset", "disturbance_size"]
+
+
+NAN = float("nan")
+
+
+@pytest.mark.parametrize("call,error,key", [
+    (lambda a: simulate(a, DigitalController(), [1e300]), InputError, "reference[0]"),
+    (lambda a: simulate(a, DigitalController(), [10**400]), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), []), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), [[1.0, 2.0], [3.0, 4.0]]), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), "abc"), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, disturbance=[1.0, 2.0]), InputError, "disturbance"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, disturbance=1e300), InputError, "disturbance"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, offset_error=NAN), InputError, "offset_error"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, offset_error=-1.0), InputError, "offset_error"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, substeps=0), InputError, "substeps"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, substeps=2.5), TypeError, "substeps"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, substeps=True), TypeError, "substeps"),
+    # 10 samples x 1e9 substeps would record 480 GB; 1e8 samples x 20, 96 GB: refused up front.
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, substeps=10**9), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, substeps=10**400), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), np.zeros(10**8)), InputError, "reference"),
+    (lambda a: simulate(a, DigitalController(), [50.0] * 10, start_holding="yes"), TypeError, "start_holding"),
+    (lambda a: simulate(None, DigitalController(), [50.0]), TypeError, "actuator"),
+    (lambda a: simulate(a, None, [50.0]), TypeError, "controller"),
+    (lambda a: HybridActuator.pasch(inertia=10**400), InputError, "inertia"),
+    (lambda a: HybridActuator.pasch(inertia=1e-300), InputError, "inertia"),
+    (lambda a: HybridActuator.pasch(natural_frequency=1e300), InputError, "natural_frequency"),
+    (lambda a: HybridActuator.pasch(velocity_per_count=0.0), InputError, "velocity_per_count"),
+    (lambda a: HybridActuator.pasch(motor="gast"), TypeError, "motor"),
+    (lambda a: AirMotor((0.0, 1e300), (1.0, 0.0)), InputError, "motor curve speeds[1]"),
+    (lambda a: ParticleBrake(NAN), InputError, "brake.max_torque"),
+    (lambda a: DigitalController(omega=1e300), InputError, "omega"),
+    (lambda a: DigitalController(period=1e-300), InputError, "period"),
+    (lambda a: DigitalController(bias=NAN), InputError, "bias"),
+    (lambda a: DigitalController(bias=300), InputError, "bias"),
+    (lambda a: DigitalController(quantize="no"), TypeError, "quantize"),
+    (lambda a: studies.border_study(n=0), InputError, "n"),
+    (lambda a: studies.border_study(n=10**9), InputError, "n"),
+    (lambda a: studies.border_study(n=2, size=0.0), InputError, "size"),
+    (lambda a: studies.border_study(n=2, duration=1e300), InputError, "duration"),
+    (lambda a: studies.border_study("x", n=2), InputError, "border"),
+    (lambda a: studies.step_size_study(sizes=(0,)), InputError, "sizes[0]"),
+    (lambda a: studies.step_size_study(sizes=()), InputError, "sizes"),
+    (lambda a: studies.step_size_study(sizes=(100, 50)), InputError, "sizes"),
+    (lambda a: studies.step_size_study(sizes=(50,), tolerance_percent=NAN), InputError, "tolerance_percent"),
+    (lambda a: studies.sample_period_study(periods=(1e-9,)), InputError, "periods"),     # 57.6 GB
+    (lambda a: studies.disturbance_study(torques=(NAN,)), InputError, "torques[0]"),
+    (lambda a: studies.disturbance_study(duration=1e9), InputError, "duration"),
+    (lambda a: studies.least_sensitive([]), TypeError, "least_sensitive"),
+    (lambda a: run_study("fig99", a, DigitalController()), InputError, "study"),
+    (lambda a: actuator_report(42), TypeError, "scenario"),
+])
+def test_bad_input_is_refused_naming_the_parameter(pasch, call, error, key):
+    with pytest.raises(error) as e:
+        call(pasch)
+    assert key in (e.value.key if isinstance(e.value, InputError) else str(e.value))
