@@ -18,7 +18,6 @@ from axislab import _core
 from axislab.actuators import _checks as ck
 from axislab.actuators.controller import DigitalController
 from axislab.actuators.hybrid import HybridActuator
-from axislab.design.sampled import step_info
 from axislab.exceptions import InputError
 from axislab.results import Result
 
@@ -120,6 +119,8 @@ class ActuatorRun(Result):
         (:attr:`settling_time`) and ``steady_state_error_counts`` (set point minus the mean of the last
         5 %); ``None`` where the run does not reach them (or the set point is 0), and all ``None`` for a
         run that diverged (its numbers would mean nothing)."""
+        from axislab.design.sampled import step_info
+
         n = len(self.time) if self.simulation_status == "ok" else 0
         info = step_info(self.time[:n], self.position[:n], self.set_point)
         return {"rise_time_s": info["rise_time"], "overshoot_percent": info["overshoot_percent"],

@@ -19,6 +19,7 @@ Traceback (most recent call last):
 axislab.exceptions.InputError: mass = 1000...: expected a number of magnitude <= 1e+15 (the sizing functions' domain)
 """
 
+import math
 import numbers
 
 import numpy as np
@@ -48,17 +49,18 @@ def _scalar(key, value):
         raise InputError(key, value, domain, message=f"{key} = {_show(value)}: expected {domain}") from None
     except (TypeError, ValueError):
         raise InputError(key, value, "a number") from None
-    if not np.isfinite(x):
+    if not math.isfinite(x):
         raise InputError(key, x, "a finite number")
     if abs(x) > LARGEST:
         raise InputError(key, x, domain)
     return x
 
 
-def _check(key, value, ok, expected):
-    if np.ndim(value) == 0 and not isinstance(value, np.ndarray):
+def _check(key, value, low, expected):
+    """``value`` checked against ``[low, LARGEST]`` (``low`` None: ``[-LARGEST, LARGEST]``)."""
+    if type(value) is float or (np.ndim(value) == 0 and not isinstance(value, np.ndarray)):
         x = _scalar(key, value)
-        if not ok(np.float64(x)):
+        if low is not None and x < low:
             raise InputError(key, x, expected)
         return x
     try:
@@ -68,26 +70,27 @@ def _check(key, value, ok, expected):
     except (TypeError, ValueError):
         raise InputError(key, value, "a number or an array of numbers") from None
     with np.errstate(invalid="ignore"):
-        bad = ~(np.isfinite(arr) & (np.abs(arr) <= LARGEST) & ok(arr))
-    if bad.any():
-        raise InputError(key, float(arr[bad].flat[0]), expected)
+        ok = np.isfinite(arr) & (np.abs(arr) <= LARGEST)
+        if low is not None:
+            ok &= arr >= low
+    if not ok.all():
+        raise InputError(key, float(arr[~ok].flat[0]), expected)
     return arr
 
 
 def positive(key, value):
     """``value`` as a float (or float array) whose elements are in ``[SMALLEST, LARGEST]``, else InputError."""
-    return _check(key, value, lambda a: a >= SMALLEST,
-                  f"finite numbers > 0 (between {SMALLEST:g} and {LARGEST:g})")
+    return _check(key, value, SMALLEST, f"finite numbers > 0 (between {SMALLEST:g} and {LARGEST:g})")
 
 
 def non_negative(key, value):
     """``value`` as a float (or float array) whose elements are in ``[0, LARGEST]``, else InputError."""
-    return _check(key, value, lambda a: a >= 0, f"finite numbers >= 0 (at most {LARGEST:g})")
+    return _check(key, value, 0.0, f"finite numbers >= 0 (at most {LARGEST:g})")
 
 
 def finite(key, value):
     """``value`` as a float (or float array) whose elements are in ``[-LARGEST, LARGEST]``, else InputError."""
-    return _check(key, value, lambda a: np.ones(np.shape(a), bool), f"finite numbers of magnitude <= {LARGEST:g}")
+    return _check(key, value, None, f"finite numbers of magnitude <= {LARGEST:g}")
 
 
 def _one(key, value):
