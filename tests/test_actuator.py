@@ -13,7 +13,15 @@ from axislab.actuators import ActuatorStudy, actuator_report, linear_model, run_
 from axislab.actuators.scenario import StepSpec
 from axislab.actuators.hybrid import FT_LB, HP, SLUG_FT2
 from axislab.design.third_order_steps import ThirdOrderLoop
+from axislab.plot import unmanaged
 from axislab.results import has_unit_suffix, jsonable, names_a_quantity
+
+
+@pytest.fixture(autouse=True)
+def bare_figures():
+    """Figures drawn here are not kept by pyplot (which another test file may have imported)."""
+    with unmanaged():
+        yield
 
 
 @pytest.fixture(scope="module")

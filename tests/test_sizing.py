@@ -17,6 +17,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from axislab import sizing as sz
 from axislab.exceptions import InputError
+from axislab.plot import unmanaged
 from axislab.results import has_unit_suffix, jsonable, names_a_quantity
 from axislab.sizing import charts
 
@@ -24,6 +25,13 @@ G = 9.80665
 RPM = 2 * math.pi / 60
 M_THESIS = 60 * 0.45359237          # "weight 60lbs" (section 3.2)
 EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / "examples" / "mit-robot-axis.toml"
+
+
+@pytest.fixture(autouse=True)
+def bare_figures():
+    """Figures drawn here are not kept by pyplot (which another test file may have imported)."""
+    with unmanaged():
+        yield
 
 
 def argmax_log(f, lo, hi):
