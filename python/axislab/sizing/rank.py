@@ -334,7 +334,20 @@ def rank_motors(catalogue, spec, options=None):
     Returns
     -------
     list of MotorResult
-        Best first (``rank`` 1).
+        Best first (``rank`` 1); an infeasible motor has ``status == "infeasible"`` and its reasons.
+
+    Raises
+    ------
+    InputError
+        An empty catalogue or option list, more than ``MAX_OPTIONS`` options, or figures whose
+        combination overflows double precision (each figure alone is checked by the model objects).
+    TypeError
+        A ``spec`` that is not a SizingSpec, or options that are not TransmissionOption.
+
+    Notes
+    -----
+    The motors are evaluated in chunks of at most :data:`GRID_BUDGET` grid points (motors × options,
+    × the 49 ramp fractions in time mode), so memory stays bounded whatever the catalogue's size.
 
     Examples
     --------
