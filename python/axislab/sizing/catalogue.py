@@ -96,6 +96,10 @@ class Motor:
         Optional torque-speed curve [rad/s], [N·m]; without one the peak torque is available up to
         ``max_speed``.
 
+    Every figure is checked on construction (finite, > 0, within the sizing domain of
+    :mod:`axislab.sizing._arrays`: 1e-15 to 1e15): a NaN or a negative inertia raises
+    :class:`~axislab.InputError` naming the motor and the figure.
+
     Examples
     --------
     >>> m = Motor("test", "", 2.0, 0.6, 1e-5, 600.0)
@@ -418,7 +422,8 @@ def jittered_catalogue(catalogue, n, *, spread=0.2, seed=0):
     """``n`` synthetic motors drawn from ``catalogue`` with every figure scaled by ``exp(spread·N(0, 1))``.
 
     For benchmarks and sensitivity studies; deterministic for a given ``seed``. Continuous torque is
-    kept at or below peak torque.
+    kept at or below peak torque. ``n`` is at most :data:`MAX_MOTORS` (refused up front above it) and
+    ``spread`` at most 2.
 
     Examples
     --------
