@@ -46,7 +46,8 @@ UNIT_SUFFIXES = {
     "_t": "tesla", "_a_m": "ampere per metre", "_a_mm2": "ampere per square millimetre", "_k": "kelvin",
     "_kg": "kilogram", "_kg_m2": "kilogram square metre", "_ohm": "ohm", "_j": "joule",
     "_counts": "encoder or converter counts", "_db": "decibel", "_percent": "percent",
-    "_g": "standard gravity", "_per_s": "per second",
+    "_g": "standard gravity", "_per_s": "per second", "_s2": "second squared",
+    "_m_per_rad": "metre per radian (a transmission ratio)",
 }
 
 #: Words that name a physical quantity: a key containing one (as a word) must end in a unit suffix.
@@ -68,8 +69,17 @@ def has_unit_suffix(key):
 
 
 def names_a_quantity(key):
-    """Whether ``key`` contains one of :data:`QUANTITY_WORDS` as a word (``settling_time``: yes)."""
+    """Whether ``key`` contains one of :data:`QUANTITY_WORDS` as a word (``settling_time``: yes); a
+    ratio of two like quantities (``inertia_ratio``) is a pure number.
+
+    Examples
+    --------
+    >>> names_a_quantity("settling_time"), names_a_quantity("inertia_ratio"), names_a_quantity("gain")
+    (True, False, False)
+    """
     words = key.lower().split("_")
+    if words[-1] == "ratio":
+        return False
     return any(w in words for w in QUANTITY_WORDS)
 
 
