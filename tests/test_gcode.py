@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from axislab.contour.gcode import GcodeError, Move, Program, parse, read
+from axislab.contour.gcode import GcodeError, GcodeMove, Program, parse, read
 from axislab.contour.gcode_sample import GcodePath, GcodeWarning, sample
 from axislab.contour.machine import Machine, MachineAxis
 from axislab.contour.paths import CirclePath, CornerPath, LinePath
@@ -392,7 +392,7 @@ def test_read_names_the_file_and_rejects_missing_files(tmp_path):
 def test_examples_parse():
     for name in ("corner.ngc", "circle.ngc", "part.ngc"):
         p = read(GCODE / name)
-        assert isinstance(p, Program) and p.moves and all(isinstance(m, Move) for m in p.moves)
+        assert isinstance(p, Program) and p.moves and all(isinstance(m, GcodeMove) for m in p.moves)
 
 
 # -------------------------------------------------------------------------------------- on the machine

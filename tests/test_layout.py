@@ -148,3 +148,13 @@ def test_contour_loads_no_plotting_or_control(example):
              f"with contextlib.redirect_stdout(io.StringIO()):\n    main(['contour', {str(path)!r}, '--json'])\n"
              "print(sorted(m for m in ('matplotlib', 'control', 'scipy.signal', 'scipy.optimize') if m in sys.modules))")
     assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
+
+
+def test_no_two_public_classes_share_a_name():
+    # One name, one idea: a reader who meets `Study` must not have to ask which.
+    seen = {}
+    for m, p in MODULES.items():
+        for node in ast.parse(p.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+                seen.setdefault(node.name, []).append(m)
+    assert {k: v for k, v in seen.items() if len(v) > 1} == {}

@@ -67,7 +67,7 @@ class GcodeError(InputError):
 
 
 @dataclass(frozen=True)
-class Move:
+class GcodeMove:
     """One programmed segment, in mm.
 
     Attributes
@@ -93,7 +93,7 @@ class Move:
 
     Examples
     --------
-    >>> m = Move("arc", (5, 0, 0), (5, 0, 0), 600.0, False, 1, centre=(0, 0, 0), direction="ccw",
+    >>> m = GcodeMove("arc", (5, 0, 0), (5, 0, 0), 600.0, False, 1, centre=(0, 0, 0), direction="ccw",
     ...          sweep=2 * math.pi)
     >>> m.code, round(m.length, 6), m.radius
     ('G3', 31.415927, 5.0)
@@ -146,7 +146,7 @@ class Move:
 
         Examples
         --------
-        >>> Move("line", (0, 0, 0), (2, 4, 0), 100.0, False, 1).points([0.5]).tolist()
+        >>> GcodeMove("line", (0, 0, 0), (2, 4, 0), 100.0, False, 1).points([0.5]).tolist()
         [[1.0, 2.0, 0.0]]
         """
         u = np.asarray(u, dtype=float).reshape(-1)
@@ -305,7 +305,7 @@ def _arc(st, w, g, start, end, scale, src, ln, col, word):
 
 
 def _block(st, words, src, ln):
-    """Execute one block's words on the state; return its Move (or None) and whether it ends the program."""
+    """Execute one block's words on the state; return its GcodeMove (or None) and whether it ends the program."""
     w, groups, gcodes, number, end_program = {}, {}, [], None, False
     for i, (letter, value, text, col) in enumerate(words):
         if letter == "N":
@@ -373,10 +373,10 @@ def _block(st, words, src, ln):
         if g != 0 and st.feed <= 0:
             raise GcodeError(src, ln, col, word, f"G{g} move at feed 0", "an F word > 0 on this line or before")
         if g in (0, 1):
-            move = Move("line", start, end, None if g == 0 else st.feed, g == 0, ln, col, number)
+            move = GcodeMove("line", start, end, None if g == 0 else st.feed, g == 0, ln, col, number)
         else:
             centre, sweep = _arc(st, w, g, start, end, scale, src, ln, col, word)
-            move = Move("arc", start, end, st.feed, False, ln, col, number, centre, st.plane,
+            move = GcodeMove("arc", start, end, st.feed, False, ln, col, number, centre, st.plane,
                         "ccw" if g == 3 else "cw", sweep)
         st.pos = list(end)
     return move, end_program
