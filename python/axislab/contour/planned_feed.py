@@ -231,12 +231,7 @@ def planned_path(path, machine, *, velocity_scale=1.0, acceleration_scale=1.0, j
     if isinstance(grid, bool) or not isinstance(grid, int) or grid < 1:
         raise InputError("grid", grid, "a whole number >= 1")
     max_duration = v.positive("max_duration", max_duration)
-    vmax, amax = axis_limits(machine, velocity_scale=velocity_scale, acceleration_scale=acceleration_scale)
-    jmax = None
-    if jerk is not None:
-        jmax = np.broadcast_to(np.asarray(jerk, float), vmax.shape).astype(float)
-        if not np.all(np.isfinite(jmax)) or np.any(jmax < 0):
-            raise InputError("jerk", jerk, "finite numbers >= 0 [BLU/s^3], one or one per axis")
+    vmax, amax, jmax = _limits(machine, velocity_scale, acceleration_scale, jerk)
     master = np.asarray(path.master_samples(dt), float)
     if master.ndim != 2 or master.shape[1] != machine.n_axes:
         raise InputError("path", getattr(path, "name", path),
@@ -251,36 +246,77 @@ def planned_path(path, machine, *, velocity_scale=1.0, acceleration_scale=1.0, j
 
     if not pieces:  # the path stands still
         return result("ok", ExplicitPath(pts[:1].copy(), name=label), 0.0, jmax is not None, 0.0)
+    problem = _zero_limit(pts, machine, vmax, amax, jmax)
+    if problem:
+        return result(problem)
+    segments, all_jerk, failed = _plan_pieces(toppra, pts, pieces, vmax, amax, jmax, grid)
+    if failed:
+        return result(f"infeasible: no parameterisation of the piece from sample {failed[0]} to {failed[1]}")
+    segments, total = _at_least(segments, min_duration)
+    if not math.isfinite(total) or total > max_duration:
+        return result(f"infeasible: planned duration {total:.6g} s exceeds max_duration {max_duration:g} s")
+    rows, sampled = _sample(segments, pts, dt)
+    return result("ok", ExplicitPath(rows, name=label), total, jmax is not None and all_jerk, sampled)
+
+
+def _limits(machine, velocity_scale, acceleration_scale, jerk):
+    """Per-axis velocity, acceleration and (or None) jerk limits, checked."""
+    vmax, amax = axis_limits(machine, velocity_scale=velocity_scale, acceleration_scale=acceleration_scale)
+    if jerk is None:
+        return vmax, amax, None
+    jmax = np.broadcast_to(np.asarray(jerk, float), vmax.shape).astype(float)
+    if not np.all(np.isfinite(jmax)) or np.any(jmax < 0):
+        raise InputError("jerk", jerk, "finite numbers >= 0 [BLU/s^3], one or one per axis")
+    return vmax, amax, jmax
+
+
+def _zero_limit(pts, machine, vmax, amax, jmax):
+    """The infeasibility of a moving axis with a zero limit, or None."""
     moving = np.ptp(pts, axis=0) > 0
     checks = [(vmax, "velocity"), (amax, "acceleration")] + ([(jmax, "jerk")] if jmax is not None else [])
     for lim, what in checks:
         zero = moving & (lim <= 0)
         if np.any(zero):
             names = ", ".join(machine.axes[i].name for i in np.nonzero(zero)[0])
-            return result(f"infeasible: zero {what} limit on moving axis {names}")
+            return f"infeasible: zero {what} limit on moving axis {names}"
+    return None
+
+
+def _plan_pieces(toppra, pts, pieces, vmax, amax, jmax, grid):
+    """``(segments, all jerk-limited, failed piece or None)``: each piece between stops planned as a
+    ``(duration, position(t))`` pair, by Ruckig where it is straight and a jerk is given, else TOPP-RA."""
     segments, all_jerk = [], True
     for a, b in pieces:
         q = pts[a:b + 1]
-        straight = _straight(q)
-        if jmax is not None and straight:
+        if jmax is not None and _straight(q):
             seg = _ruckig_piece(q, vmax, amax, jmax)
         else:
             all_jerk = False
             seg = _toppra_piece(toppra, q, vmax, amax, grid)
         if seg is None:
-            return result(f"infeasible: no parameterisation of the piece from sample {a} to {b}")
+            return segments, all_jerk, (a, b)
         segments.append(seg)
+    return segments, all_jerk, None
+
+
+def _at_least(segments, min_duration):
+    """The segments slowed uniformly to ``min_duration`` if they are shorter, and their total time."""
     total = sum(T for T, _ in segments)
     if min_duration is not None and math.isfinite(total) and 0 < total < min_duration:
         k = min_duration / total
         segments = [(T * k, (lambda f: (lambda t: f(t / k)))(f)) for T, f in segments]
         total = min_duration
-    if not math.isfinite(total) or total > max_duration:
-        return result(f"infeasible: planned duration {total:.6g} s exceeds max_duration {max_duration:g} s")
-    # Each piece is stretched to a whole number of master periods so that every stop (corner) is a
-    # master sample and the master polyline keeps the corner; stretching time by k >= 1 divides
-    # velocities by k and accelerations by k², so the limits still hold. After the end the last point
-    # is held, and finite differences of the samples stay averages of the planned motion.
+    return segments, total
+
+
+def _sample(segments, pts, dt):
+    """The planned motion every master period, and the sampled duration [s].
+
+    Each piece is stretched to a whole number of master periods so that every stop (corner) is a master
+    sample and the master polyline keeps the corner; stretching time by k >= 1 divides velocities by k
+    and accelerations by k², so the limits still hold. After the end the last point is held, and finite
+    differences of the samples stay averages of the planned motion.
+    """
     periods = [max(1, int(math.ceil(T / dt - 1e-9))) for T, _ in segments]
     rows = [pts[:1]]
     for (T, f), n in zip(segments, periods):
@@ -288,8 +324,7 @@ def planned_path(path, machine, *, velocity_scale=1.0, acceleration_scale=1.0, j
         rows.append(f(tk))
     rows = np.vstack(rows)
     rows[-1] = pts[-1]
-    return result("ok", ExplicitPath(rows, name=label), total, jmax is not None and all_jerk,
-                  sum(periods) * dt)
+    return rows, sum(periods) * dt
 
 
 def path_deviation(run, path):
