@@ -20,12 +20,11 @@ def test_trapezoid_reaches_90_in_the_thesis_time_and_the_step_rings():
     # Section 4.4 / Fig 4.9: the trapezoid (41.95 rad/s², 7.34 rad/s) reaches 90° in about 0.35-0.4 s;
     # Fig 4.4: the step overshoots and rings. With the ZV shaper on the closed loop's mode (the default)
     # the trapezoid does not overshoot at all; alone it overshoots 1.3 % in this model (docs/bending.md).
-    rows, _ = studies.move_study()
-    r = {row["move"]: row for row in rows}
+    r = {m.name: m.to_dict() for m in studies.move_study()}
     trap, shaped, step = r["trapezoid (Fig 4.9)"], r["trapezoid + ZV"], r["step (Fig 4.4)"]
-    assert 0.35 <= trap["reach_time"] <= 0.40
-    assert 0.35 <= shaped["reach_99_time"] <= 0.41 and shaped["overshoot_percent"] == 0.0
-    assert step["overshoot_percent"] > 40 and step["settling_time"] > 0.5   # rings for half a second
+    assert 0.35 <= trap["reach_time_s"] <= 0.40
+    assert 0.35 <= shaped["reach_99_time_s"] <= 0.41 and shaped["overshoot_percent"] == 0.0
+    assert step["overshoot_percent"] > 40 and step["settling_time_s"] > 0.5   # rings for half a second
     assert trap["overshoot_percent"] < 2.0
 
 
@@ -46,7 +45,7 @@ def test_proportional_with_bound_reaches_45_without_overshoot():
     # Section 5.4.2 / Table 5.3: b = 0.75 with the 10° bound reaches 45 ± 0.5°, monotonically.
     for seed in range(8):
         r = algorithms.proportional(BendingCell(PB, seed=seed), 45.0, gain=0.75, bound=10.0)
-        assert r.status == "converged", seed
+        assert r.status == "ok", seed
         measured = [it.measured_deg for it in r.iterations]
         assert abs(measured[-1] - 45) <= 0.5 and max(measured) <= 45.5
         # The bound limits the first steps to 0.75 × 10 = 7.5° (Fig 5.8).
@@ -61,7 +60,7 @@ def test_proportional_overshoot_follows_the_critical_gain():
     limit = min(g.critical_gain, g.local_gain_limit)
     for b in (0.5, 0.75, limit - 0.05):
         r = algorithms.proportional(BendingCell(PB, gauge=ContinuityGauge(scatter=0.0)), 45.0, gain=b)
-        assert r.status == "converged", b
+        assert r.status == "ok", b
     for b in (g.critical_gain + 0.1, 1.5):
         r = algorithms.proportional(BendingCell(PB, gauge=ContinuityGauge(scatter=0.0)), 45.0, gain=b)
         assert r.status == "overshoot", b
@@ -82,7 +81,7 @@ def test_curvature_compensation_converges_without_overshoot():
         m = Material.calibrated("c", 45.0, 14.0, h)
         for target in (20.0, 30.0, 45.0, 60.0):
             r = algorithms.curvature(BendingCell(m, seed=3), target)
-            assert r.status == "converged" and len(r.iterations) <= 5, (h, target, len(r.iterations))
+            assert r.status == "ok" and len(r.iterations) <= 5, (h, target, len(r.iterations))
             assert max(it.measured_deg for it in r.iterations) <= target + 0.5
 
 
@@ -92,7 +91,7 @@ def test_curvature_needs_more_bends_at_the_ends_of_the_range():
     r10 = algorithms.curvature(BendingCell(PB, seed=0), 10.0)
     r90 = algorithms.curvature(BendingCell(Material.calibrated("c", 45, 14, 0.3), seed=0), 90.0)
     for r in (r10, r90):
-        assert r.status == "converged" and len(r.iterations) > 5
+        assert r.status == "ok" and len(r.iterations) > 5
         assert all(it.measured_deg <= r.target + 0.5 for it in r.iterations)
     # The first two 10° bends do not yield the strip at all.
     assert r10.iterations[0].true_deg == 0.0 and r10.iterations[1].true_deg == 0.0
@@ -108,17 +107,17 @@ def test_curvature_update_is_eq_5_13():
 
 def test_iteration_limit_is_reported():
     r = algorithms.proportional(BendingCell(PB, seed=0), 45.0, gain=0.1, max_iterations=3)
-    assert r.status == "iteration-limit" and len(r.iterations) == 3
+    assert r.status == "not_converged" and len(r.iterations) == 3 and not r.ok
 
 
 def test_batch_statistics_like_table_5_4():
     # Table 5.4: ten parts at 30, 60, 90°: bender means within the tolerance, std well under 0.5°, the
     # protractor reading higher by the reference-plane bias.
-    rows = run_batch(PB, [30.0, 60.0], parts=6, algorithm="proportional", seed=2, bound=10.0)
+    rows = run_batch(PB, [30.0, 60.0], parts=6, algorithm="proportional", seed=2, bound=10.0, gain=0.75)
     for row in rows:
-        assert abs(row.mean_bender - row.desired) <= 0.5 and row.std_bender < 0.3
+        assert abs(row.mean_bender - row.target) <= 0.5 and row.std_bender < 0.3
         assert row.mean_protractor - row.mean_bender == pytest.approx(0.95, abs=0.3)
-        assert row.statuses == {"converged": 6}
+        assert row.outcomes == {"ok": 6} and row.status == "ok" and len(row.runs) == 6
 
 
 def test_elapsed_time_accumulates_move_and_measurement():
@@ -155,12 +154,13 @@ def test_sinusoid_response_matches_the_closed_loop_frequency_response():
     T = 1e-4
     cl = control.feedback(ServoCardFilter(kp=2000, kd=25000).tf(T) * control.sample_system(oei_bender_plant(), T, "zoh"), 1)
     for f in (0.5, 7.95):
-        g, lag = studies.sinusoid_response(f, cycles=20)
+        r = studies.sinusoid_response(f, cycles=20)
+        g, lag = r.gain, r.phase_lag
         h = complex(cl(np.exp(2j * np.pi * f * T)))
         assert g == pytest.approx(abs(h), rel=2e-3)
         assert lag == pytest.approx(-np.degrees(np.angle(h)), abs=0.3)
-    g05, lag05 = studies.sinusoid_response(0.5, cycles=20)
-    assert abs(g05 - 1) < 0.01 and abs(lag05) < 1.0
+    r05 = studies.sinusoid_response(0.5, cycles=20)
+    assert abs(r05.gain - 1) < 0.01 and abs(r05.phase_lag) < 1.0
 
 
 def test_low_gain_pd_leaves_a_steady_error():

@@ -5,9 +5,10 @@
 - :func:`curvature`: ``Θ[i+1] = 2 atan(tan(Θ[i]/2) + tan(ε[i]/2))`` (eq 5.13) from ``Θ[0] =
   Θ_desired`` (eq 5.14), the curvature compensation of eqs 5.7-5.9 mapped to angles by eq 5.10.
 
-Both stop when the measured error is within the tolerance (``converged``), when a bend overshoots the
+Both stop when the measured error is within the tolerance (status ``ok``), when a bend overshoots the
 target by more than the tolerance (``overshoot``: reported, never corrected by bending back, which
-would strain-harden the part), or at the iteration limit (``iteration-limit``).
+would strain-harden the part), or at the iteration limit without reaching the tolerance
+(``not_converged``). Only ``ok`` is a part within tolerance; the other two make ``axislab bend`` exit 3.
 """
 
 from __future__ import annotations
@@ -15,16 +16,35 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from axislab._validate import finite, positive
-from axislab.exceptions import InputError
+import numpy as np
 
-STATUSES = ("converged", "overshoot", "iteration-limit")
+from axislab._validate import finite, positive
+from axislab.bending._checks import angle, whole
+from axislab.bending.cell import MAX_BENDS, BendingCell, check_budget
+from axislab.exceptions import InputError
+from axislab.results import Result
+from axislab.tables import fixed, text_table
+
+#: A bend run's statuses: within tolerance, past it (for good), or still short at the iteration limit.
+STATUSES = ("ok", "overshoot", "not_converged")
+#: The largest command the arm is given [deg].
 MAX_COMMAND = 179.0
+
+ITERATION_COLUMNS = [
+    ("bend", "step", str),
+    ("commanded [deg]", "commanded_deg", fixed(2)),
+    ("measured [deg]", "measured_deg", fixed(2)),
+    ("error [deg]", "error_deg", fixed(2)),
+    ("time [s]", "elapsed_s", fixed(2)),
+    ("true [deg]", "true_deg", fixed(2)),
+]
 
 
 @dataclasses.dataclass(frozen=True)
 class Iteration:
-    """One row of Tables 5.2, 5.3 and 5.5."""
+    """One row of Tables 5.2, 5.3 and 5.5: the bend number, the command, the measured angle and its
+    error against the target, the time since the sequence began, the part's true unloaded angle (what a
+    protractor would read) and the angle it was held at (the arm's farthest), all in degrees and seconds."""
 
     step: int
     commanded_deg: float
@@ -34,14 +54,38 @@ class Iteration:
     true_deg: float
     held_deg: float
 
-    def as_dict(self):
-        """The row for JSON."""
+    def to_dict(self):
+        """The row for JSON (the field names, which carry their units)."""
         return dataclasses.asdict(self)
 
 
-@dataclasses.dataclass(frozen=True)
-class BendRun:
-    """A bend to one target: every iteration and how it ended."""
+@dataclasses.dataclass(frozen=True, eq=False)
+class BendRun(Result):
+    """A bend to one target: every iteration and how it ended.
+
+    Attributes
+    ----------
+    algorithm : str
+        ``"proportional"`` or ``"curvature"``.
+    target : float
+        [deg].
+    status : str
+        One of :data:`STATUSES`: ``"ok"`` (measured within the tolerance), ``"overshoot"`` or
+        ``"not_converged"``.
+    iterations : tuple of Iteration
+    material : str
+        The material's name.
+    parameters : dict
+        The algorithm's settings (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``).
+    name : str
+        For tables and file names; ``"45deg"`` by default (``"45deg-part-3"`` in a batch).
+    part : int or None
+        The part's number in a batch (from 1).
+    moves : tuple of ArmMove
+        The arm's moves, one per bend, when they were kept (``keep_moves``); else empty.
+    move_starts : tuple of float
+        When each kept move began, in the sequence's time [s].
+    """
 
     algorithm: str
     target: float
@@ -49,6 +93,23 @@ class BendRun:
     iterations: tuple
     material: str
     parameters: dict
+    name: str = ""
+    part: int | None = None
+    moves: tuple = ()
+    move_starts: tuple = ()
+
+    def __post_init__(self):
+        if self.part is not None:
+            object.__setattr__(self, "part", whole("part", self.part))
+        if not isinstance(self.name, str):
+            raise InputError("name", self.name, "a string")
+        if not self.name:
+            object.__setattr__(self, "name", f"{self.target:g}deg" + (f"-part-{self.part}" if self.part else ""))
+
+    @property
+    def bends(self):
+        """How many bends the run made."""
+        return len(self.iterations)
 
     @property
     def final_measured(self):
@@ -65,14 +126,32 @@ class BendRun:
         """Time of the whole sequence [s]."""
         return self.iterations[-1].elapsed_s
 
-    def summary(self):
-        """Plain values for JSON: ``status`` and ``iterations`` with the keys scripts rely on."""
-        return {"algorithm": self.algorithm, "target_deg": self.target, "status": self.status,
-                "material": self.material, "parameters": dict(self.parameters),
-                "iterations": [it.as_dict() for it in self.iterations]}
+    def to_dict(self):
+        """``name``, ``algorithm``, ``target_deg``, ``part`` (``None`` outside a batch), ``status``,
+        ``material``, ``parameters`` (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``;
+        ``None`` where the algorithm has no such setting), ``bends``, ``final_measured_deg``,
+        ``final_true_deg``, ``final_error_deg`` (target minus the last measured angle), ``elapsed_s``
+        and ``iterations`` (each with ``step``, ``commanded_deg``, ``measured_deg``, ``error_deg``,
+        ``elapsed_s``, ``true_deg``, ``held_deg``)."""
+        return {"name": self.name, "algorithm": self.algorithm, "target_deg": self.target, "part": self.part,
+                "status": self.status, "material": self.material, "parameters": dict(self.parameters),
+                "bends": self.bends, "final_measured_deg": self.final_measured, "final_true_deg": self.final_true,
+                "final_error_deg": self.target - self.final_measured, "elapsed_s": self.elapsed,
+                "iterations": [it.to_dict() for it in self.iterations]}
 
-    def plot(self):
-        """Overbend ('x') and measured (stems) angles against the bend number, as Figs 5.7, 5.8, 5.13."""
+    def headline(self):
+        """One line: the target, the status, the bends and the time (``45°: ok after 4 bends, 9.16 s``)."""
+        part = f" part {self.part}" if self.part else ""
+        return f"{self.target:g}°{part}: {self.status} after {self.bends} bends, {self.elapsed:.2f} s"
+
+    def table(self):
+        """The headline and one row per bend (Tables 5.2, 5.3, 5.5)."""
+        return self.headline() + "\n" + text_table([it.to_dict() for it in self.iterations], ITERATION_COLUMNS,
+                                                     left=1)
+
+    def figures(self):
+        """``{"bends": Figure}``: overbend ('x') and measured (stems) angles against the bend number, as
+        Figs 5.7, 5.8 and 5.13; with kept moves also ``"arm"``: the arm's angle through the sequence."""
         from axislab import plot
 
         fig = plot.figure(7.0, 4.5)
@@ -86,57 +165,106 @@ class BendRun:
         ax.set_title(f"{self.algorithm} algorithm, {self.target:g}° ({self.status})")
         ax.legend(fontsize=8)
         ax.grid(True, alpha=0.3)
-        return fig
+        figs = {"bends": fig}
+        if self.moves:
+            fig = plot.figure(7.0, 4.5)
+            ax = fig.add_subplot()
+            for k, (t0, m) in enumerate(zip(self.move_starts, self.moves)):
+                ax.plot(t0 + m.time, m.angle, color="C0", lw=1, label="arm" if k == 0 else None)
+                ax.plot(t0 + m.time, m.reference, ":", color="0.4", lw=0.8, label="move" if k == 0 else None)
+            ax.axhline(self.target, ls=":", color="0.3", lw=0.8)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("arm angle [deg]")
+            ax.set_title(f"arm moves of the {self.target:g}° sequence (measuring between them)")
+            ax.legend(fontsize=8)
+            ax.grid(True, alpha=0.3)
+            figs["arm"] = fig
+        return figs
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
+
+    def timeseries(self):
+        """With kept moves: ``time_s`` (since the sequence began; the arm is measuring in the gaps),
+        ``bend``, ``angle_deg`` and ``reference_deg`` of every move in turn; else ``None``."""
+        if not self.moves:
+            return None
+        return {"time_s": np.concatenate([t0 + m.time for t0, m in zip(self.move_starts, self.moves)]),
+                "bend": np.concatenate([np.full(len(m.time), k + 1) for k, m in enumerate(self.moves)]),
+                "angle_deg": np.concatenate([m.angle for m in self.moves]),
+                "reference_deg": np.concatenate([m.reference for m in self.moves])}
 
 
-def _check(target, tolerance, max_iterations):
-    target = finite("angle", target)
-    if not 0 < target < 180:
-        raise InputError("angle", target, "an angle in (0, 180) degrees")
+def _check(cell, target, tolerance, max_iterations, keep_moves):
+    if not isinstance(cell, BendingCell):
+        raise InputError("cell", cell, "an axislab.bending.cell.BendingCell")
+    target = angle("angle", target)
     tolerance = positive("tolerance", tolerance)
-    if int(max_iterations) != max_iterations or max_iterations < 1:
-        raise InputError("max_iterations", max_iterations, "a whole number >= 1")
-    return target, tolerance, int(max_iterations)
+    max_iterations = whole("max_iterations", max_iterations, 1, MAX_BENDS)
+    if not isinstance(keep_moves, bool):
+        raise InputError("keep_moves", keep_moves, "True or False")
+    check_budget(cell.arm, max_iterations, keep_moves=keep_moves)
+    return target, tolerance, max_iterations
 
 
-def _run(cell, target, tolerance, max_iterations, next_command, name, parameters):
-    rows, commanded, elapsed, status = [], target, 0.0, "iteration-limit"
+def _run(cell, target, tolerance, max_iterations, next_command, name, parameters, keep_moves, part, label):
+    rows, moves, starts = [], [], []
+    commanded, elapsed, status = target, 0.0, "not_converged"
     for i in range(max_iterations):
         b = cell.bend(commanded)
+        if keep_moves:
+            moves.append(b.move)
+            starts.append(elapsed + b.move_start)
         elapsed += b.elapsed
         error = target - b.measurement.angle
         rows.append(Iteration(i + 1, commanded, b.measurement.angle, error, elapsed, b.unloaded, b.held))
         if abs(error) <= tolerance:
-            status = "converged"
+            status = "ok"
             break
         if error < -tolerance:
             status = "overshoot"
             break
         commanded = min(next_command(commanded, error), MAX_COMMAND)
-    return BendRun(name, target, status, tuple(rows), cell.material.name, parameters)
+    return BendRun(name, target, status, tuple(rows), cell.material.name, parameters, name=label, part=part,
+                   moves=tuple(moves), move_starts=tuple(starts))
 
 
-def proportional(cell, target, *, gain=0.75, tolerance=0.5, bound=None, max_iterations=10):
-    """Bend ``cell``'s part to ``target`` degrees by eqs 5.3-5.4.
+def proportional(cell, target, *, gain=0.75, tolerance=0.5, bound=None, max_iterations=10, keep_moves=False,
+                 part=None, name=""):
+    """Bend ``cell``'s part to ``target`` degrees by eqs 5.3-5.4 (Oei 1996, section 5.4).
 
     Parameters
     ----------
+    cell : BendingCell
+    target : float
+        The desired angle [deg], in (0, 180).
     gain : float
         ``b`` in (0, 2).
     tolerance : float
-        Band [deg] the measured angle must reach.
+        Band [deg] the measured angle must reach (> 0).
     bound : float, optional
         Largest error magnitude used in eq 5.3 [deg] (section 5.4.1: 10°).
+    max_iterations : int
+        Most bends (>= 1; :func:`~axislab.bending.cell.check_budget` refuses absurd counts).
+    keep_moves : bool
+        Keep the arm's moves (time series and the ``arm`` figure).
+    part, name
+        The run's part number and name (see :class:`BendRun`).
+
+    Returns
+    -------
+    BendRun
 
     Examples
     --------
     >>> from axislab.bending.cell import BendingCell
     >>> from axislab.bending.material import MATERIALS
     >>> run = proportional(BendingCell(MATERIALS["phosphor-bronze"], seed=2), 45.0, bound=10.0)
-    >>> run.status, len(run.iterations) <= 10
-    ('converged', True)
+    >>> run.status, run.bends <= 10
+    ('ok', True)
     """
-    target, tolerance, max_iterations = _check(target, tolerance, max_iterations)
+    target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
     gain = finite("gain", gain)
     if not 0 < gain < 2:
         raise InputError("gain", gain, "b in (0, 2)")
@@ -148,23 +276,33 @@ def proportional(cell, target, *, gain=0.75, tolerance=0.5, bound=None, max_iter
         return c + gain * used
 
     return _run(cell, target, tolerance, max_iterations, step, "proportional",
-                {"gain": gain, "tolerance": tolerance, "bound": bound})
+                {"gain": gain, "tolerance_deg": tolerance, "bound_deg": bound, "max_iterations": max_iterations},
+                keep_moves, part, name)
 
 
-def curvature(cell, target, *, tolerance=0.5, max_iterations=10):
-    """Bend ``cell``'s part to ``target`` degrees by curvature compensation (eqs 5.7-5.14).
+def curvature(cell, target, *, tolerance=0.5, max_iterations=10, keep_moves=False, part=None, name=""):
+    """Bend ``cell``'s part to ``target`` degrees by curvature compensation (eqs 5.7-5.14; Oei 1996,
+    section 5.5).
+
+    Parameters and return as :func:`proportional`, without ``gain`` and ``bound``.
 
     Examples
     --------
     >>> from axislab.bending.cell import BendingCell
     >>> from axislab.bending.material import MATERIALS
     >>> run = curvature(BendingCell(MATERIALS["phosphor-bronze"], seed=2), 45.0)
-    >>> run.status, len(run.iterations) <= 5
-    ('converged', True)
+    >>> run.status, run.bends <= 5
+    ('ok', True)
     """
-    target, tolerance, max_iterations = _check(target, tolerance, max_iterations)
+    target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
 
     def step(c, e):
         return math.degrees(2 * math.atan(math.tan(math.radians(c) / 2) + math.tan(math.radians(e) / 2)))
 
-    return _run(cell, target, tolerance, max_iterations, step, "curvature", {"tolerance": tolerance})
+    return _run(cell, target, tolerance, max_iterations, step, "curvature",
+                {"gain": None, "tolerance_deg": tolerance, "bound_deg": None, "max_iterations": max_iterations},
+                keep_moves, part, name)
+
+
+#: The algorithms by name.
+ALGORITHMS = {"proportional": proportional, "curvature": curvature}

@@ -29,19 +29,60 @@ import math
 
 import numpy as np
 
+from axislab._validate import finite, positive
+from axislab.bending._checks import whole
 from axislab.design import sampled
 from axislab.design.plants import oei_bender_plant
-from axislab.design.servo_card import ServoCardFilter
+from axislab.design.servo_card import MAX_GAIN, ServoCardFilter
 from axislab.exceptions import InputError
 from axislab.motion import profiles, shapers
+from axislab.results import Result
+from axislab.tables import fixed, general, text_table
 
 MOVES = ("trapezoid", "half_sine", "step", "s_curve")
 SHAPERS = {"zv": shapers.zv, "zvd": shapers.zvd, "ei": shapers.ei}
+#: Most samples one move may take (100 s at the card's 10 kHz): a longer one is refused before it runs.
+MAX_MOVE_SAMPLES = 1_000_000
+
+MOVE_COLUMNS = [
+    ("move", "name", str),
+    ("reaches target [s]", "reach_time_s", general(4)),
+    ("reaches 99 % [s]", "reach_99_time_s", general(4)),
+    ("overshoot [%]", "overshoot_percent", general(3)),
+    ("settling [s]", "settling_time_s", general(4)),
+    ("peak [deg]", "peak_deg", fixed(2)),
+    ("final [deg]", "final_deg", fixed(2)),
+    ("status", "status", str),
+]
 
 
-@dataclasses.dataclass(frozen=True)
-class ArmMove:
-    """One simulated move: the arm's angle against time, and what the gripped part saw."""
+def _step_metric(info, name):
+    """``name`` of :func:`axislab.design.sampled.step_info`'s dict, with or without a unit suffix."""
+    for key, value in info.items():
+        if key == name or key.startswith(name + "_"):
+            return value
+    return None
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ArmMove(Result):
+    """One simulated move: the arm's angle against time, and what the gripped part saw.
+
+    Attributes
+    ----------
+    time : ndarray
+        [s], one sample per card period.
+    angle, reference : ndarray
+        The arm's angle and the move it was given [deg].
+    start, target : float
+        [deg].
+    duration : float
+        The move and its settling [s].
+    status : str
+        ``"ok"``, or ``"diverged"`` if the loop left its bound (then the arrays stop there).
+    label : str
+        The move's name in tables and file names.
+    """
 
     time: np.ndarray
     angle: np.ndarray
@@ -50,10 +91,17 @@ class ArmMove:
     target: float
     duration: float
     status: str
+    label: str = "move"
+
+    @property
+    def name(self):
+        """The label."""
+        return self.label
 
     @property
     def peak(self):
-        """The largest angle the arm reached [deg] (the part is bent to this while gripped)."""
+        """The farthest angle the arm reached in the move's direction [deg] (the part is bent to this
+        while gripped)."""
         return float(np.max(self.angle)) if self.target >= self.start else float(np.min(self.angle))
 
     @property
@@ -62,19 +110,68 @@ class ArmMove:
         return float(self.angle[-1])
 
     def step_info(self):
-        """Rise, overshoot [%] of the move's size, settling and steady-state error [deg]."""
-        return sampled.step_info(self.time, self.angle - self.start, self.target - self.start)
+        """Rise time [s], overshoot [%] of the move's size, settling time [s] (2 % band) and
+        steady-state error [deg], from :func:`axislab.design.sampled.step_info`."""
+        info = sampled.step_info(self.time, self.angle - self.start, self.target - self.start)
+        return {"rise_time_s": _step_metric(info, "rise_time"),
+                "overshoot_percent": _step_metric(info, "overshoot_percent"),
+                "settling_time_s": _step_metric(info, "settling_time"),
+                "steady_state_error_deg": _step_metric(info, "steady_state_error")}
 
     def reach_time(self, fraction=1.0):
         """The first time the arm reaches ``fraction`` of the move [s], or ``None``."""
+        fraction = finite("fraction", fraction)
         size = self.target - self.start
         i = np.flatnonzero((self.angle - self.start) * np.sign(size) >= fraction * abs(size) - 1e-12)
         return float(self.time[i[0]]) if len(i) else None
+
+    def to_dict(self):
+        """``name`` (the label), ``status``, ``start_deg``, ``target_deg``, ``duration_s``, ``reach_time_s`` (first
+        at the target; ``None`` if never), ``reach_99_time_s``, ``peak_deg``, ``final_deg``,
+        ``rise_time_s`` (10-90 %), ``overshoot_percent``, ``settling_time_s`` (2 % band; ``None`` if
+        still outside it at the end), ``steady_state_error_deg``, ``samples``."""
+        return {"name": self.label, "status": self.status, "start_deg": self.start, "target_deg": self.target,
+                "duration_s": self.duration, "reach_time_s": self.reach_time(),
+                "reach_99_time_s": self.reach_time(0.99), "peak_deg": self.peak, "final_deg": self.final,
+                **self.step_info(), "samples": int(len(self.time))}
+
+    def table(self):
+        """The move as a one-row table."""
+        return text_table([self.to_dict()], MOVE_COLUMNS, left=1)
+
+    def draw(self, ax, label=None):
+        """Draw the arm's angle and the move against time on the axes ``ax``."""
+        ax.plot(self.time, self.angle, label=label or "arm")
+        ax.plot(self.time, self.reference, ":", color="0.4", lw=0.8, label=None if label else "move")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("angle [deg]")
+        ax.grid(True, alpha=0.3)
+
+    def figures(self):
+        """``{"angle": Figure}``: the arm's angle and its move against time."""
+        from axislab import plot
+
+        fig = plot.figure()
+        ax = fig.add_subplot()
+        self.draw(ax)
+        ax.axhline(self.target, ls=":", color="0.3", lw=0.8)
+        reach = self.reach_time()
+        ax.set_title(f"{self.label}: {self.start:.4g}° to {self.target:.4g}°"
+                     + (f", at the target after {reach:.3f} s" if reach is not None else ""))
+        ax.legend(fontsize=8)
+        return {"angle": fig}
+
+    def timeseries(self):
+        """``time_s``, ``angle_deg`` (the arm) and ``reference_deg`` (the move), one row per period."""
+        return {"time_s": self.time, "angle_deg": self.angle, "reference_deg": self.reference}
 
 
 @dataclasses.dataclass(frozen=True)
 class BenderArm:
     """The arm, its controller and its move shape.
+
+    Every field is checked on construction; a move that would take more than
+    :data:`MAX_MOVE_SAMPLES` samples is refused before it is simulated.
 
     Examples
     --------
@@ -103,20 +200,29 @@ class BenderArm:
     settle_time: float = 0.15
 
     def __post_init__(self):
-        if self.mode not in ("linear", "card"):
-            raise InputError("mode", self.mode, "'linear' or 'card'")
-        if self.move_kind not in MOVES:
-            raise InputError("move", self.move_kind, "one of " + ", ".join(MOVES))
-        if self.shaper is not None and self.shaper not in SHAPERS:
-            raise InputError("shaper", self.shaper, "one of " + ", ".join(SHAPERS) + " or none")
+        def choice(key, value, allowed, none_ok=False):
+            if (value is None and none_ok) or (isinstance(value, str) and value in allowed):
+                return
+            raise InputError(key, value, "one of " + ", ".join(allowed) + (" or None" if none_ok else ""))
+
+        choice("mode", self.mode, ("linear", "card"))
+        choice("move", self.move_kind, MOVES)
+        choice("shaper", self.shaper, tuple(SHAPERS), none_ok=True)
+        for key in ("kp", "kd"):
+            object.__setattr__(self, key, whole(key, getattr(self, key), 0, MAX_GAIN))
         ServoCardFilter(kp=self.kp, kd=self.kd)  # validates the gains as the card would
-        for key in ("period", "acceleration", "speed", "jerk", "half_sine_frequency", "settle_time"):
-            if not getattr(self, key) > 0:
-                raise InputError(key, getattr(self, key), "a number > 0")
-        for key in ("shaper_frequency", "shaper_damping"):
-            v = getattr(self, key)
-            if v is not None and not (v > 0 if key == "shaper_frequency" else 0 <= v < 1):
-                raise InputError(key, v, "a frequency > 0 [Hz]" if key == "shaper_frequency" else "ζ in [0, 1)")
+        object.__setattr__(self, "counts_per_revolution",
+                           whole("counts_per_revolution", self.counts_per_revolution, 1, 2**31 - 1))
+        for key in ("period", "output_scale", "acceleration", "speed", "jerk", "half_sine_frequency",
+                    "settle_time"):
+            object.__setattr__(self, key, positive(key, getattr(self, key)))
+        if self.shaper_frequency is not None:
+            object.__setattr__(self, "shaper_frequency", positive("shaper_frequency", self.shaper_frequency))
+        if self.shaper_damping is not None:
+            z = finite("shaper_damping", self.shaper_damping)
+            if not 0 <= z < 1:
+                raise InputError("shaper_damping", z, "ζ in [0, 1)")
+            object.__setattr__(self, "shaper_damping", z)
 
     def closed_loop_mode(self):
         """``(frequency [Hz], ζ)`` of the closed loop's least damped pole pair (eq 2.24 under eq 4.7,
@@ -126,8 +232,44 @@ class BenderArm:
             raise InputError("shaper", self.shaper, "a closed loop with an oscillating mode to shape")
         return mode
 
+    def _shaper(self):
+        f, z = self.closed_loop_mode()
+        f = f if self.shaper_frequency is None else self.shaper_frequency
+        z = z if self.shaper_damping is None else self.shaper_damping
+        return SHAPERS[self.shaper](f, z)
+
+    def _profile_duration(self, distance):
+        """The unshaped move's duration [s] for ``distance`` radians (closed form, an upper bound for the
+        S-curve)."""
+        d, a, v = abs(distance), self.acceleration, self.speed
+        if self.move_kind == "trapezoid":
+            return 2 * math.sqrt(d / a) if v * v / a > d else v / a + d / v
+        if self.move_kind == "s_curve":
+            return d / v + v / a + a / self.jerk
+        if self.move_kind == "half_sine":
+            return 0.5 / self.half_sine_frequency
+        return self.period
+
+    def samples_for(self, distance_deg=180.0):
+        """How many samples a move of ``distance_deg`` degrees takes: the move, the shaper's delay and the
+        settling, each rounded up (a float, so that an absurd arm gives a large number, not an error)."""
+        d = math.radians(finite("distance_deg", distance_deg))
+        duration = self._profile_duration(d) + self.settle_time
+        if self.shaper:
+            duration += self._shaper().duration
+        return duration / self.period + 3.0
+
+    def _check_samples(self, distance_deg):
+        n = self.samples_for(distance_deg)
+        if not n <= MAX_MOVE_SAMPLES:
+            raise InputError("period", self.period,
+                             f"a move of at most {MAX_MOVE_SAMPLES} samples (this arm's {abs(distance_deg):.4g}° "
+                             f"move would take {n:.4g}: check period, speed, acceleration, settle_time)")
+
     def profile(self, distance):
         """The move of ``distance`` radians as a :class:`axislab.motion.profiles.Profile`."""
+        distance = finite("distance", distance)
+        self._check_samples(math.degrees(distance))
         T = self.period
         if self.move_kind == "trapezoid":
             p = profiles.trapezoid(distance, self.acceleration, self.speed, T)
@@ -138,10 +280,7 @@ class BenderArm:
         else:
             p = profiles.step(distance, T, T)
         if self.shaper:
-            f, z = self.closed_loop_mode()
-            f = f if self.shaper_frequency is None else self.shaper_frequency
-            z = z if self.shaper_damping is None else self.shaper_damping
-            p = profiles.shape(p, SHAPERS[self.shaper](f, z))
+            p = profiles.shape(p, self._shaper())
         return p
 
     def _controller(self):
@@ -153,16 +292,21 @@ class BenderArm:
     def _matrices(self):
         return _bender_zoh(self.period)
 
-    def move(self, start, target):
+    def run(self, reference):
+        """Run the loop on ``reference`` (radians, one sample per period): the core's loop response."""
+        return sampled.run_discrete(self._matrices(), self._controller(), reference, self.period)
+
+    def move(self, start, target, *, label="move"):
         """Simulate the move from ``start`` to ``target`` degrees; returns an :class:`ArmMove`."""
+        start, target = finite("start", start), finite("target", target)
         distance = math.radians(target - start)
         p = self.profile(distance)
         extra = int(round(self.settle_time / self.period))
         ref = np.concatenate([np.asarray(p.position, float), np.full(extra, float(p.position[-1]))])
-        r = sampled.run_discrete(self._matrices(), self._controller(), ref, self.period)
-        return ArmMove(time=r.time, angle=start + np.degrees(r.output), reference=start + np.degrees(ref[:len(r.output)]),
-                       start=float(start), target=float(target), duration=float(len(ref) * self.period),
-                       status=r.status)
+        r = self.run(ref)
+        return ArmMove(time=r.time, angle=start + np.degrees(r.output),
+                       reference=start + np.degrees(ref[:len(r.output)]), start=start, target=target,
+                       duration=float(len(ref) * self.period), status=r.status, label=str(label))
 
 
 @functools.lru_cache(maxsize=16)

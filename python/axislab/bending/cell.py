@@ -1,4 +1,10 @@
-"""One bend of the cell: grip, rotate to the commanded angle, release, measure (Oei 1996, ch. 5)."""
+"""One bend of the cell: grip, rotate to the commanded angle, release, measure (Oei 1996, ch. 5).
+
+The budgets of a call that bends (:func:`check_budget`): at most :data:`MAX_BENDS` bends, at most
+:data:`MAX_ARM_SAMPLES` arm samples simulated (bends times the samples of the arm's longest move) and at
+most :data:`MAX_KEPT_SAMPLES` kept as time series; anything larger is refused before the first bend,
+with the size it would need.
+"""
 
 from __future__ import annotations
 
@@ -7,22 +13,59 @@ import dataclasses
 import numpy as np
 
 from axislab._validate import non_negative
+from axislab.bending._checks import whole
 from axislab.bending.arm import ArmMove, BenderArm
 from axislab.bending.material import Material, Strip, _angle
-from axislab.bending.measure import ContinuityGauge, Measurement
+from axislab.bending.measure import ContinuityGauge, ContinuityReading
+from axislab.exceptions import InputError
+
+#: Most bends one call may make (a sequence, or a batch: parts × angles × max_iterations); about a
+#: minute at 0.5 ms a bend.
+MAX_BENDS = 100_000
+#: Most arm samples one call may simulate, bends × the samples of the arm's longest (179°) move.
+MAX_ARM_SAMPLES = 1_000_000_000
+#: Most arm samples one call may keep as time series (3 arrays of 8 bytes each: 480 MB).
+MAX_KEPT_SAMPLES = 20_000_000
+
+
+def check_budget(arm, bends, *, keep_moves=False, key="max_iterations"):
+    """Refuse, before any bend, a call of more than :data:`MAX_BENDS` bends or more arm samples than
+    :data:`MAX_ARM_SAMPLES` (or :data:`MAX_KEPT_SAMPLES` with ``keep_moves``); ``key`` names the
+    parameter in the message.
+
+    Examples
+    --------
+    >>> check_budget(BenderArm(), 10)
+    >>> check_budget(BenderArm(), 10**6, key="parts × angles × max_iterations")
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.InputError: parts × angles × max_iterations = 1000000: expected at most 100000 bends ...
+    """
+    if bends > MAX_BENDS:
+        raise InputError(key, bends, f"at most {MAX_BENDS} bends in one call (this one would make {bends})")
+    per_move = arm.samples_for(179.0)
+    if bends * per_move > MAX_ARM_SAMPLES:
+        raise InputError(key, bends, f"at most {MAX_ARM_SAMPLES} arm samples in one call ({bends} bends of up to "
+                                     f"{per_move:.0f} samples would need {bends * per_move:.4g})")
+    if keep_moves and bends * per_move > MAX_KEPT_SAMPLES:
+        raise InputError(key, bends, f"at most {MAX_KEPT_SAMPLES} arm samples kept as time series ({bends} bends "
+                                     f"of up to {per_move:.0f} samples would keep {bends * per_move:.4g}; a batch, "
+                                     "parts >= 2, keeps none)")
 
 
 @dataclasses.dataclass(frozen=True)
 class Bend:
     """What one bend did: the arm's move, the angle the part was held at, its true unloaded angle,
-    the measurement and the time the whole bend took (move plus measurement, like Tables 5.2-5.5)."""
+    the measurement and the time the whole bend took (grip, move, release and measurement, like
+    Tables 5.2-5.5); the move began ``move_start`` seconds into the bend (after the grip)."""
 
     commanded: float
     move: ArmMove
     held: float
     unloaded: float
-    measurement: Measurement
+    measurement: ContinuityReading
     elapsed: float
+    move_start: float = 0.0
 
 
 @dataclasses.dataclass
@@ -58,8 +101,12 @@ class BendingCell:
     seed: int = 0
 
     def __post_init__(self):
-        non_negative("grip_time", self.grip_time)
-        non_negative("release_time", self.release_time)
+        for key, kind in (("material", Material), ("arm", BenderArm), ("gauge", ContinuityGauge)):
+            if not isinstance(getattr(self, key), kind):
+                raise InputError(key, getattr(self, key), f"an axislab.bending {kind.__name__}")
+        self.grip_time = non_negative("grip_time", self.grip_time)
+        self.release_time = non_negative("release_time", self.release_time)
+        self.seed = whole("seed", self.seed, 0)
         self.strip = Strip(self.material)
         self.rng = np.random.default_rng(self.seed)
 
@@ -73,4 +120,4 @@ class BendingCell:
         unloaded = self.strip.bend(held)
         m = self.gauge.measure(unloaded, self.rng, start=move.final)
         elapsed = self.grip_time + move.duration + self.release_time + m.duration
-        return Bend(commanded, move, held, unloaded, m, elapsed)
+        return Bend(commanded, move, held, unloaded, m, elapsed, self.grip_time)

@@ -25,15 +25,16 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from axislab._validate import finite, positive
+from axislab._validate import finite, non_negative
+from axislab.bending._checks import angle as _checked_angle
 from axislab.exceptions import InputError
+
+#: Largest relative part-to-part spread :meth:`Material.sample` takes (a standard deviation of 100 %).
+MAX_SPREAD = 1.0
 
 
 def _angle(key, value):
-    value = finite(key, value)
-    if not 0 <= value < 180:
-        raise InputError(key, value, "an angle in [0, 180) degrees")
-    return value
+    return _checked_angle(key, value, closed_low=True)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,10 +62,13 @@ class Material:
     hardening: float = 0.0
 
     def __post_init__(self):
-        if not 0 < finite("yield_angle", self.yield_angle) < 180:
-            raise InputError("yield_angle", self.yield_angle, "an angle in (0, 180) degrees")
-        if not 0 <= finite("hardening", self.hardening) < 1:
+        if not isinstance(self.name, str):
+            raise InputError("name", self.name, "a string")
+        object.__setattr__(self, "yield_angle", _checked_angle("yield_angle", self.yield_angle))
+        h = finite("hardening", self.hardening)
+        if not 0 <= h < 1:
             raise InputError("hardening", self.hardening, "h in [0, 1): the plastic slope over the elastic one")
+        object.__setattr__(self, "hardening", h)
 
     @property
     def scale(self):
@@ -98,7 +102,11 @@ class Material:
         overshoots where ``b · slope > 1`` (section 5.4's "b must not be too large").
         """
         c = _angle("commanded", commanded)
-        return (self.unloaded_angle(c + step) - self.unloaded_angle(c - step)) / (2 * step)
+        step = finite("step", step)
+        if not 0 < step <= 1:
+            raise InputError("step", step, "a step in (0, 1] degrees")
+        lo, hi = max(c - step, 0.0), min(c + step, 179.9999)
+        return (self.unloaded_angle(hi) - self.unloaded_angle(lo)) / (hi - lo)
 
     def with_hardening(self, hardening):
         """The same strip with another hardening."""
@@ -107,7 +115,8 @@ class Material:
     @classmethod
     def calibrated(cls, name, first_bend=45.0, springs_back_to=14.0, hardening=0.0):
         """The yield angle that makes a first bend to ``first_bend`` spring back to ``springs_back_to``."""
-        _angle("first_bend", first_bend)
+        first_bend = _checked_angle("first_bend", first_bend)
+        springs_back_to = finite("springs_back_to", springs_back_to)
         if not 0 < springs_back_to < first_bend:
             raise InputError("springs_back_to", springs_back_to, f"an angle in (0, {first_bend})")
 
@@ -120,10 +129,24 @@ class Material:
         return cls(name, brentq(miss, lo, hi, xtol=1e-12), hardening)
 
     def sample(self, rng, spread=0.03):
-        """A part drawn from this material: yield angle and hardening each scaled by ``1 + spread·N(0,1)``."""
-        positive("spread", spread) if spread else None
+        """A part drawn from this material: yield angle and hardening each scaled by ``1 + spread·N(0,1)``.
+
+        ``spread`` is in ``[0, 1]`` (:data:`MAX_SPREAD`); a draw's yield angle is kept within ``[0.2 Θ_y,
+        179°]`` and its hardening within ``[0, 0.95]``, so that every part is a valid material.
+
+        Examples
+        --------
+        >>> part = MATERIALS["phosphor-bronze"].sample(np.random.default_rng(0), 0.03)
+        >>> 20 < part.yield_angle < 26
+        True
+        """
+        if not isinstance(rng, np.random.Generator):
+            raise InputError("rng", rng, "a numpy.random.Generator (numpy.random.default_rng(seed))")
+        spread = non_negative("spread", spread)
+        if spread > MAX_SPREAD:
+            raise InputError("spread", spread, f"a relative spread in [0, {MAX_SPREAD:g}]")
         f1, f2 = 1 + spread * rng.standard_normal(2)
-        return dataclasses.replace(self, yield_angle=self.yield_angle * max(f1, 0.2),
+        return dataclasses.replace(self, yield_angle=min(self.yield_angle * max(f1, 0.2), 179.0),
                                    hardening=min(max(self.hardening * f2, 0.0), 0.95))
 
 

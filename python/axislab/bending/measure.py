@@ -15,13 +15,15 @@ import math
 
 import numpy as np
 
-from axislab._validate import non_negative, positive
+from axislab._validate import finite, non_negative, positive
+from axislab.bending._checks import whole
 from axislab.exceptions import InputError
 
 
 @dataclasses.dataclass(frozen=True)
-class Measurement:
-    """One continuity measurement: the two switching angles, their average and how long it took."""
+class ContinuityReading:
+    """One continuity measurement: the two switching angles, their average (eq 5.2) [deg] and how long
+    it took [s]."""
 
     lost: float
     regained: float
@@ -67,15 +69,16 @@ class ContinuityGauge:
     margin: float = 1.0
 
     def __post_init__(self):
-        positive("gap", self.gap)
-        positive("segment_length", self.segment_length)
+        for key, check in (("gap", positive), ("segment_length", positive), ("bias", finite),
+                           ("scatter", non_negative), ("scan_speed", positive), ("margin", non_negative)):
+            object.__setattr__(self, key, check(key, getattr(self, key)))
         if self.gap >= 2 * self.segment_length:
             raise InputError("gap", self.gap, f"less than twice the segment length ({2 * self.segment_length} m)")
-        non_negative("scatter", self.scatter)
-        if int(self.counts_per_revolution) != self.counts_per_revolution or self.counts_per_revolution < 1:
-            raise InputError("counts_per_revolution", self.counts_per_revolution, "a whole number >= 1")
-        positive("scan_speed", self.scan_speed)
-        non_negative("margin", self.margin)
+        if self.scatter > 10 or abs(self.bias) > 10 or self.margin > 90:
+            key = "scatter" if self.scatter > 10 else "bias" if abs(self.bias) > 10 else "margin"
+            raise InputError(key, getattr(self, key), "at most 10 degrees (90 for margin): a gauge, not a guess")
+        object.__setattr__(self, "counts_per_revolution",
+                           whole("counts_per_revolution", self.counts_per_revolution, 1, 2**31 - 1))
 
     @property
     def gap_error(self):
@@ -91,8 +94,13 @@ class ContinuityGauge:
 
         The scan runs from ``start`` (the angle the part was held at) back past both switching angles
         and ``margin`` beyond, then returns to the part to grip it again; its duration is that path's
-        length over ``scan_speed``.
+        length over ``scan_speed``. Returns a :class:`ContinuityReading`.
         """
+        unloaded = finite("unloaded", unloaded)
+        if not isinstance(rng, np.random.Generator):
+            raise InputError("rng", rng, "a numpy.random.Generator (numpy.random.default_rng(seed))")
+        if start is not None:
+            start = finite("start", start)
         eps = self.gap_error
         noise = rng.standard_normal(2) * self.scatter if self.scatter else np.zeros(2)
         true_lost, true_regained = unloaded - eps, unloaded + eps
@@ -101,4 +109,4 @@ class ContinuityGauge:
         start = unloaded + eps if start is None else max(start, unloaded + eps)
         lowest = true_lost - self.margin
         length = (start - lowest) + (unloaded - lowest)
-        return Measurement(lost, regained, 0.5 * (lost + regained), length / self.scan_speed)
+        return ContinuityReading(lost, regained, 0.5 * (lost + regained), length / self.scan_speed)
