@@ -167,3 +167,111 @@ def test_low_gain_pd_leaves_a_steady_error():
     # Fig 4.3: Kp ≈ 5.4 (6 on the card), Kd = 25000: "rise time very good, but ... steady state error".
     m = studies.low_gain_step()
     assert 70 < m.final < 89
+
+
+# --- The report, its protocol and bad input from Python ---------------------------------------------------
+
+def test_bend_report_protocol_and_names():
+    from axislab.bending import bend_report
+    from axislab.results import QUANTITY_WORDS, has_unit_suffix, names_a_quantity
+
+    r = bend_report(angles=[30, 30], seed=3)
+    assert [x.name for x in r.results] == ["30deg", "30deg-2"]          # unique names for the files
+    assert r.results[1].to_dict()["parameters"]["tolerance_deg"] == 0.5
+    for run in r.results:
+        cols = run.timeseries()
+        assert list(cols)[0] == "time_s" and len({len(c) for c in cols.values()}) == 1
+        assert np.all(np.diff(cols["time_s"]) > 0)                       # moves follow one another
+        assert set(run.figures()) == {"bends", "arm"}
+
+    def keys(d):
+        for k, v in d.items():
+            yield k
+            if isinstance(v, dict):
+                yield from keys(v)
+            if isinstance(v, list):
+                for x in v:
+                    if isinstance(x, dict):
+                        yield from keys(x)
+
+    assert QUANTITY_WORDS
+    for res in r.to_dict()["results"]:
+        for k in keys(res):
+            assert not names_a_quantity(k) or has_unit_suffix(k), k
+
+
+def test_batch_keeps_no_moves_and_the_statistics_follow_the_runs():
+    from axislab.bending import BatchStatistics, bend_report
+
+    r = bend_report(angles=[45], parts=3, seed=1)
+    *runs, stats = r.results
+    assert isinstance(stats, BatchStatistics) and [x.part for x in runs] == [1, 2, 3]
+    assert all(x.timeseries() is None for x in runs) and r.timeseries() is None
+    assert stats.bender == tuple(x.final_measured for x in runs)
+
+
+def test_a_diverging_arm_stops_the_run():
+    # At T = 5 ms the thesis's gains make the sampled loop unstable (python-control: |z| > 1).
+    arm = BenderArm(period=5e-3, shaper=None, settle_time=3.0)
+    r = algorithms.curvature(BendingCell(PB, arm=arm), 45.0)
+    assert r.status == "diverged" and r.bends == 1 and not r.ok
+
+
+@pytest.mark.parametrize("call,key", [
+    (lambda: algorithms.curvature(BendingCell(PB), 45.0, max_iterations=0), "max_iterations"),
+    (lambda: algorithms.curvature(BendingCell(PB), 45.0, max_iterations=10**400), "max_iterations"),
+    (lambda: algorithms.curvature(BendingCell(PB), float("nan")), "angle"),
+    (lambda: algorithms.curvature(BendingCell(PB), 10**400), "angle"),
+    (lambda: algorithms.curvature("cell", 45.0), "cell"),
+    (lambda: algorithms.proportional(BendingCell(PB), 45.0, tolerance=float("inf")), "tolerance"),
+    (lambda: algorithms.proportional(BendingCell(PB), 45.0, gain=10**400), "gain"),
+    (lambda: run_batch(PB, [30.0], parts=0), "parts"),
+    (lambda: run_batch(PB, [30.0], parts=2, spread=-0.1), "spread"),
+    (lambda: run_batch(PB, [30.0], parts=2, spread=float("nan")), "spread"),
+    (lambda: run_batch(PB, [], parts=2), "angles"),
+    (lambda: run_batch(PB, [30.0], parts=2, seed=-1), "seed"),
+    (lambda: run_batch(PB, [30.0] * 100, parts=1000), "parts × angles × max_iterations"),
+    (lambda: BenderArm(settle_time=1e6).move(0.0, 45.0), "period"),
+    (lambda: BenderArm(speed=1e-9, shaper=None).move(0.0, 45.0), "period"),
+    (lambda: BenderArm(period=1e300), "period"),
+    (lambda: BenderArm(counts_per_revolution=0), "counts_per_revolution"),
+    (lambda: BenderArm(kp=10**400), "kp"),
+    (lambda: BenderArm(shaper_damping=1.0), "shaper_damping"),
+    (lambda: BenderArm(period=5e-3).move(0.0, 45.0), "shaper"),              # no stable mode to shape
+    (lambda: BendingCell(PB, seed=-1), "seed"),
+    (lambda: BendingCell(PB, grip_time=float("nan")), "grip_time"),
+    (lambda: ContinuityGauge(counts_per_revolution=float("inf")), "counts_per_revolution"),
+    (lambda: ContinuityGauge(scatter=1e300), "scatter"),
+    (lambda: ContinuityGauge().measure(30.0, 5), "rng"),
+    (lambda: PB.sample(np.random.default_rng(0), 10.0), "spread"),
+    (lambda: PB.springback_slope(45.0, 1e-300), "step"),
+    (lambda: Material("m", 10**400), "yield_angle"),
+    (lambda: studies.sinusoid_response(1e6), "frequency"),
+    (lambda: studies.sinusoid_response(1.0, cycles=1e9), "cycles"),
+    (lambda: studies.move_study(distance=0.0), "distance"),
+    (lambda: studies.move_study(shapes={"x": {"wings": 2}}), "shapes['x']"),
+    (lambda: studies.gain_limit("bronze", 45.0), "material"),
+])
+def test_bad_input_is_an_input_error_naming_the_parameter(call, key):
+    with pytest.raises(InputError) as e:
+        call()
+    assert e.value.key == key
+
+
+def test_bend_report_refuses_bad_overrides():
+    from axislab.bending import bend_report, moves_report
+
+    for kw, key in ((dict(parts=0), "parts"), (dict(parts=2.5), "parts"), (dict(parts=True), "parts"),
+                    (dict(max_iterations=0), "max_iterations"), (dict(tolerance=0), "tolerance"),
+                    (dict(spread=-1), "spread"), (dict(algorithm="bogus"), "algorithm"),
+                    (dict(gain=0.5), "gain"), (dict(algorithm="proportional", gain=0), "gain"),
+                    (dict(material="tin"), "material"), (dict(angles=[]), "angles"),
+                    (dict(angles=["x"]), "angles[0]"), (dict(mode="fast"), "mode"), (dict(move="jump"), "move"),
+                    (dict(shaper="zz"), "shaper"), (dict(hardening=1.0), "hardening"), (dict(seed=2.5), "seed")):
+        with pytest.raises(InputError) as e:
+            bend_report(**kw)
+        assert e.value.key == key, kw
+    with pytest.raises(InputError, match="scenario"):
+        bend_report(42)
+    with pytest.raises(InputError, match="distance"):
+        moves_report(distance=float("inf"))

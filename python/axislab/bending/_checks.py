@@ -6,48 +6,26 @@ import math
 import numbers
 
 from axislab.exceptions import InputError
+from axislab.motion._checks import finite, non_negative, positive, shown, whole
 
-
-def whole(key, value, minimum=1, maximum=None):
-    """``value`` as an ``int`` if it is a whole number in ``[minimum, maximum]``.
-
-    Integral floats (``3.0``) are taken; ``True``, ``2.5``, NaN, infinity and strings are not.
-
-    Examples
-    --------
-    >>> whole("parts", 3.0)
-    3
-    >>> whole("parts", 0)
-    Traceback (most recent call last):
-    ...
-    axislab.exceptions.InputError: parts = 0: expected a whole number >= 1
-    """
-    expected = f"a whole number >= {minimum}" if maximum is None else f"a whole number in {minimum}..{maximum}"
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(key, value, expected)
-    if not isinstance(value, numbers.Integral):
-        if not math.isfinite(value) or not float(value).is_integer():
-            raise InputError(key, value, expected)
-    value = int(value)
-    if value < minimum or (maximum is not None and value > maximum):
-        raise InputError(key, shown(value), expected)
-    return value
-
-
-def shown(value):
-    """An integer as it can be printed: a huge one by its size (``10**400`` → ``'a 401-digit number'``)."""
-    if isinstance(value, int) and abs(value) >= 10**30:
-        digits = len(str(abs(value))) if abs(value) < 10**4000 else int(math.log10(abs(value))) + 1
-        return f"a {digits}-digit number"
-    return value
+__all__ = ["angle", "finite", "non_negative", "positive", "shown", "whole"]
 
 
 def angle(key, value, low=0.0, high=180.0, *, closed_low=False):
-    """``value`` as a float angle [deg] in ``(low, high)`` (``[low, high)`` with ``closed_low``)."""
+    """``value`` as a float angle [deg] in ``(low, high)`` (``[low, high)`` with ``closed_low``).
+
+    Examples
+    --------
+    >>> angle("angle", 45)
+    45.0
+    """
     text = f"an angle in {'[' if closed_low else '('}{low:g}, {high:g}) degrees"
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InputError(key, value, text)
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise InputError(key, shown(value), text) from None
     if not math.isfinite(value) or not (low <= value if closed_low else low < value) or not value < high:
         raise InputError(key, value, text)
     return value

@@ -8,7 +8,8 @@
 Both stop when the measured error is within the tolerance (status ``ok``), when a bend overshoots the
 target by more than the tolerance (``overshoot``: reported, never corrected by bending back, which
 would strain-harden the part), or at the iteration limit without reaching the tolerance
-(``not_converged``). Only ``ok`` is a part within tolerance; the other two make ``axislab bend`` exit 3.
+(``not_converged``); a run whose arm diverged stops there (``diverged``). Only ``ok`` is a part within
+tolerance; the others make ``axislab bend`` exit 3.
 """
 
 from __future__ import annotations
@@ -18,15 +19,15 @@ import math
 
 import numpy as np
 
-from axislab._validate import finite, positive
-from axislab.bending._checks import angle, whole
+from axislab.bending._checks import angle, finite, positive, whole
 from axislab.bending.cell import MAX_BENDS, BendingCell, check_budget
 from axislab.exceptions import InputError
 from axislab.results import Result
 from axislab.tables import fixed, text_table
 
-#: A bend run's statuses: within tolerance, past it (for good), or still short at the iteration limit.
-STATUSES = ("ok", "overshoot", "not_converged")
+#: A bend run's statuses: within tolerance, past it (for good), still short at the iteration limit, or
+#: stopped because the arm's loop diverged.
+STATUSES = ("ok", "overshoot", "not_converged", "diverged")
 #: The largest command the arm is given [deg].
 MAX_COMMAND = 179.0
 
@@ -70,8 +71,8 @@ class BendRun(Result):
     target : float
         [deg].
     status : str
-        One of :data:`STATUSES`: ``"ok"`` (measured within the tolerance), ``"overshoot"`` or
-        ``"not_converged"``.
+        One of :data:`STATUSES`: ``"ok"`` (measured within the tolerance), ``"overshoot"``,
+        ``"not_converged"`` or ``"diverged"`` (the arm's loop).
     iterations : tuple of Iteration
     material : str
         The material's name.
@@ -217,6 +218,10 @@ def _run(cell, target, tolerance, max_iterations, next_command, name, parameters
             moves.append(b.move)
             starts.append(elapsed + b.move_start)
         elapsed += b.elapsed
+        if b.move.status != "ok":
+            rows.append(Iteration(i + 1, commanded, b.measurement.angle, math.nan, elapsed, b.unloaded, b.held))
+            status = b.move.status
+            break
         error = target - b.measurement.angle
         rows.append(Iteration(i + 1, commanded, b.measurement.angle, error, elapsed, b.unloaded, b.held))
         if abs(error) <= tolerance:

@@ -29,8 +29,7 @@ import math
 
 import numpy as np
 
-from axislab._validate import finite, positive
-from axislab.bending._checks import whole
+from axislab.bending._checks import finite, positive, whole
 from axislab.design import sampled
 from axislab.design.plants import oei_bender_plant
 from axislab.design.servo_card import MAX_GAIN, ServoCardFilter
@@ -41,6 +40,8 @@ from axislab.tables import fixed, general, text_table
 
 MOVES = ("trapezoid", "half_sine", "step", "s_curve")
 SHAPERS = {"zv": shapers.zv, "zvd": shapers.zvd, "ei": shapers.ei}
+#: The longest card period taken [s] (the thesis's card runs at 0.1 ms).
+MAX_PERIOD = 0.01
 #: Most samples one move may take (100 s at the card's 10 kHz): a longer one is refused before it runs.
 MAX_MOVE_SAMPLES = 1_000_000
 
@@ -216,6 +217,8 @@ class BenderArm:
         for key in ("period", "output_scale", "acceleration", "speed", "jerk", "half_sine_frequency",
                     "settle_time"):
             object.__setattr__(self, key, positive(key, getattr(self, key)))
+        if self.period > MAX_PERIOD:
+            raise InputError("period", self.period, f"a card period of at most {MAX_PERIOD:g} s")
         if self.shaper_frequency is not None:
             object.__setattr__(self, "shaper_frequency", positive("shaper_frequency", self.shaper_frequency))
         if self.shaper_damping is not None:
@@ -232,11 +235,20 @@ class BenderArm:
             raise InputError("shaper", self.shaper, "a closed loop with an oscillating mode to shape")
         return mode
 
-    def _shaper(self):
+    def _shaper_mode(self):
+        """The mode the shaper is designed for: the closed loop's, or the fields that override it."""
+        if self.shaper_frequency is not None and self.shaper_damping is not None:
+            return self.shaper_frequency, self.shaper_damping
         f, z = self.closed_loop_mode()
-        f = f if self.shaper_frequency is None else self.shaper_frequency
-        z = z if self.shaper_damping is None else self.shaper_damping
-        return SHAPERS[self.shaper](f, z)
+        if z < 0 and self.shaper_damping is None:
+            raise InputError("shaper", self.shaper, f"a stable closed loop to shape (Kp = {self.kp}, Kd = {self.kd} "
+                                                    f"at T = {self.period:g} s has a growing mode, ζ = {z:.3g}); "
+                                                    "use shaper none")
+        return (f if self.shaper_frequency is None else self.shaper_frequency,
+                z if self.shaper_damping is None else self.shaper_damping)
+
+    def _shaper(self):
+        return SHAPERS[self.shaper](*self._shaper_mode())
 
     def _profile_duration(self, distance):
         """The unshaped move's duration [s] for ``distance`` radians (closed form, an upper bound for the
@@ -255,7 +267,7 @@ class BenderArm:
         settling, each rounded up (a float, so that an absurd arm gives a large number, not an error)."""
         d = math.radians(finite("distance_deg", distance_deg))
         duration = self._profile_duration(d) + self.settle_time
-        if self.shaper:
+        if self.shaper and duration / self.period <= MAX_MOVE_SAMPLES:
             duration += self._shaper().duration
         return duration / self.period + 3.0
 
@@ -322,8 +334,10 @@ def _closed_loop_mode(kp, kd, period):
 
     P = control.sample_system(oei_bender_plant(), period, "zoh")
     cl = control.feedback(ServoCardFilter(kp=kp, kd=kd).tf(period) * P, 1)
-    s = np.log(cl.poles().astype(complex)) / period
-    osc = [p for p in s if p.imag > 1e-6]
+    z = cl.poles().astype(complex)
+    z = z[np.abs(z) > 1e-300]  # a pole at the origin is a pure delay, no mode
+    s = np.log(z) / period
+    osc = [p for p in s if np.isfinite(p) and p.imag > 1e-6]
     if not osc:
         return None
     p = min(osc, key=lambda z: -z.real / abs(z))

@@ -6,9 +6,8 @@ import dataclasses
 
 import numpy as np
 
-from axislab._validate import non_negative
+from axislab.bending._checks import angle, non_negative, whole
 from axislab.bending import algorithms
-from axislab.bending._checks import angle, whole
 from axislab.bending.arm import BenderArm
 from axislab.bending.cell import MAX_BENDS, BendingCell, check_budget
 from axislab.bending.material import MAX_SPREAD, Material

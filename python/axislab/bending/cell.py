@@ -12,8 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from axislab._validate import non_negative
-from axislab.bending._checks import whole
+from axislab.bending._checks import non_negative, whole
 from axislab.bending.arm import ArmMove, BenderArm
 from axislab.bending.material import Material, Strip, _angle
 from axislab.bending.measure import ContinuityGauge, ContinuityReading
@@ -57,7 +56,11 @@ def check_budget(arm, bends, *, keep_moves=False, key="max_iterations"):
 class Bend:
     """What one bend did: the arm's move, the angle the part was held at, its true unloaded angle,
     the measurement and the time the whole bend took (grip, move, release and measurement, like
-    Tables 5.2-5.5); the move began ``move_start`` seconds into the bend (after the grip)."""
+    Tables 5.2-5.5); the move began ``move_start`` seconds into the bend (after the grip).
+
+    If the arm's loop diverged (``move.status``), the part is released where it was, unmeasured: the
+    measurement's angles are NaN.
+    """
 
     commanded: float
     move: ArmMove
@@ -115,6 +118,10 @@ class BendingCell:
         commanded = _angle("commanded", commanded)
         start = self.strip.angle
         move = self.arm.move(start, commanded)
+        if move.status != "ok":
+            nan = float("nan")
+            return Bend(commanded, move, nan, start, ContinuityReading(nan, nan, nan, 0.0),
+                        self.grip_time + move.duration + self.release_time, self.grip_time)
         # The gripped part follows the arm; it is bent to the farthest angle the arm reached.
         held = min(move.peak, 179.9)
         unloaded = self.strip.bend(held)

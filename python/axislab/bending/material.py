@@ -25,8 +25,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from axislab._validate import finite, non_negative
-from axislab.bending._checks import angle as _checked_angle
+from axislab.bending._checks import angle as _checked_angle, finite, non_negative
 from axislab.exceptions import InputError
 
 #: Largest relative part-to-part spread :meth:`Material.sample` takes (a standard deviation of 100 %).
@@ -103,8 +102,8 @@ class Material:
         """
         c = _angle("commanded", commanded)
         step = finite("step", step)
-        if not 0 < step <= 1:
-            raise InputError("step", step, "a step in (0, 1] degrees")
+        if not 1e-9 <= step <= 1:
+            raise InputError("step", step, "a step in [1e-9, 1] degrees")
         lo, hi = max(c - step, 0.0), min(c + step, 179.9999)
         return (self.unloaded_angle(hi) - self.unloaded_angle(lo)) / (hi - lo)
 

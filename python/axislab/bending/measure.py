@@ -15,8 +15,7 @@ import math
 
 import numpy as np
 
-from axislab._validate import finite, non_negative, positive
-from axislab.bending._checks import whole
+from axislab.bending._checks import finite, non_negative, positive, whole
 from axislab.exceptions import InputError
 
 

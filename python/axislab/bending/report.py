@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import os
 
-from axislab._validate import finite
+from axislab.bending._checks import finite
 from axislab.bending import algorithms
 from axislab.bending.arm import MOVE_COLUMNS, ArmMove
 from axislab.bending.batch import BatchStatistics, run_batch, statistics_table
@@ -145,7 +145,7 @@ def bend_report(scenario=None, *, material=None, angles=None, algorithm=None, ga
     >>> bend_report(parts=0)
     Traceback (most recent call last):
     ...
-    axislab.exceptions.InputError: parts = 0: expected a whole number >= 1
+    axislab.exceptions.InputError: parts = 0: expected a whole number in 1..100000
     """
     path, s = _scenario(scenario)
     s = overridden(s, material=material, angles=angles, algorithm=algorithm, gain=gain, bound=bound,

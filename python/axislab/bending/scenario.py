@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from axislab._validate import finite, non_negative, positive
-from axislab.bending._checks import whole
+from axislab.bending._checks import finite, non_negative, positive, whole
 from axislab.bending.arm import MOVES, SHAPERS, BenderArm
 from axislab.bending.batch import _angles
 from axislab.bending.cell import MAX_BENDS

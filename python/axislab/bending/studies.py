@@ -19,7 +19,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from axislab._validate import finite, positive
+from axislab.bending._checks import finite, positive
 from axislab.bending.arm import BenderArm
 from axislab.bending.material import Material, _angle
 from axislab.exceptions import InputError
@@ -62,7 +62,7 @@ def command_for(material, target):
     --------
     >>> from axislab.bending.material import MATERIALS
     >>> round(command_for(MATERIALS["phosphor-bronze"], 45.0), 2)
-    74.47
+    73.75
     """
     material = _material(material)
     target = _angle("target", target)

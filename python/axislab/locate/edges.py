@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from axislab import _validate as v
+from axislab.motion import _checks as v
 from axislab.exceptions import InputError
 
 __all__ = ["METHODS", "Edge", "HoleMeasurement", "Separation", "Measurement", "find_edges", "measure_holes"]

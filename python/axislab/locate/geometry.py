@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from axislab import _validate as v
+from axislab.motion import _checks as v
 from axislab.exceptions import InputError
 
 __all__ = ["INCH", "Hole", "Casing", "disc_rectangle_overlap", "gaussian_rectangle_overlap"]

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from axislab import _validate as v
+from axislab.motion import _checks as v
 from axislab.exceptions import InputError
 from axislab.locate.edges import FLOORS, measure_holes
 from axislab.locate.geometry import INCH, _axis_index

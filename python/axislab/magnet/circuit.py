@@ -28,7 +28,7 @@ import math
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from axislab._validate import non_negative, positive
+from axislab.motion._checks import non_negative, positive
 from axislab.exceptions import InputError
 from axislab.magnet.bh import MU0
 

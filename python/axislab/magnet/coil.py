@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from axislab._validate import positive
+from axislab.motion._checks import positive
 from axislab.exceptions import InputError
 
 COPPER_RESISTIVITY = 1.72e-8     # Ω·m at 20 °C

@@ -12,7 +12,7 @@ import dataclasses
 
 import math
 
-from axislab._validate import positive
+from axislab.motion._checks import positive
 from axislab.exceptions import InputError
 from axislab.magnet.bh import MU0
 from axislab.magnet.circuit import INCH, LBF, mmf

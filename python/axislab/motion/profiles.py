@@ -15,7 +15,7 @@ import types
 import numpy as np
 
 from axislab import _core, plot
-from axislab._validate import finite, non_negative, positive
+from axislab.motion._checks import finite, non_negative, positive
 from axislab.exceptions import InputError
 
 

@@ -34,7 +34,7 @@ import numpy as np
 from scipy import optimize
 
 from axislab import plot
-from axislab._validate import finite, positive
+from axislab.motion._checks import finite, positive
 from axislab.exceptions import InputError
 
 #: Largest deviation of the amplitude sum from 1 (the core's check, too).
