@@ -113,10 +113,13 @@ def test_coil_resistance_and_duty():
 
 
 def test_design_search_meets_the_target():
-    best, cands = search(CORE, STEEL, gaps=[GAP, 0.015 * INCH], turns=[200, 400], gauges=[18, 22])
+    s = search(CORE, STEEL, gaps=[GAP, 0.015 * INCH], turns=[200, 400], gauges=[18, 22])
+    best = s.best
     f = circuit_force(CORE, STEEL, best.turns, best.current, best.gap).force
+    # The search solves for the flux, the check solves the circuit by brentq (rtol 1e-12): 1e-6 is loose.
     assert f == pytest.approx(150 * LBF, rel=1e-6)
-    assert best.feasible and all(c.power >= best.power for c in cands if c.feasible)
+    assert s.status == "ok" and best.feasible and all(c.power >= best.power for c in s.candidates if c.feasible)
+    assert len(s.candidates) == 2 * 2 * 2
     # The thesis's 200 turns at 1 A fall short once the iron is real: 1.27 A is needed.
     assert ampere_turns_for(150 * LBF, CORE, STEEL, GAP) / 200 == pytest.approx(1.27, abs=0.02)
 
@@ -130,3 +133,80 @@ def test_bad_input_names_the_value():
         circuit_force(CORE, STEEL, 0, 1.0, GAP)
     with pytest.raises(InputError, match="envelope"):
         PotCore(core_radius=2 * INCH)
+
+
+def test_a_search_without_a_feasible_candidate_is_infeasible():
+    s = search(CORE, STEEL, gaps=[GAP], turns=[200], gauges=[22], max_current=0.5)
+    assert s.status == "infeasible" and s.best is None and not s.ok
+    d = s.to_dict()
+    assert d["best"] is None and d["feasible"] == 0 and d["candidates"] == 1
+    assert "infeasible" in s.table()
+
+
+def test_continuous_duty_is_the_closed_form_and_runs_away():
+    # ΔT = i² R20 / (h S - i² R20 α): the fixed point of ΔT = i² R(ΔT)/(h S), R(ΔT) = R20 (1 + α ΔT).
+    coil = Coil(200, 22)
+    t = continuous_duty(coil, CORE, 3.0)
+    r3 = CORE.outer_radius
+    hs = 10.0 * (2 * math.pi * r3 * 3 * INCH + math.pi * r3 * r3)
+    assert t.temperature_rise == pytest.approx(9 * t.resistance / hs, rel=1e-12)
+    # i² R20 α > h S beyond about 7.3 A: no steady state.
+    hot = continuous_duty(coil, CORE, 8.0)
+    assert hot.runaway and math.isinf(hot.temperature_rise)
+
+
+def test_thesis_iteration_reports_whether_it_converged():
+    s = thesis_force(CORE, STEEL, 200, 1.0, GAP, iterations=1)
+    assert not s.converged and s.iterations == 1
+    s = thesis_force(CORE, STEEL, 200, 1.0, GAP)
+    assert s.converged and 1 < s.iterations < 200
+
+
+def test_magnet_report_rows_and_statuses():
+    from axislab import examples
+    from axislab.magnet import ForceAtCurrent, magnet_report
+    from axislab.results import has_unit_suffix, names_a_quantity
+
+    r = magnet_report(examples.path("clamp-magnet.toml"))
+    assert [type(x).__name__ for x in r.results] == ["ForceAtCurrent"] * 11 + ["DesignSearch"]
+    row = r.rows[2]
+    assert isinstance(row, ForceAtCurrent) and row.name == "1A" and row.status == "ok"
+    d = row.to_dict()
+    assert d["ideal_force_lbf"] == pytest.approx(147.9, abs=0.05) and d["ideal_force_n"] == pytest.approx(
+        d["ideal_force_lbf"] * LBF)
+    for res in r.to_dict()["results"]:
+        for k in res:
+            assert not names_a_quantity(k) or has_unit_suffix(k), k
+    assert set(r.figures()) == {"force-vs-current", "bh-curve", "design-search"}
+
+
+@pytest.mark.parametrize("call,key", [
+    (lambda: ideal_force(1.0, 10**400, 1e-3, 1e-2, GAP), "turns"),
+    (lambda: ideal_force(1e300, 200, 1e-3, 1e-2, GAP), "current"),
+    (lambda: ideal_force(1.0, 200, 1e-3, 1e-2, 1e-300), "gap"),
+    (lambda: ideal_force(1.0, 200, 1e300, 1e-2, GAP), "core_area"),
+    (lambda: circuit_force(CORE, STEEL, float("nan"), 1.0, GAP), "turns"),
+    (lambda: circuit_force(CORE, STEEL, 200, 1.0, 1e300), "gap"),
+    (lambda: circuit_force("core", STEEL, 200, 1.0, GAP), "core"),
+    (lambda: circuit_force(CORE, None, 200, 1.0, GAP), "curve"),
+    (lambda: thesis_force(CORE, STEEL, 200, 1.0, GAP, iterations=0), "iterations"),
+    (lambda: PotCore(core_radius=1e-300), "core_radius"),
+    (lambda: Coil(float("inf")), "turns"),
+    (lambda: Coil(200, 2.5), "wire_gauge"),
+    (lambda: continuous_duty(Coil(200), CORE, float("inf")), "current"),
+    (lambda: continuous_duty(Coil(200), CORE, 1.0, convection=1e-300), "convection"),
+    (lambda: Coil(200).resistance(CORE, float("nan")), "temperature_rise"),
+    (lambda: STEEL.field(float("nan")), "b"),
+    (lambda: mmf(float("inf"), CORE, STEEL, GAP), "flux"),
+    (lambda: search(CORE, STEEL, turns=["x"]), "turns[0]"),
+    (lambda: search(CORE, STEEL, gauges=[float("nan")]), "gauges[0]"),
+    (lambda: search(CORE, STEEL, gaps=[]), "gaps"),
+    (lambda: search(CORE, STEEL, turns=range(1, 10**12)), "turns"),
+    (lambda: search(CORE, STEEL, turns=list(range(1, 10_000)), gauges=list(range(41))), "gaps × turns × gauges"),
+    (lambda: search(CORE, STEEL, margin=0.5), "margin"),
+    (lambda: BHCurve("c", (0.0, "x"), (0.0, 1.0)), "B-H curve 'c'"),
+])
+def test_bad_input_is_an_input_error_naming_the_parameter(call, key):
+    with pytest.raises(InputError) as e:
+        call()
+    assert e.value.key == key

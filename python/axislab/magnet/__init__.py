@@ -1,9 +1,10 @@
 """The clamp's electromagnet (Oei 1996, ch. 6): B-H curves, the pot core, its force, coil and design.
 
+- :func:`magnet_report` runs a magnet scenario (``axislab magnet``);
 - :func:`ideal_force` (eq 6.24), :func:`thesis_force` (eqs 6.25-6.37), :func:`circuit_force` (the
   non-linear circuit solved directly) and :class:`PotCore` live in :mod:`axislab.magnet.circuit`;
-- B-H curves in :mod:`axislab.magnet.bh`, the coil in :mod:`axislab.magnet.coil`, the design search in
-  :mod:`axislab.magnet.design`.
+- B-H curves in :mod:`axislab.magnet.bh`, the coil in :mod:`axislab.magnet.coil`, the design search
+  (:func:`search`, a :class:`DesignSearch`) in :mod:`axislab.magnet.design`.
 
 Examples
 --------
@@ -15,7 +16,9 @@ Examples
 from axislab.magnet.bh import BHCurve, load_curves
 from axislab.magnet.circuit import INCH, LBF, PotCore, circuit_force, ideal_force, thesis_force
 from axislab.magnet.coil import Coil, continuous_duty
-from axislab.magnet.design import search
+from axislab.magnet.design import DesignSearch, search
+from axislab.magnet.report import ForceAtCurrent, MagnetReport, magnet_report
 
-__all__ = ["BHCurve", "Coil", "INCH", "LBF", "PotCore", "circuit_force", "continuous_duty", "ideal_force",
-           "load_curves", "search", "thesis_force"]
+__all__ = ["BHCurve", "Coil", "DesignSearch", "ForceAtCurrent", "INCH", "LBF", "MagnetReport", "PotCore",
+           "circuit_force", "continuous_duty", "ideal_force", "load_curves", "magnet_report", "search",
+           "thesis_force"]

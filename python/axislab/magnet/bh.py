@@ -37,7 +37,10 @@ class BHCurve:
     H: tuple
 
     def __post_init__(self):
-        B, H = np.asarray(self.B, float), np.asarray(self.H, float)
+        try:
+            B, H = np.asarray(self.B, float), np.asarray(self.H, float)
+        except (TypeError, ValueError, OverflowError):
+            raise InputError(f"B-H curve {self.name!r}", (self.B, self.H), "numbers for B [T] and H [A/m]") from None
         if B.ndim != 1 or B.shape != H.shape or len(B) < 2:
             raise InputError(f"B-H curve {self.name!r}", f"{len(B)} points", "at least two (B, H) points")
         if not (np.all(np.isfinite(B)) and np.all(np.isfinite(H))):
@@ -56,7 +59,7 @@ class BHCurve:
 
     def field(self, b):
         """Field ``H`` [A/m] for flux density ``b`` [T] (odd in ``b``); beyond the last point, slope 1/μ0."""
-        b = np.asarray(b, float)
+        b = _flux_density(b)
         a = np.abs(b)
         top_b, top_h = self.B[-1], self.H[-1]
         inside = self._h_of_b(np.minimum(a, top_b))
@@ -65,18 +68,31 @@ class BHCurve:
 
     def secant_permeability(self, b):
         """``μ = B/H`` at flux density ``b`` [H/m]: the permeability that makes ``B = μH`` hold."""
-        b = np.asarray(b, float)
+        b = _flux_density(b)
         h = np.abs(self.field(b))
         return np.where(h > 0, np.abs(b) / np.maximum(h, 1e-300), self.initial_permeability())
 
     def differential_permeability(self, b, db=1e-4):
         """``dB/dH`` at ``b`` [H/m]: the slope the thesis reads off the curve (section 6.3)."""
-        b = np.asarray(b, float)
+        b = _flux_density(b)
+        if not (isinstance(db, (int, float)) and not isinstance(db, bool) and 1e-9 <= db <= 0.1):
+            raise InputError("db", db, "a step in [1e-9, 0.1] T")
         return 2 * db / (self.field(b + db) - self.field(b - db))
 
     def initial_permeability(self):
         """``B/H`` of the first segment [H/m]."""
         return (self.B[1] - self.B[0]) / (self.H[1] - self.H[0])
+
+
+def _flux_density(b):
+    """``b`` as a float array of finite flux densities (within ±1e200 T), or InputError naming ``b``."""
+    try:
+        a = np.asarray(b, float)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError("b", b, "flux densities [T] (numbers)") from None
+    if not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1e200):
+        raise InputError("b", b, "finite flux densities [T]")
+    return a
 
 
 def _read(lines, source):

@@ -28,12 +28,52 @@ import math
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from axislab.motion._checks import non_negative, positive
 from axislab.exceptions import InputError
-from axislab.magnet.bh import MU0
+from axislab.magnet.bh import MU0, BHCurve
+from axislab.motion._checks import finite, non_negative, positive, whole
 
 INCH = 0.0254
 LBF = 4.4482216152605
+
+#: The ranges the magnet's functions take: lengths of the core [m], the gap [m], the areas [m²], the turns
+#: and the current [A]. Outside them the model is not a clamp's magnet any more (and floats overflow).
+LENGTH_RANGE = (1e-6, 10.0)
+GAP_RANGE = (1e-7, 0.1)
+AREA_RANGE = (1e-12, 100.0)
+MAX_TURNS = 10**7
+MAX_CURRENT = 1e5
+
+
+def _within(key, value, low, high, unit):
+    if not low <= value <= high:
+        raise InputError(key, value, f"a value in [{low:g}, {high:g}] {unit}")
+    return value
+
+
+def _turns(turns):
+    return whole("turns", turns, 1, MAX_TURNS)
+
+
+def _current(current):
+    return _within("current", non_negative("current", current), 0.0, MAX_CURRENT, "A")
+
+
+def _gap(gap):
+    return _within("gap", positive("gap", gap), *GAP_RANGE, "m")
+
+
+def check_core(core):
+    """``core`` if it is a :class:`PotCore`, else InputError naming ``core``."""
+    if not isinstance(core, PotCore):
+        raise InputError("core", core, "an axislab.magnet PotCore")
+    return core
+
+
+def check_curve(curve):
+    """``curve`` if it is a :class:`~axislab.magnet.bh.BHCurve`, else InputError naming ``curve``."""
+    if not isinstance(curve, BHCurve):
+        raise InputError("curve", curve, "an axislab.magnet BHCurve (load_curves()['1018 steel'])")
+    return curve
 
 
 def ideal_force(current, turns, core_area, ring_area, gap):
@@ -57,11 +97,12 @@ def ideal_force(current, turns, core_area, ring_area, gap):
     >>> round(f / LBF, 1)
     147.8
     """
-    i = non_negative("current", current)
-    if isinstance(turns, bool) or not float(turns) > 0:
-        raise InputError("turns", turns, "a number of turns > 0")
-    a1, a2 = positive("core_area", core_area), positive("ring_area", ring_area)
-    x = positive("gap", gap)
+    i = _current(current)
+    turns = positive("turns", turns)
+    _within("turns", turns, 0.0, MAX_TURNS, "turns")
+    a1 = _within("core_area", positive("core_area", core_area), *AREA_RANGE, "m²")
+    a2 = _within("ring_area", positive("ring_area", ring_area), *AREA_RANGE, "m²")
+    x = _gap(gap)
     return 0.5 * i * i * MU0 * turns**2 * a1 / ((1 + a1 / a2) * x * x)
 
 
@@ -84,7 +125,7 @@ class PotCore:
     def __post_init__(self):
         for k in ("core_radius", "winding_width", "ring_width", "depth", "bottom_thickness", "top_thickness",
                   "envelope_diameter"):
-            positive(k, getattr(self, k))
+            object.__setattr__(self, k, _within(k, positive(k, getattr(self, k)), *LENGTH_RANGE, "m"))
         if 2 * self.outer_radius > self.envelope_diameter * (1 + 1e-12):
             raise InputError("core_radius + winding_width + ring_width", self.outer_radius,
                              f"an outer radius within the {self.envelope_diameter / INCH:g} in envelope "
@@ -118,15 +159,20 @@ class PotCore:
         return 0.5 * self.core_radius, 0.5 * (r2 + self.outer_radius)
 
 
-def _check(turns, current, gap):
-    if isinstance(turns, bool) or int(turns) != turns or turns < 1:
-        raise InputError("turns", turns, "a whole number of turns >= 1")
-    return int(turns), non_negative("current", current), positive("gap", gap)
+def _check(core, curve, turns, current, gap):
+    check_core(core)
+    check_curve(curve)
+    return _turns(turns), _current(current), _gap(gap)
 
 
 def force_from_flux(flux, core, gap=None):
     """``f = Φ²/(2 μ0) (1/A1 + 1/A2)`` [N]: eq 6.37 written in the flux (both gap faces pull)."""
-    return flux * flux / (2 * MU0) * (1 / core.core_area + 1 / core.ring_area)
+    flux = _flux(flux)
+    return flux * flux / (2 * MU0) * (1 / check_core(core).core_area + 1 / core.ring_area)
+
+
+def _flux(flux):
+    return finite("flux", flux)
 
 
 def _disc_mmf(flux, curve, t, r_in, r_out):
@@ -136,6 +182,11 @@ def _disc_mmf(flux, curve, t, r_in, r_out):
 
 def mmf(flux, core, curve, gap):
     """``Σ H_j l_j`` [A-turns] around the circuit for a flux ``Φ`` [Wb] (eq 6.29, sections 1-6)."""
+    check_curve(curve)
+    return _mmf(_flux(flux), check_core(core), curve, _gap(gap))
+
+
+def _mmf(flux, core, curve, gap):
     a1, a2 = core.core_area, core.ring_area
     r_in, r_out = core.radial_path
     air = flux * gap / MU0 * (1 / a1 + 1 / a2)
@@ -147,7 +198,11 @@ def mmf(flux, core, curve, gap):
 
 @dataclasses.dataclass(frozen=True)
 class CircuitSolution:
-    """The flux, the force and each section's flux density."""
+    """The flux [Wb], the force [N] and the core's and the ring's flux density [T] at a current [A].
+
+    ``converged`` is False when the thesis's permeability iteration ran out of iterations before its
+    tolerance (its force is then that of the last iterate); the direct solution always converges.
+    """
 
     current: float
     flux: float
@@ -156,6 +211,8 @@ class CircuitSolution:
     ring_flux_density: float
     method: str
     permeabilities: dict
+    converged: bool = True
+    iterations: int = 0
 
 
 def circuit_force(core, curve, turns, current, gap):
@@ -168,13 +225,13 @@ def circuit_force(core, curve, turns, current, gap):
     >>> 0 < s.force < ideal_force(1.0, 200, PotCore().core_area, PotCore().ring_area, 0.010 * INCH)
     True
     """
-    n, i, x = _check(turns, current, gap)
+    n, i, x = _check(core, curve, turns, current, gap)
     ni = n * i
     if ni == 0:
         return CircuitSolution(i, 0.0, 0.0, 0.0, 0.0, "circuit", {})
     # The air-gap-only flux bounds the answer from above; the iron only adds reluctance.
     upper = ni / (x / MU0 * (1 / core.core_area + 1 / core.ring_area))
-    phi = brentq(lambda p: mmf(p, core, curve, x) - ni, 0.0, upper, xtol=1e-15, rtol=1e-12)
+    phi = brentq(lambda p: _mmf(p, core, curve, x) - ni, 0.0, upper, xtol=1e-15, rtol=1e-12)
     return CircuitSolution(i, phi, force_from_flux(phi, core), phi / core.core_area, phi / core.ring_area,
                            "circuit", {})
 
@@ -187,9 +244,12 @@ def thesis_force(core, curve, turns, current, gap, *, permeability="differential
     ``μ2 = μ5`` is their mean (Table 6.2). The force is eq 6.37 with the reluctances of eq 6.33, the
     discs' radial reluctance taken as ``ln(r_out/r_in)/(2π μ t)``.
     """
-    n, i, x = _check(turns, current, gap)
+    n, i, x = _check(core, curve, turns, current, gap)
     if permeability not in ("differential", "secant"):
         raise InputError("permeability", permeability, "'differential' (the thesis's) or 'secant'")
+    iterations = whole("iterations", iterations, 1, 100_000)
+    tol = positive("tol", tol)
+    ni_zero = n * i == 0
     mu_of = curve.differential_permeability if permeability == "differential" else curve.secant_permeability
     a1, a2 = core.core_area, core.ring_area
     length, t2 = core.depth, core.depth
@@ -201,15 +261,15 @@ def thesis_force(core, curve, turns, current, gap, *, permeability="differential
         return MU0 * h1, MU0 * h3
 
     mu6 = mu4 = float(curve.initial_permeability())
-    for _ in range(iterations):
+    done, used = ni_zero, 0
+    while not done and used < iterations:
+        used += 1
         b6, b4 = fields(mu6, mu4)
         new6, new4 = float(mu_of(b6)), float(mu_of(b4))
         # Damped in the logarithm: the permeability spans decades near saturation.
         mu6n, mu4n = math.sqrt(mu6 * new6), math.sqrt(mu4 * new4)
         done = abs(mu6n / mu6 - 1) < tol and abs(mu4n / mu4 - 1) < tol
         mu6, mu4 = mu6n, mu4n
-        if done:
-            break
     mu2 = 0.5 * (mu6 + mu4)
     r_in, r_out = core.radial_path
     disc = math.log(r_out / r_in) / (2 * math.pi * mu2)
@@ -219,4 +279,4 @@ def thesis_force(core, curve, turns, current, gap, *, permeability="differential
     f = 0.5 * i * i * n * n / (MU0 * R * R) * (a1 + a2) / (a1 * a2)
     phi = n * i / R
     return CircuitSolution(i, phi, f, phi / a1, phi / a2, f"thesis ({permeability})",
-                           {"mu6": mu6, "mu4": mu4, "mu2": mu2, "mu5": mu2})
+                           {"mu6": mu6, "mu4": mu4, "mu2": mu2, "mu5": mu2}, converged=done, iterations=used)
