@@ -44,13 +44,13 @@ def test_half_range_reproduces_table_7_1_direction(thesis_study):
     # Section 7.3: "the measured dimensions of the holes grows bigger for higher intensities, while the
     # measured dimensions of the separations decreases" (Table 7.1), at the fixed 7.5 V of section 7.2.
     rows = thesis_study.like_table_7_1("half_range")
-    for key, sign in (("x_hole", 1), ("z_hole", 1), ("x_separation", -1), ("z_separation", -1)):
+    for key, sign in (("x_hole_in", 1), ("z_hole_in", 1), ("x_separation_in", -1), ("z_separation_in", -1)):
         vals = [r[key] for r in rows]
         assert all(sign * (b - a) > 0.001 for a, b in zip(vals, vals[1:])), (key, vals)
     # Fitted: Table 7.1's x hole, 0.042", 0.044", 0.046".
-    assert [r["x_hole"] for r in rows] == pytest.approx([0.042, 0.044, 0.046], abs=0.0003)
+    assert [r["x_hole_in"] for r in rows] == pytest.approx([0.042, 0.044, 0.046], abs=0.0003)
     # Predicted: its x separation, 0.008", 0.006", 0.004" (the model's pitch is the text's 0.051").
-    assert [r["x_separation"] for r in rows] == pytest.approx([0.008, 0.006, 0.004], abs=0.0012)
+    assert [r["x_separation_in"] for r in rows] == pytest.approx([0.008, 0.006, 0.004], abs=0.0012)
 
 
 def test_half_range_blur_is_symmetric_so_centres_and_pitch_hold(thesis_study):
@@ -111,8 +111,8 @@ def test_local_swing_finds_dim_holes_the_fixed_threshold_misses():
 
 def test_smooth_saturation_also_reproduces_the_direction():
     st = intensity_study(Casing.thesis(), THESIS_I, circuit=Phototransistor(response="smooth"), seed=1)
-    x = [r["x_hole"] for r in st.like_table_7_1()]
-    s = [r["x_separation"] for r in st.like_table_7_1()]
+    x = [r["x_hole_in"] for r in st.like_table_7_1()]
+    s = [r["x_separation_in"] for r in st.like_table_7_1()]
     assert x[0] < x[1] < x[2] and s[0] > s[1] > s[2]
 
 
@@ -270,3 +270,82 @@ def test_bad_input_names_the_key(make, key):
     with pytest.raises(InputError) as e:
         make()
     assert e.value.key == key and isinstance(e.value, ValueError)
+
+
+# --- Results, statuses and budgets --------------------------------------------------------------------------
+
+def test_study_results_follow_the_protocol(thesis_study):
+    from axislab.locate import IntensitySpread, LocatorSetup, ScanMeasurement, Table71Comparison
+    from axislab.results import has_unit_suffix, names_a_quantity
+
+    res = thesis_study.results()
+    assert isinstance(res[0], LocatorSetup) and isinstance(res[-2], Table71Comparison)
+    assert isinstance(res[-1], IntensitySpread)
+    scans = res[1:-2]
+    assert all(isinstance(m, ScanMeasurement) for m in scans) and len(scans) == 2 * 3 * 3
+    names = [r.name for r in res]
+    assert len(set(names)) == len(names)                       # one file name per result
+    assert thesis_study.status == "ok" and all(r.ok for r in res)
+
+    def keys(d):
+        for k, val in d.items():
+            yield k
+            for x in val if isinstance(val, list) else [val]:
+                if isinstance(x, dict):
+                    yield from keys(x)
+
+    for r in res:
+        for k in keys(r.to_dict()):
+            assert not names_a_quantity(k) or has_unit_suffix(k), k
+    assert set(scans[0].figures()) == {"signal"}
+
+
+def test_a_lost_hole_makes_the_scan_not_ok(wide_study):
+    lost = [m for m in wide_study.results()[1:-2] if not m.ok]
+    # The fixed threshold merges the x holes from I = 1.7 (the webs never fall below 7.5 V).
+    assert {(m.method, m.axis, m.intensity) for m in lost} == {("half_range", "x", i) for i in (1.7, 2.0, 2.5)}
+    assert all(m.status == "lost" for m in lost) and wide_study.status == "lost"
+
+
+def test_a_study_beyond_the_budget_is_refused_before_it_scans():
+    from axislab.locate.study import MAX_STUDY_SAMPLES, study_samples
+
+    lines = [ScanLine("x", -0.05 * INCH, 0.15 * INCH, 1e-4 * INCH)]       # 2001 samples
+    # The fixed-gain scan plus the autoranged one with its 60 pre-scans: 2001 × 200 × 62 = 24.8e6 > 2e7.
+    # (stop - start) / step is 2000 to rounding of the inch conversion: rel 1e-12.
+    assert study_samples(lines, [1.0] * 200, STUDY_METHODS) == pytest.approx(2001 * 200 * 62, rel=1e-12)
+    assert study_samples(lines, [1.0] * 200, STUDY_METHODS) > MAX_STUDY_SAMPLES
+    assert study_samples(lines, [1.0] * 200, ["half_range"]) == pytest.approx(2001 * 200, rel=1e-12)
+    with pytest.raises(InputError) as e:
+        intensity_study(Casing.thesis(), [1.0] * 200, lines=lines, methods=STUDY_METHODS)
+    assert e.value.key == "lines × intensities × scans" and "samples" in str(e.value)
+
+
+@pytest.mark.parametrize("make,key", [
+    (lambda: scan("casing", Sensor(), Phototransistor(), "x", -0.002, 0.004, 1e-5), "casing"),
+    (lambda: scan(Casing.thesis(), None, Phototransistor(), "x", -0.002, 0.004, 1e-5), "sensor"),
+    (lambda: scan(Casing.thesis(), Sensor(), 2.5, "x", -0.002, 0.004, 1e-5), "circuit"),
+    (lambda: scan(Casing.thesis(), Sensor(), Phototransistor(), "x", -0.002, 0.004, 1e-5, seed=-1), "seed"),
+    (lambda: scan(Casing.thesis(), Sensor(), Phototransistor(), "x", -0.002, 0.004, 1e-5, intensity=1e300),
+     "intensity"),
+    (lambda: find_edges("scan"), "scan"),
+    (lambda: measure_holes(None), "scan"),
+    (lambda: Scan([0, 1, 2], [0, float("inf"), 0]), "signal"),
+    (lambda: Scan([0, 1, 2], [0, "x", 0]), "signal"),
+    (lambda: Casing.grid(10**400, 1, 1e-3, 1e-3, 0, 0), "rows"),
+    (lambda: Casing.grid(2, 2, 1e-3, 1e-3, 0, 0, origin="x"), "origin"),
+    (lambda: Casing.thesis().fraction(float("nan"), 0.0, 1e-4), "x"),
+    (lambda: Casing.thesis().fraction(0.0, 0.0, 1e300), "radius"),
+    (lambda: Hole((10**400, 0), (1e-3, 1e-3)), "centre[0]"),
+    (lambda: Phototransistor().output("x"), "light"),
+    (lambda: Sensor(half_angle=1e300), "half_angle"),
+    (lambda: intensity_study(Casing.thesis(), [1.0], lines=[0]), "lines[0]"),
+    (lambda: intensity_study(Casing.thesis(), [1.0], seed="x"), "seed"),
+    (lambda: intensity_study(None, [1.0]), "casing"),
+    (lambda: autorange(Casing.thesis(), Sensor(), Phototransistor(), "x", -0.002, 0.004, 1e-5, max_tries=0),
+     "max_tries"),
+])
+def test_bad_arguments_are_input_errors_naming_the_parameter(make, key):
+    with pytest.raises(InputError) as e:
+        make()
+    assert e.value.key == key

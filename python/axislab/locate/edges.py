@@ -19,12 +19,36 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from axislab.motion import _checks as v
 from axislab.exceptions import InputError
+from axislab.motion import _checks as v
+from axislab.results import Result
+from axislab.tables import fixed, text_table
 
-__all__ = ["METHODS", "Edge", "HoleMeasurement", "Separation", "Measurement", "find_edges", "measure_holes"]
+__all__ = ["METHODS", "Edge", "HoleMeasurement", "Separation", "ScanMeasurement", "find_edges", "measure_holes"]
 
 METHODS = ("half_range", "local_swing")
+
+_IN = 0.0254
+
+
+def _check_scan(scan):
+    from axislab.locate.optics import Scan
+
+    if not isinstance(scan, Scan):
+        raise InputError("scan", scan, "an axislab.locate Scan (from scan())")
+    return scan
+
+
+def _method(method):
+    if not isinstance(method, str) or method not in METHODS:
+        raise InputError("method", method, "one of " + ", ".join(METHODS))
+    return method
+
+
+def _floor(floor):
+    if not isinstance(floor, str) or floor not in FLOORS:
+        raise InputError("floor", floor, "one of " + ", ".join(FLOORS))
+    return floor
 
 
 @dataclass(frozen=True)
@@ -107,8 +131,7 @@ def _local_swing(scan, intervals, min_swing, floor="scan"):
     never falls below the middle of that swing (a bright lamp on a saturated output), the hole would merge
     with its neighbour, and the swing is taken down to that web's own minimum instead.
     """
-    if floor not in FLOORS:
-        raise InputError("floor", floor, "one of " + ", ".join(FLOORS))
+    _floor(floor)
     x, y = scan.position, scan.brightness
     # The extreme sample of a noisy plateau overshoots it by a few sigma and would bias the threshold; the
     # median of the samples within 4 sigma of the extreme does not.
@@ -199,6 +222,9 @@ def find_edges(scan, method="half_range", *, threshold=None, hysteresis=None, ca
     >>> [e.threshold for e in find_edges(Scan(x, 0.5 * y), "local_swing")]
     [3.75, 3.75]
     """
+    _check_scan(scan)
+    _method(method)
+    _floor(floor)
     if method == "half_range":
         t = scan.circuit.half_range if threshold is None else v.finite("threshold", threshold)
         h = 3 * scan.circuit.noise if hysteresis is None else v.non_negative("hysteresis", hysteresis)
@@ -271,6 +297,16 @@ class HoleMeasurement:
         """Measured minus true width [m]."""
         return self.width - self.nominal_width
 
+    def to_dict(self):
+        """``hole``, ``status``, ``saturated``, ``nominal_centre_in``, ``nominal_width_in``, ``centre_in``,
+        ``width_in``, ``centre_error_in``, ``width_error_in``, ``rising_in``, ``falling_in`` (``None``
+        unless ``status == "ok"``) and ``threshold_v``."""
+        return {"hole": self.hole, "status": self.status, "saturated": self.saturated,
+                "nominal_centre_in": self.nominal_centre / _IN, "nominal_width_in": self.nominal_width / _IN,
+                "centre_in": self.centre / _IN, "width_in": self.width / _IN,
+                "centre_error_in": self.centre_error / _IN, "width_error_in": self.width_error / _IN,
+                "rising_in": self.rising / _IN, "falling_in": self.falling / _IN, "threshold_v": self.threshold}
+
 
 @dataclass(frozen=True)
 class Separation:
@@ -309,10 +345,56 @@ class Separation:
         """Measured minus true pitch [m]."""
         return self.pitch - self.nominal_pitch
 
+    def to_dict(self):
+        """``holes``, ``gap_in``, ``nominal_gap_in``, ``gap_error_in``, ``pitch_in``, ``nominal_pitch_in``,
+        ``pitch_error_in``."""
+        return {"holes": list(self.holes), "gap_in": self.gap / _IN, "nominal_gap_in": self.nominal_gap / _IN,
+                "gap_error_in": self.gap_error / _IN, "pitch_in": self.pitch / _IN,
+                "nominal_pitch_in": self.nominal_pitch / _IN, "pitch_error_in": self.pitch_error / _IN}
 
-@dataclass(frozen=True)
-class Measurement:
-    """Every hole a scan crosses whole, and the separations of neighbours.
+
+HOLE_COLUMNS = [
+    ("hole", "hole", str),
+    ("centre [in]", "centre_in", fixed(5)),
+    ("width [in]", "width_in", fixed(5)),
+    ("centre err [in]", "centre_error_in", fixed(5)),
+    ("width err [in]", "width_error_in", fixed(5)),
+    ("threshold [V]", "threshold_v", fixed(2)),
+    ("status", "status_text", str),
+]
+
+SEPARATION_COLUMNS = [
+    ("holes", "holes_text", str),
+    ("web [in]", "gap_in", fixed(5)),
+    ("web err [in]", "gap_error_in", fixed(5)),
+    ("pitch [in]", "pitch_in", fixed(5)),
+    ("pitch err [in]", "pitch_error_in", fixed(5)),
+]
+
+
+@dataclass(frozen=True, eq=False)
+class ScanMeasurement(Result):
+    """Every hole a scan crosses whole, and the separations of neighbours: one line, one intensity, one
+    method.
+
+    Attributes
+    ----------
+    method : str
+        ``half_range`` or ``local_swing`` (``local_swing_autorange`` in a study).
+    axis : str
+    at : float
+        The line's other coordinate [m].
+    intensity : float
+    gain : float
+        The circuit's gain [V].
+    holes : tuple of HoleMeasurement
+    separations : tuple of Separation
+    line : int or None
+        The line's index in a study.
+    scan : Scan or None
+        The scan measured (for :meth:`figures`).
+
+    ``status`` is ``"ok"`` when every hole was found, ``"lost"`` when one was missed or merged.
 
     Examples
     --------
@@ -333,6 +415,48 @@ class Measurement:
     gain: float
     holes: tuple
     separations: tuple = field(default=())
+    line: int | None = None
+    scan: object = None
+
+    @property
+    def name(self):
+        """``"line-0-x-I1.2-half_range"`` (``"x-I1.2-half_range"`` outside a study)."""
+        where = f"line-{self.line}-{self.axis}" if self.line is not None else self.axis
+        return f"{where}-I{self.intensity:g}-{self.method}"
+
+    @property
+    def status(self):
+        """``"ok"`` when every hole was found, ``"lost"`` when one was missed or merged."""
+        return "ok" if all(h.status == "ok" for h in self.holes) else "lost"
+
+    def to_dict(self):
+        """``name``, ``status``, ``line``, ``axis``, ``at_in``, ``intensity``, ``method``, ``gain_v``,
+        ``holes`` (each :meth:`HoleMeasurement.to_dict`) and ``separations`` (each
+        :meth:`Separation.to_dict`)."""
+        return {"name": self.name, "status": self.status, "line": self.line, "axis": self.axis,
+                "at_in": self.at / _IN, "intensity": self.intensity, "method": self.method, "gain_v": self.gain,
+                "holes": [h.to_dict() for h in self.holes], "separations": [sp.to_dict() for sp in self.separations]}
+
+    def table(self):
+        """A line naming the scan, one row per hole and one per web."""
+        other = "z" if self.axis == "x" else "x"
+        rows = []
+        for h in self.holes:
+            d = h.to_dict()
+            d["status_text"] = h.status + (" (saturated)" if h.saturated and h.status == "ok" else "")
+            rows.append(d)
+        text = [f"{self.method}, I = {self.intensity:g}, {self.axis} scan at {other} = {self.at / _IN:.4f} in, "
+                f"gain {self.gain:.3g} V: {self.status}", text_table(rows, HOLE_COLUMNS, left=1)]
+        if self.separations:
+            seps = [{**sp.to_dict(), "holes_text": "-".join(map(str, sp.holes))} for sp in self.separations]
+            text.append(text_table(seps, SEPARATION_COLUMNS, left=1))
+        return "\n".join(text)
+
+    def figures(self):
+        """``{"signal": Figure}``: the scan with this method's thresholds (none without a scan)."""
+        if self.scan is None:
+            return {}
+        return {"signal": self.scan.figures(measurements=[self])["signal"]}
 
     def hole(self, index):
         """The measurement of the casing's hole ``index``."""
@@ -359,7 +483,7 @@ def measure_holes(scan, method="half_range", *, casing=..., threshold=None, hyst
 
     Returns
     -------
-    Measurement
+    ScanMeasurement
 
     Examples
     --------
@@ -370,11 +494,16 @@ def measure_holes(scan, method="half_range", *, casing=..., threshold=None, hyst
     >>> [(h.hole, round(h.width_error / INCH, 5), round(h.centre_error / INCH, 5)) for h in m.holes]
     [(0, 0.0, 0.0)]
     """
+    from axislab.locate.geometry import check_casing
     from axislab.locate.optics import _check_line
 
+    _check_scan(scan)
+    _method(method)
+    _floor(floor)
     casing = scan.casing if casing is ... else casing
     if casing is None:
         raise InputError("casing", None, "the true casing, to compare the measurement with")
+    check_casing(casing)
     whole = set(_check_line(casing, scan.sensor, scan.axis, scan.position[0], scan.position[-1], scan.at))
     nominal = _nominal(scan, casing)
     y, top = scan.brightness, 0.995 * scan.circuit.saturation
@@ -420,4 +549,5 @@ def measure_holes(scan, method="half_range", *, casing=..., threshold=None, hyst
             seps.append(Separation((a.hole, b.hole), b.rising - a.falling,
                                    (b.nominal_centre - b.nominal_width / 2) - (a.nominal_centre + a.nominal_width / 2),
                                    b.centre - a.centre, b.nominal_centre - a.nominal_centre))
-    return Measurement(method, scan.axis, scan.at, scan.intensity, scan.circuit.gain, tuple(holes), tuple(seps))
+    return ScanMeasurement(method, scan.axis, scan.at, scan.intensity, scan.circuit.gain, tuple(holes), tuple(seps),
+                           scan=scan)

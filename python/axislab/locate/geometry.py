@@ -22,6 +22,24 @@ from axislab.exceptions import InputError
 __all__ = ["INCH", "Hole", "Casing", "disc_rectangle_overlap", "gaussian_rectangle_overlap"]
 
 INCH = 0.0254  # [m]
+#: Most holes a casing may have (every pair is checked for overlap, and every scan sums over them).
+MAX_HOLES = 1000
+#: Lengths (hole sizes, centres) are taken within this magnitude [m].
+MAX_LENGTH = 10.0
+
+
+def check_casing(casing):
+    """``casing`` if it is a :class:`Casing`, else InputError naming ``casing``."""
+    if not isinstance(casing, Casing):
+        raise InputError("casing", casing, "an axislab.locate Casing (e.g. Casing.thesis())")
+    return casing
+
+
+def _length(key, value, check):
+    x = check(key, value)
+    if abs(x) > MAX_LENGTH:
+        raise InputError(key, x, f"a length within ±{MAX_LENGTH:g} m")
+    return x
 
 
 @dataclass(frozen=True)
@@ -46,18 +64,29 @@ class Hole:
     size: tuple
 
     def __post_init__(self):
-        c, s = tuple(self.centre), tuple(self.size)
-        if len(c) != 2:
+        c, s = _pair(self.centre), _pair(self.size)
+        if c is None:
             raise InputError("centre", self.centre, "two coordinates (x, z)")
-        if len(s) != 2:
+        if s is None:
             raise InputError("size", self.size, "two lengths (width along x, height along z)")
-        object.__setattr__(self, "centre", (v.finite("centre[0]", c[0]), v.finite("centre[1]", c[1])))
-        object.__setattr__(self, "size", (v.positive("size[0]", s[0]), v.positive("size[1]", s[1])))
+        object.__setattr__(self, "centre", (_length("centre[0]", c[0], v.finite), _length("centre[1]", c[1], v.finite)))
+        object.__setattr__(self, "size", (_length("size[0]", s[0], v.positive), _length("size[1]", s[1], v.positive)))
 
     def extent(self, axis):
         """``(low, high)`` of the hole along ``axis`` (``"x"`` or ``"z"``)."""
         i = _axis_index(axis)
         return self.centre[i] - self.size[i] / 2, self.centre[i] + self.size[i] / 2
+
+
+def _pair(value):
+    """``value`` as a 2-tuple, or None."""
+    if isinstance(value, (str, bytes)):
+        return None
+    try:
+        t = tuple(value)
+    except TypeError:
+        return None
+    return t if len(t) == 2 else None
 
 
 def _axis_index(axis):
@@ -89,9 +118,14 @@ class Casing:
     holes: tuple
 
     def __post_init__(self):
-        holes = tuple(self.holes)
+        try:
+            holes = tuple(self.holes)
+        except TypeError:
+            raise InputError("holes", self.holes, "a list of Hole") from None
         if not holes:
             raise InputError("holes", list(holes), "at least one hole")
+        if len(holes) > MAX_HOLES:
+            raise InputError("holes", f"{len(holes)} holes", f"at most {MAX_HOLES} holes")
         for i, h in enumerate(holes):
             if not isinstance(h, Hole):
                 raise InputError(f"holes[{i}]", h, "a Hole")
@@ -116,12 +150,15 @@ class Casing:
         >>> [tuple(round(x * 1e3, 3) for x in h.centre) for h in c.holes]
         [(0.0, 0.0), (1.5, 0.0), (0.0, -3.0), (1.5, -3.0)]
         """
-        for key, n in (("rows", rows), ("columns", columns)):
-            if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-                raise InputError(key, n, "a whole number >= 1")
-        width, height = v.positive("width", width), v.positive("height", height)
-        gap_x, gap_z = v.non_negative("gap_x", gap_x), v.non_negative("gap_z", gap_z)
-        x0, z0 = origin
+        rows, columns = v.whole("rows", rows, 1, MAX_HOLES), v.whole("columns", columns, 1, MAX_HOLES)
+        if rows * columns > MAX_HOLES:
+            raise InputError("rows × columns", rows * columns, f"at most {MAX_HOLES} holes")
+        width, height = _length("width", width, v.positive), _length("height", height, v.positive)
+        gap_x, gap_z = _length("gap_x", gap_x, v.non_negative), _length("gap_z", gap_z, v.non_negative)
+        o = _pair(origin)
+        if o is None:
+            raise InputError("origin", origin, "two coordinates (x, z)")
+        x0, z0 = _length("origin[0]", o[0], v.finite), _length("origin[1]", o[1], v.finite)
         return cls(tuple(Hole((x0 + c * (width + gap_x), z0 - r * (height + gap_z)), (width, height))
                          for r in range(rows) for c in range(columns)))
 
@@ -151,6 +188,7 @@ class Casing:
         ([0, 1, 2], [3, 0], [])
         """
         other = "z" if _axis_index(axis) == 0 else "x"
+        at = v.finite("at", at)
         idx = [i for i, h in enumerate(self.holes) if h.extent(other)[0] < at < h.extent(other)[1]]
         return sorted(idx, key=lambda i: self.holes[i].centre[_axis_index(axis)])
 
@@ -168,7 +206,15 @@ class Casing:
         >>> float(c.fraction(0.0, 0.0, 0.1, "gaussian"))  # well inside: all of it
         1.0
         """
-        x, z = np.asarray(x, float), np.asarray(z, float)
+        try:
+            x, z = np.asarray(x, float), np.asarray(z, float)
+        except (TypeError, ValueError, OverflowError):
+            raise InputError("x", (x, z), "positions [m] (numbers)") from None
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
+            raise InputError("x", "non-finite", "finite positions [m]")
+        radius = v.positive("radius", radius)
+        if not 1e-9 <= radius <= MAX_LENGTH:
+            raise InputError("radius", radius, f"a spot radius in [1e-9, {MAX_LENGTH:g}] m")
         total = np.zeros(np.broadcast(x, z).shape)
         for h in self.holes:
             (x0, x1), (z0, z1) = h.extent("x"), h.extent("z")

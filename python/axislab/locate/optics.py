@@ -34,7 +34,36 @@ from axislab.locate.geometry import INCH, Casing, _axis_index
 
 __all__ = ["Sensor", "Phototransistor", "Scan", "scan", "autorange", "samples"]
 
+#: Most samples one scan may take.
 MAX_SAMPLES = 2_000_000
+#: The largest relative lamp intensity taken (the thesis's settings are 1.0-1.4).
+MAX_INTENSITY = 1e6
+
+
+def check_sensor(sensor):
+    """``sensor`` if it is a :class:`Sensor`, else InputError naming ``sensor``."""
+    if not isinstance(sensor, Sensor):
+        raise InputError("sensor", sensor, "an axislab.locate Sensor")
+    return sensor
+
+
+def check_circuit(circuit):
+    """``circuit`` if it is a :class:`Phototransistor`, else InputError naming ``circuit``."""
+    if not isinstance(circuit, Phototransistor):
+        raise InputError("circuit", circuit, "an axislab.locate Phototransistor")
+    return circuit
+
+
+def check_seed(seed):
+    """``seed`` as an int >= 0, or None."""
+    return None if seed is None else v.whole("seed", seed, 0)
+
+
+def _intensity(intensity, key="intensity"):
+    intensity = v.positive(key, intensity)
+    if intensity > MAX_INTENSITY:
+        raise InputError(key, intensity, f"a relative intensity of at most {MAX_INTENSITY:g}")
+    return intensity
 
 
 @dataclass(frozen=True)
@@ -65,13 +94,19 @@ class Sensor:
     profile: str = "disc"
 
     def __post_init__(self):
-        object.__setattr__(self, "aperture", v.positive("aperture", self.aperture))
-        object.__setattr__(self, "standoff", v.non_negative("standoff", self.standoff))
+        aperture = v.positive("aperture", self.aperture)
+        if not 1e-7 <= aperture <= 0.1:
+            raise InputError("aperture", aperture, "a fibre diameter in [1e-7, 0.1] m")
+        object.__setattr__(self, "aperture", aperture)
+        standoff = v.non_negative("standoff", self.standoff)
+        if standoff > 0.1:
+            raise InputError("standoff", standoff, "a standoff of at most 0.1 m")
+        object.__setattr__(self, "standoff", standoff)
         a = v.non_negative("half_angle", self.half_angle)
-        if a >= math.pi / 2:
-            raise InputError("half_angle", self.half_angle, "an angle below 90 deg")
+        if a > math.radians(80):
+            raise InputError("half_angle", self.half_angle, "an angle of at most 80 deg (1.396 rad)")
         object.__setattr__(self, "half_angle", a)
-        if self.profile not in ("disc", "gaussian"):
+        if not isinstance(self.profile, str) or self.profile not in ("disc", "gaussian"):
             raise InputError("profile", self.profile, '"disc" or "gaussian"')
 
     @property
@@ -87,7 +122,9 @@ class Sensor:
         >>> round(float(Sensor().fraction(Casing.thesis(), 0.018 * INCH, 0.0)), 6)  # on hole 0's edge
         0.5
         """
-        return casing.fraction(x, z, self.spot_diameter / 2, self.profile)
+        from axislab.locate.geometry import check_casing
+
+        return check_casing(casing).fraction(x, z, self.spot_diameter / 2, self.profile)
 
 
 @dataclass(frozen=True)
@@ -127,13 +164,15 @@ class Phototransistor:
     inverted: bool = False
 
     def __post_init__(self):
-        object.__setattr__(self, "gain", v.positive("gain", self.gain))
-        object.__setattr__(self, "saturation", v.positive("saturation", self.saturation))
-        object.__setattr__(self, "dark", v.non_negative("dark", self.dark))
-        object.__setattr__(self, "noise", v.non_negative("noise", self.noise))
+        for key, check, top in (("gain", v.positive, 1e9), ("saturation", v.positive, 1e6),
+                                ("dark", v.non_negative, 1e6), ("noise", v.non_negative, 1e6)):
+            x = check(key, getattr(self, key))
+            if x > top:
+                raise InputError(key, x, f"at most {top:g} V")
+            object.__setattr__(self, key, x)
         if self.dark >= self.saturation:
             raise InputError("dark", self.dark, f"an output below the saturation {self.saturation:g} V")
-        if self.response not in ("hard", "smooth"):
+        if not isinstance(self.response, str) or self.response not in ("hard", "smooth"):
             raise InputError("response", self.response, '"hard" or "smooth"')
         if not isinstance(self.inverted, bool):
             raise InputError("inverted", self.inverted, "true or false")
@@ -145,7 +184,13 @@ class Phototransistor:
 
     def output(self, light, rng=None):
         """The output [V] for ``light`` = ``I × fraction`` (array), with noise drawn from ``rng``."""
-        u = self.gain * np.asarray(light, float) + self.dark
+        try:
+            light = np.asarray(light, float)
+        except (TypeError, ValueError, OverflowError):
+            raise InputError("light", light, "numbers >= 0") from None
+        if not np.all(np.isfinite(light)) or np.any(light < 0) or np.any(light > MAX_INTENSITY):
+            raise InputError("light", light, f"finite light in [0, {MAX_INTENSITY:g}]")
+        u = self.gain * light + self.dark
         if rng is not None and self.noise > 0:
             u = u + rng.normal(0.0, self.noise, np.shape(u))
         if self.response == "hard":
@@ -201,12 +246,23 @@ class Scan:
     casing: Casing | None = None
 
     def __post_init__(self):
-        p, s = np.asarray(self.position, float), np.asarray(self.signal, float)
+        try:
+            p, s = np.asarray(self.position, float), np.asarray(self.signal, float)
+        except (TypeError, ValueError, OverflowError):
+            raise InputError("signal", "not numbers", "1-D arrays of positions [m] and signals [V]") from None
         if p.ndim != 1 or p.shape != s.shape or len(p) < 3:
             raise InputError("signal", s.shape, f"as many samples as positions {p.shape}, at least 3")
-        if np.any(np.diff(p) <= 0):
-            raise InputError("position", "not increasing", "positions that increase")
+        if len(p) > MAX_SAMPLES:
+            raise InputError("position", f"{len(p)} samples", f"at most {MAX_SAMPLES} samples")
+        if not np.all(np.isfinite(p)) or np.any(np.diff(p) <= 0):
+            raise InputError("position", "not increasing", "finite positions that increase")
+        if not np.all(np.isfinite(s)):
+            raise InputError("signal", "not finite", "finite signals [V]")
         _axis_index(self.axis)
+        check_circuit(self.circuit)
+        check_sensor(self.sensor)
+        object.__setattr__(self, "at", v.finite("at", self.at))
+        object.__setattr__(self, "intensity", _intensity(self.intensity))
         object.__setattr__(self, "position", p)
         object.__setattr__(self, "signal", s)
 
@@ -215,22 +271,9 @@ class Scan:
         """The signal turned so that it rises with light."""
         return self.circuit.brightness(self.signal)
 
-    def plot(self, measurements=(), ax=None, title=None):
-        """The signal against position (inches), the true holes shaded and each measurement's threshold.
-
-        Examples
-        --------
-        >>> s = scan(Casing.thesis(), Sensor(), Phototransistor(), "x", -0.04 * INCH, 0.04 * INCH,
-        ...          0.001 * INCH, seed=0)
-        >>> len(s.plot().axes)
-        1
-        """
-        from axislab import plot
-
-        fig = None
-        if ax is None:
-            fig = plot.figure(7.0, 4.0)
-            ax = fig.add_subplot()
+    def draw(self, ax, measurements=(), title=None):
+        """Draw the signal against position (inches), the true holes shaded and each measurement's
+        threshold between its edges, on the axes ``ax``."""
         x = self.position / INCH
         ax.plot(x, self.signal, color="k", lw=1.2, label=f"signal, I = {self.intensity:g}")
         if self.casing is not None:
@@ -258,7 +301,27 @@ class Scan:
                               f"{self.at / INCH:.4f} in, gain {self.circuit.gain:.3g} V")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
-        return fig if fig is not None else ax.figure
+
+    def figures(self, measurements=()):
+        """``{"signal": Figure}``: the signal against position, the true holes shaded and each of
+        ``measurements``' thresholds.
+
+        Examples
+        --------
+        >>> s = scan(Casing.thesis(), Sensor(), Phototransistor(), "x", -0.04 * INCH, 0.04 * INCH,
+        ...          0.001 * INCH, seed=0)
+        >>> len(s.figures()["signal"].axes)
+        1
+        """
+        from axislab import plot
+
+        fig = plot.figure(7.0, 4.0)
+        self.draw(fig.add_subplot(), measurements)
+        return {"signal": fig}
+
+    def plot(self, measurements=()):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures(measurements).values())
 
 
 def samples(start, stop, step):
@@ -332,8 +395,14 @@ def scan(casing, sensor, circuit, axis, start, stop, step, *, at=None, intensity
     ...
     axislab.exceptions.InputError: start = ...: expected a range that covers a whole hole ...
     """
+    from axislab.locate.geometry import check_casing
+
+    check_casing(casing)
+    check_sensor(sensor)
+    check_circuit(circuit)
     i = _axis_index(axis)
-    intensity = v.positive("intensity", intensity)
+    intensity = _intensity(intensity)
+    seed = check_seed(seed)
     if at is None:
         at = casing.holes[0].centre[1 - i]
     at = v.finite("at", at)
@@ -363,6 +432,10 @@ def autorange(casing, sensor, circuit, axis, start, stop, step, *, at=None, inte
     target = v.positive("target", target)
     if target >= 1:
         raise InputError("target", target, "a fraction of the output range below 1")
+    max_tries = v.whole("max_tries", max_tries, 1, 1000)
+    check_circuit(circuit)
+    intensity = _intensity(intensity)
+    seed = check_seed(seed)
     vs = circuit.saturation
     c = circuit
     rng = np.random.default_rng(seed)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from axislab.exceptions import InputError, ScenarioError
 from axislab.locate.geometry import Casing, Hole
-from axislab.locate.optics import Phototransistor, Sensor, _check_line, samples
+from axislab.locate.optics import Phototransistor, Sensor, _check_line, _intensity, samples
 from axislab.locate.study import STUDY_METHODS, TABLE_7_1_INTENSITIES, ScanLine, default_lines
 from axislab.scenario import Table, check_top_keys, load
 
@@ -43,14 +43,14 @@ class LocateScenario:
     autorange_target: float
 
 
-def _model(where, make, **kw):
+def _model(where, make, *args, **kw):
     """Build a model object, naming a bad field by its dotted key in the file."""
     try:
-        return make(**kw)
+        return make(*args, **kw)
     except ScenarioError:
         raise
     except InputError as e:
-        raise ScenarioError(f"{where}.{e.key}", e.value, e.expected) from None
+        raise ScenarioError(f"{where}.{e.key}" if where else e.key, e.value, e.expected) from None
 
 
 def _pair(t, name, positive=False):
@@ -168,9 +168,9 @@ def from_dict(data, where="scenario"):
         raise ScenarioError("intensities", raw, "a non-empty list of relative intensities > 0")
     intensities = []
     for i, x in enumerate(raw):
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x <= 0:
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
             raise ScenarioError(f"intensities[{i}]", x, "a relative intensity > 0")
-        intensities.append(float(x))
+        intensities.append(_model("", _intensity, x, f"intensities[{i}]"))
     raw = top.raw("methods", ["half_range", "local_swing"])
     if not isinstance(raw, list) or not raw:
         raise ScenarioError("methods", raw, "a non-empty list of " + ", ".join(STUDY_METHODS))
@@ -179,6 +179,8 @@ def from_dict(data, where="scenario"):
             raise ScenarioError(f"methods[{i}]", m, "one of " + ", ".join(STUDY_METHODS))
     methods = tuple(dict.fromkeys(raw))
     seed = top.integer("seed", 0)
+    if seed < 0:
+        raise ScenarioError("seed", seed, "a whole number >= 0")
     top.done()
     return LocateScenario(title, casing, sensor, circuit, lines, tuple(intensities), methods, seed, target)
 
