@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 
 import axislab
 from axislab import _core
-from axislab.motion import Profile, half_sine, s_curve, step, trapezoid
+from axislab import InputError
+from axislab.motion import Profile, half_sine, s_curve, shape, step, trapezoid, zv
 
 # Oei section 4.4 (Figure 4.8).
 A_OEI, V_OEI, X_OEI, T_OEI = 41.95, 7.34, math.pi / 2, 1e-4
@@ -240,7 +241,28 @@ def test_core_errors_name_the_argument():
         _core.profile_half_sine(1.0, 1.0, 1e-3, 0)
 
 
-def test_plot_draws_position_and_velocity(oei):
-    fig = oei.plot()
+def test_figures_draw_position_and_velocity(oei):
+    fig = oei.figures()["profile"]
+    assert oei.plot() and all(f.axes for f in oei.plot())
     assert [a.get_ylabel() for a in fig.axes] == ["position", "velocity"]
     assert len(fig.axes[0].lines[0].get_xdata()) == len(oei.time)
+
+
+@pytest.mark.parametrize("make,key", [
+    (lambda: step(1.0, 1e-3, 1e300), "duration"),
+    (lambda: step(1.0, 1e-300, 1.0), "duration"),
+    (lambda: step(1.0, 1e-3, 10**400), "duration"),
+    (lambda: half_sine(1.0, 1e-3, rise_time=1e300), "duration"),
+    (lambda: half_sine(1.0, 1e-300, frequency=1.0), "duration"),
+    (lambda: trapezoid(1.0, 2.0, 1e-12, 1e-3), "period"),
+    (lambda: trapezoid(1e300, 2.0, 1.0, 1e-3), "period"),
+    (lambda: s_curve(1.0, 2.0, 1.0, 1e-12, 1e-3), "period"),
+    (lambda: trapezoid(float("nan"), 2.0, 1.0, 1e-3), "distance"),
+    (lambda: shape(step(1.0, 1e-4, 0.1), zv(1e-6)), "shaper"),
+    (lambda: shape("move", zv(5.0)), "profile"),
+])
+def test_moves_beyond_the_budget_or_bad_are_refused_before_they_run(make, key):
+    # MAX_SAMPLES (10 million) is checked against the closed-form duration before the core allocates.
+    with pytest.raises(InputError) as e:
+        make()
+    assert e.value.key == key

@@ -265,5 +265,31 @@ def test_core_shape_refuses_bad_impulse_trains():
 def test_sensitivity_curve_plot():
     c = sensitivity_curve(ei(F, 0.1))
     assert c.damping_ratio == 0.1 and len(c.frequency) == 401
-    fig = c.plot()
+    fig = c.figures()["sensitivity"]
+    assert len(c.plot()) == 1
     assert fig.axes[0].get_xlabel() == "mode frequency / design frequency"
+
+
+def test_sensitivity_curve_follows_the_result_protocol():
+    c = sensitivity_curve(zvd(10.0), np.linspace(5, 15, 2001))
+    d = c.to_dict()
+    # ZVD's V <= 5 % band (docs/motion.md: 0.856-1.144 of 10 Hz), interpolated between 0.005 Hz samples.
+    assert d["name"] == "zvd-sensitivity" and d["status"] == "ok"
+    assert d["band_low_hz"] == pytest.approx(8.56, abs=0.005) and d["band_high_hz"] == pytest.approx(11.44, abs=0.005)
+    assert len(d["frequency_hz"]) == len(d["vibration_percent"]) == 2001
+    assert "8.56" in c.table()
+
+
+@pytest.mark.parametrize("make,key", [
+    (lambda: Shaper("s", ["x", 1.0], [0.0, 0.1], 1.0, 0.0), "amplitudes"),
+    (lambda: Shaper("s", [0.5, 0.5], [0.0, 10**400], 1.0, 0.0), "times"),
+    (lambda: Shaper("s", [1.0] * 2000, [0.0] * 2000, 1.0, 0.0), "amplitudes"),
+    (lambda: zv(10**400), "frequency"),
+    (lambda: zv(5.0).residual_vibration("x"), "frequencies"),
+    (lambda: sensitivity_curve(zv(5.0), np.zeros(2_000_001)), "frequencies"),
+    (lambda: sensitivity_curve(zv(5.0)).band(float("nan")), "tolerance"),
+])
+def test_bad_shaper_input_is_an_input_error(make, key):
+    with pytest.raises(axislab.InputError) as e:
+        make()
+    assert e.value.key == key

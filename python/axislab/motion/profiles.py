@@ -15,8 +15,12 @@ import types
 import numpy as np
 
 from axislab import _core, plot
-from axislab.motion._checks import finite, non_negative, positive
 from axislab.exceptions import InputError
+from axislab.motion._checks import finite, non_negative, positive
+
+#: Most samples a profile (or a shaped profile) may have: 80 MB per array. Longer ones are refused
+#: before anything is computed, with the number they would need.
+MAX_SAMPLES = 10_000_000
 
 
 def _core_call(function, *args):
@@ -27,9 +31,19 @@ def _core_call(function, *args):
         raise InputError.from_core(e) from None
 
 
-def _samples(duration, period):
-    """Samples from 0 up to the first at or after ``duration`` (on the grid within 1e-9 of a period)."""
+def _budget(duration, period, key="period"):
+    """Refuse a record of ``duration`` at ``period`` longer than :data:`MAX_SAMPLES` samples."""
     q = duration / period
+    if not q < MAX_SAMPLES:
+        raise InputError(key, period if key == "period" else duration,
+                         f"a move of at most {MAX_SAMPLES} samples (this one needs {q:.4g}: "
+                         f"{duration:.4g} s at {period:.4g} s)")
+    return q
+
+
+def _samples(duration, period, key="period"):
+    """Samples from 0 up to the first at or after ``duration`` (on the grid within 1e-9 of a period)."""
+    q = _budget(duration, period, key)
     n = round(q) if abs(q - round(q)) <= 1e-9 * max(1.0, q) else math.ceil(q)
     return int(n) + 1
 
@@ -90,32 +104,34 @@ class Profile:
         """
         return float(self.position[-1])
 
-    def plot(self, ax=None, label=None):
-        """Draw position and velocity against time; returns the figure.
+    def draw(self, ax, label=None):
+        """Draw the position against time on the axes ``ax``."""
+        ax.plot(self.time, self.position, label=label or self.kind)
 
-        With ``ax`` given, only the position is drawn, on it.
+    def figures(self):
+        """``{"profile": Figure}``: position and velocity against time.
 
         Examples
         --------
-        >>> fig = half_sine(1.0, 1e-3, frequency=1.375).plot()
+        >>> fig = half_sine(1.0, 1e-3, frequency=1.375).figures()["profile"]
         >>> [a.get_ylabel() for a in fig.axes]
         ['position', 'velocity']
         """
-        label = label or self.kind
-        if ax is not None:
-            ax.plot(self.time, self.position, label=label)
-            return ax.figure
         fig = plot.figure()
         top, bottom = fig.subplots(2, 1, sharex=True)
-        top.plot(self.time, self.position, label=label)
-        bottom.plot(self.time, self.velocity, label=label)
+        top.plot(self.time, self.position, label=self.kind)
+        bottom.plot(self.time, self.velocity, label=self.kind)
         top.set_ylabel("position")
         bottom.set_ylabel("velocity")
         bottom.set_xlabel("time [s]")
         for a in (top, bottom):
             a.grid(True, alpha=0.3)
         top.legend()
-        return fig
+        return {"profile": fig}
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
 
 
 def _profile(arrays, period, kind, **parameters):
@@ -150,7 +166,7 @@ def step(distance, period, duration):
     """
     distance, period = finite("distance", distance), positive("period", period)
     duration = non_negative("duration", duration)
-    return _profile(_core_call(_core.profile_step, distance, period, _samples(duration, period)), period,
+    return _profile(_core_call(_core.profile_step, distance, period, _samples(duration, period, "duration")), period,
                     "step", distance=distance, duration=duration)
 
 
@@ -198,7 +214,7 @@ def half_sine(distance, period, *, rise_time=None, frequency=None, duration=None
         duration = finite("duration", duration)
         if duration < rise_time:
             raise InputError("duration", duration, f"a duration >= rise_time = {rise_time!r}")
-    arrays = _core_call(_core.profile_half_sine, distance, rise_time, period, _samples(duration, period))
+    arrays = _core_call(_core.profile_half_sine, distance, rise_time, period, _samples(duration, period, "duration"))
     return _profile(arrays, period, "half_sine", distance=distance, rise_time=rise_time, duration=duration)
 
 
@@ -236,6 +252,9 @@ def trapezoid(distance, acceleration, speed, period):
     distance = finite("distance", distance)
     acceleration, speed = positive("acceleration", acceleration), positive("speed", speed)
     period = positive("period", period)
+    d = abs(distance)
+    _budget(2 * math.sqrt(d / acceleration) if speed * speed / acceleration > d else speed / acceleration + d / speed,
+            period)
     arrays = _core_call(_core.profile_trapezoid, distance, acceleration, speed, period)
     return _profile(arrays, period, "trapezoid", distance=distance, acceleration=acceleration, speed=speed)
 
@@ -270,6 +289,8 @@ def s_curve(distance, acceleration, speed, jerk, period):
     distance = finite("distance", distance)
     acceleration, speed = positive("acceleration", acceleration), positive("speed", speed)
     jerk, period = positive("jerk", jerk), positive("period", period)
+    # An upper bound of the duration: the ramps take at most v/a + a/j, the cruise at most |d|/v.
+    _budget(abs(distance) / speed + speed / acceleration + acceleration / jerk, period)
     arrays = _core_call(_core.profile_s_curve, distance, acceleration, speed, jerk, period)
     return _profile(arrays, period, "s_curve", distance=distance, acceleration=acceleration, speed=speed,
                     jerk=jerk)
@@ -310,6 +331,11 @@ def shape(profile, shaper):
     if not isinstance(shaper, Shaper):
         raise InputError("shaper", shaper, "an axislab.motion.Shaper")
     a, t = shaper.amplitudes.tolist(), shaper.times.tolist()
+    extra = shaper.duration / profile.period
+    if not len(profile.position) + extra < MAX_SAMPLES:
+        raise InputError("shaper", shaper.name, f"a shaped move of at most {MAX_SAMPLES} samples (this one needs "
+                                                f"{len(profile.position) + extra:.4g}: the shaper lasts "
+                                                f"{shaper.duration:.4g} s at {profile.period:.4g} s)")
     position = _core_call(_core.profile_shape, np.ascontiguousarray(profile.position, float), profile.period, a, t)
     velocity = _core_call(_core.profile_shape, np.ascontiguousarray(profile.velocity, float), profile.period, a, t)
     parameters = {**profile.parameters, "shaper": shaper.name, "shaper_frequency": shaper.frequency,

@@ -34,11 +34,24 @@ import numpy as np
 from scipy import optimize
 
 from axislab import plot
-from axislab.motion._checks import finite, positive
 from axislab.exceptions import InputError
+from axislab.motion._checks import finite, positive
+from axislab.results import Result
 
 #: Largest deviation of the amplitude sum from 1 (the core's check, too).
 AMPLITUDE_SUM_TOLERANCE = 1e-9
+#: Most frequencies one residual-vibration evaluation takes (times the impulses, in memory).
+MAX_FREQUENCIES = 1_000_000
+#: Most impulses a shaper may have.
+MAX_IMPULSES = 1000
+
+
+def _array(key, value, expected):
+    """``value`` as a float array, or InputError naming ``key``."""
+    try:
+        return np.array(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(key, value, expected) from None
 
 
 def _damping(key, value):
@@ -49,14 +62,18 @@ def _damping(key, value):
 
 
 def _frequencies(key, value):
-    f = np.asarray(value, dtype=float)
+    f = _array(key, value, "finite frequencies >= 0 [Hz]")
+    if f.size > MAX_FREQUENCIES:
+        raise InputError(key, f"{f.size} frequencies", f"at most {MAX_FREQUENCIES} frequencies")
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise InputError(key, value, "finite frequencies >= 0 [Hz]")
     return f
 
 
-def _readonly(values):
-    a = np.array(values, dtype=float).ravel()
+def _readonly(key, values):
+    a = _array(key, values, "a list of numbers").ravel()
+    if a.size > MAX_IMPULSES:
+        raise InputError(key, f"{a.size} impulses", f"at most {MAX_IMPULSES} impulses")
     a.setflags(write=False)
     return a
 
@@ -92,7 +109,7 @@ class Shaper:
     damping_ratio: float
 
     def __post_init__(self):
-        a, t = _readonly(self.amplitudes), _readonly(self.times)
+        a, t = _readonly("amplitudes", self.amplitudes), _readonly("times", self.times)
         if len(a) == 0 or len(a) != len(t):
             raise InputError("times", self.times, f"{len(a)} times, one per amplitude (at least one)")
         if not np.all(np.isfinite(a)) or abs(a.sum() - 1.0) > AMPLITUDE_SUM_TOLERANCE:
@@ -360,8 +377,8 @@ SHAPERS = {
 }
 
 
-@dataclasses.dataclass(frozen=True)
-class SensitivityCurve:
+@dataclasses.dataclass(frozen=True, eq=False)
+class SensitivityCurve(Result):
     """Residual vibration of a shaper against the mode's frequency (its sensitivity curve).
 
     Attributes
@@ -415,19 +432,30 @@ class SensitivityCurve:
 
         return (cross(lo, lo - 1) if lo > 0 else None), (cross(hi, hi + 1) if hi < len(f) - 1 else None)
 
-    def plot(self, ax=None, tolerance=5.0):
-        """Draw the residual vibration [%] against the frequency ratio; returns the figure.
+    @property
+    def name(self):
+        """``"zv-sensitivity"``."""
+        return f"{self.shaper.name}-sensitivity"
 
-        Examples
-        --------
-        >>> fig = sensitivity_curve(zv(10.0)).plot()
-        >>> fig.axes[0].get_ylabel()
-        'residual vibration [%]'
-        """
-        fig = None
-        if ax is None:
-            fig = plot.figure()
-            ax = fig.add_subplot()
+    def to_dict(self):
+        """``name``, ``status``, ``shaper``, ``design_frequency_hz``, ``design_damping_ratio``,
+        ``damping_ratio`` (the mode's), ``band_low_hz`` and ``band_high_hz`` (``V <= 5 %``; ``None``
+        beyond the curve), ``frequency_hz`` and ``vibration_percent`` (the curve)."""
+        low, high = self.band(5.0)
+        return {"name": self.name, "status": "ok", "shaper": self.shaper.name,
+                "design_frequency_hz": self.shaper.frequency, "design_damping_ratio": self.shaper.damping_ratio,
+                "damping_ratio": self.damping_ratio, "band_low_hz": low, "band_high_hz": high,
+                "frequency_hz": self.frequency.tolist(), "vibration_percent": self.vibration.tolist()}
+
+    def table(self):
+        """One line: the shaper and its 5 % band."""
+        low, high = self.band(5.0)
+        fmt = lambda x: "-" if x is None else f"{x:.4g}"  # noqa: E731
+        return (f"{self.shaper.name} at {self.shaper.frequency:g} Hz, ζ = {self.shaper.damping_ratio:g}: "
+                f"V <= 5 % from {fmt(low)} to {fmt(high)} Hz")
+
+    def draw(self, ax, tolerance=5.0):
+        """Draw the residual vibration [%] against the frequency ratio on the axes ``ax``."""
         ax.plot(self.ratio, self.vibration, label=self.shaper.name)
         if tolerance is not None:
             ax.axhline(tolerance, ls=":", color="0.4")
@@ -435,7 +463,23 @@ class SensitivityCurve:
         ax.set_ylabel("residual vibration [%]")
         ax.grid(True, alpha=0.3)
         ax.legend()
-        return fig or ax.figure
+
+    def figures(self):
+        """``{"sensitivity": Figure}``: the residual vibration against the frequency ratio.
+
+        Examples
+        --------
+        >>> fig = sensitivity_curve(zv(10.0)).figures()["sensitivity"]
+        >>> fig.axes[0].get_ylabel()
+        'residual vibration [%]'
+        """
+        fig = plot.figure()
+        self.draw(fig.add_subplot())
+        return {"sensitivity": fig}
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
 
 
 def sensitivity_curve(shaper, frequencies=None, *, damping_ratio=None):
