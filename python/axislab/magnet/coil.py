@@ -12,6 +12,7 @@ import dataclasses
 import math
 
 from axislab.exceptions import InputError
+from axislab.magnet.circuit import MAX_CURRENT, MAX_TURNS, check_core
 from axislab.motion._checks import finite, non_negative, positive, whole
 
 COPPER_RESISTIVITY = 1.72e-8     # Ω·m at 20 °C
@@ -45,8 +46,6 @@ class Coil:
     fill_factor: float = 0.85
 
     def __post_init__(self):
-        from axislab.magnet.circuit import MAX_TURNS
-
         object.__setattr__(self, "turns", whole("turns", self.turns, 1, MAX_TURNS))
         awg_diameter(self.wire_gauge)
         object.__setattr__(self, "wire_gauge", int(self.wire_gauge))
@@ -71,15 +70,11 @@ class Coil:
 
     def fits(self, core):
         """Whether the winding fits the core's window."""
-        from axislab.magnet.circuit import check_core
-
         return self.window_needed() <= check_core(core).winding_area
 
     def resistance(self, core, temperature_rise=0.0):
         """Coil resistance [Ω], turns on the window's mean radius, at 20 °C plus ``temperature_rise`` [K]
         (above -254 K, where copper's linear law would give no resistance, and at most 1000 K)."""
-        from axislab.magnet.circuit import check_core
-
         check_core(core)
         temperature_rise = finite("temperature_rise", temperature_rise)
         if not -1 / COPPER_TEMPERATURE_COEFFICIENT < temperature_rise <= 1000:
@@ -128,8 +123,6 @@ def continuous_duty(coil, core, current, *, convection=10.0):
     >>> continuous_duty(Coil(200, 22), PotCore(), 8.0).runaway
     True
     """
-    from axislab.magnet.circuit import MAX_CURRENT, check_core
-
     if not isinstance(coil, Coil):
         raise InputError("coil", coil, "an axislab.magnet Coil")
     check_core(core)
