@@ -12,6 +12,7 @@ from axislab.bending.batch import run_batch
 from axislab.bending.cell import BendingCell
 from axislab.bending.material import MATERIALS, Material
 from axislab.bending.measure import ContinuityGauge
+from axislab.plot import unmanaged
 
 PB = MATERIALS["phosphor-bronze"]
 
@@ -182,7 +183,8 @@ def test_bend_report_protocol_and_names():
         cols = run.timeseries()
         assert list(cols)[0] == "time_s" and len({len(c) for c in cols.values()}) == 1
         assert np.all(np.diff(cols["time_s"]) > 0)                       # moves follow one another
-        assert set(run.figures()) == {"bends", "arm"}
+        with unmanaged():   # bare figures: none is kept by pyplot
+            assert set(run.figures()) == {"bends", "arm"}
 
     def keys(d):
         for k, v in d.items():

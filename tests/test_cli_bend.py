@@ -119,7 +119,8 @@ def test_budget_message_gives_the_size(capsys):
 def test_bad_scenario_names_the_key(tmp_path, capsys):
     text = EXAMPLE.read_text()
     for old, new, key in (("kp = 2000", "kp = 30000", "arm.kp"), ("gain = 0.75", "gain = 3", "algorithm.gain"),
-                          ("seed = 1", "seed = 1\nparts = 0", "parts"), ('gap = "0.5 mm"', 'gap = "20 mm"', "gauge.gap")):
+                          ("seed = 1", "seed = 1\nparts = 0", "parts"),
+                          ('gap = "0.5 mm"', 'gap = "20 mm"', "gauge.gap")):
         f = tmp_path / "bad.toml"
         assert old in text
         f.write_text(text.replace(old, new, 1))
@@ -142,3 +143,10 @@ def test_moves_json_is_the_reports_envelope(tmp_path, capsys):
     # One CSV per move and per sinusoid.
     assert len(list(csv.glob("*.csv"))) == 7 + 1 + 2
     assert (csv / "trapezoid-zv.csv").read_text().startswith("time_s,angle_deg,reference_deg\n")
+
+
+def test_help_says_what_is_not_ok(capsys):
+    with pytest.raises(SystemExit):
+        main(["bend", "--help"])
+    text = capsys.readouterr().out
+    assert "exit 3" in text and "not ok" in text

@@ -153,3 +153,10 @@ def test_overlapping_holes_exit_2(main, tmp_path, capsys):
 def test_missing_file_exits_2(main, tmp_path, capsys):
     assert main(["locate", str(tmp_path / "nope.toml")]) == 2
     assert "scenario" in capsys.readouterr().err
+
+
+def test_help_says_what_is_not_ok(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["locate", "--help"])
+    text = capsys.readouterr().out
+    assert "exit 3" in text and "not ok" in text

@@ -93,3 +93,10 @@ def test_non_monotonic_user_curve_exits_2(tmp_path, capsys):
     f.write_text(GOOD.replace('curve = "1018 steel"', 'file = "bh.csv"\ncurve = "bad"'))
     assert main(["magnet", str(f)]) == 2
     assert "monotonic" in capsys.readouterr().err
+
+
+def test_help_says_what_is_not_ok(capsys):
+    with pytest.raises(SystemExit):
+        main(["magnet", "--help"])
+    text = capsys.readouterr().out
+    assert "exit 3" in text and "not ok" in text

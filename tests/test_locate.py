@@ -11,6 +11,7 @@ from axislab import InputError
 from axislab.locate import (INCH, STUDY_METHODS, TABLE_7_1, TABLE_7_1_INTENSITIES, Casing, Hole,
                             Phototransistor, Scan, ScanLine, Sensor, autorange, disc_rectangle_overlap,
                             find_edges, gaussian_rectangle_overlap, intensity_study, measure_holes, scan)
+from axislab.plot import unmanaged
 
 THESIS_I = list(TABLE_7_1_INTENSITIES.values())  # the 500, 560, 580 mV rows, fitted to the x-hole column
 MIL = 0.001 * INCH
@@ -297,7 +298,8 @@ def test_study_results_follow_the_protocol(thesis_study):
     for r in res:
         for k in keys(r.to_dict()):
             assert not names_a_quantity(k) or has_unit_suffix(k), k
-    assert set(scans[0].figures()) == {"signal"}
+    with unmanaged():   # bare figures: none is kept by pyplot
+        assert set(scans[0].figures()) == {"signal"}
 
 
 def test_a_lost_hole_makes_the_scan_not_ok(wide_study):

@@ -10,6 +10,7 @@ from axislab.magnet.bh import MU0, BHCurve, load_curves
 from axislab.magnet.circuit import INCH, LBF, PotCore, circuit_force, force_from_flux, ideal_force, mmf, thesis_force
 from axislab.magnet.coil import Coil, awg_diameter, continuous_duty
 from axislab.magnet.design import ampere_turns_for, search
+from axislab.plot import unmanaged
 
 STEEL = load_curves()["1018 steel"]
 CORE = PotCore()
@@ -177,7 +178,8 @@ def test_magnet_report_rows_and_statuses():
     for res in r.to_dict()["results"]:
         for k in res:
             assert not names_a_quantity(k) or has_unit_suffix(k), k
-    assert set(r.figures()) == {"force-vs-current", "bh-curve", "design-search"}
+    with unmanaged():   # bare figures: none is kept by pyplot
+        assert set(r.figures()) == {"force-vs-current", "bh-curve", "design-search"}
 
 
 @pytest.mark.parametrize("call,key", [

@@ -14,9 +14,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import axislab
-from axislab import _core
-from axislab import InputError
+from axislab import InputError, _core
 from axislab.motion import Profile, half_sine, s_curve, shape, step, trapezoid, zv
+from axislab.plot import unmanaged
 
 # Oei section 4.4 (Figure 4.8).
 A_OEI, V_OEI, X_OEI, T_OEI = 41.95, 7.34, math.pi / 2, 1e-4
@@ -242,8 +242,9 @@ def test_core_errors_name_the_argument():
 
 
 def test_figures_draw_position_and_velocity(oei):
-    fig = oei.figures()["profile"]
-    assert oei.plot() and all(f.axes for f in oei.plot())
+    with unmanaged():   # bare figures: none is kept by pyplot
+        fig = oei.figures()["profile"]
+        assert oei.plot() and all(f.axes for f in oei.plot())
     assert [a.get_ylabel() for a in fig.axes] == ["position", "velocity"]
     assert len(fig.axes[0].lines[0].get_xdata()) == len(oei.time)
 

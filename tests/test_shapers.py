@@ -19,6 +19,7 @@ import axislab
 from axislab import _core
 from axislab.motion import (SHAPERS, Shaper, ei, s_curve, sensitivity_curve, shape, step, trapezoid, zv,
                             zvd)
+from axislab.plot import unmanaged
 
 F = 10.0                       # design frequency [Hz] in most tests: Td = 0.1 s for ζ = 0
 DAMPING = [0.0, 0.05, 0.1, 0.2]
@@ -265,8 +266,9 @@ def test_core_shape_refuses_bad_impulse_trains():
 def test_sensitivity_curve_plot():
     c = sensitivity_curve(ei(F, 0.1))
     assert c.damping_ratio == 0.1 and len(c.frequency) == 401
-    fig = c.figures()["sensitivity"]
-    assert len(c.plot()) == 1
+    with unmanaged():   # bare figures: none is kept by pyplot
+        fig = c.figures()["sensitivity"]
+        assert len(c.plot()) == 1
     assert fig.axes[0].get_xlabel() == "mode frequency / design frequency"
 
 

@@ -131,6 +131,8 @@ class BatchStatistics(Result):
 
     def figures(self):
         """``{"readings": Figure}``: each part's bender and protractor readings against the target."""
+        from matplotlib.ticker import MaxNLocator
+
         from axislab import plot
 
         fig = plot.figure(7.0, 4.0)
@@ -139,6 +141,7 @@ class BatchStatistics(Result):
         ax.plot(k, self.bender, "o", label="bender (last measurement)")
         ax.plot(k, self.protractor, "s", mfc="none", label="protractor (5 arc minutes)")
         ax.axhline(self.target, ls=":", color="0.3", label="desired")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("part")
         ax.set_ylabel("angle [deg]")
         ax.set_title(f"batch of {self.parts} parts at {self.target:g}° (Table 5.4)")
@@ -214,7 +217,8 @@ def run_batch(material, angles, parts=10, *, algorithm="curvature", seed=0, spre
     for angle_ in angles:
         runs = []
         for k in range(parts):
-            cell = BendingCell(material.sample(rng, spread), arm=arm, gauge=gauge, seed=int(rng.integers(2**31)))
+            seed_k = int(rng.integers(2**31))      # drawn before the part, as the batches of docs/bending.md
+            cell = BendingCell(material.sample(rng, spread), arm=arm, gauge=gauge, seed=seed_k)
             runs.append(run(cell, angle_, part=k + 1, **options))
         out.append(BatchStatistics(
             angle_, tuple(r.final_measured for r in runs),

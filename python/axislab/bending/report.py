@@ -126,9 +126,10 @@ def bend_report(scenario=None, *, material=None, angles=None, algorithm=None, ga
     scenario : str, path, BendScenario or None
         A bend scenario file (``docs/bending.md``), a parsed one, or ``None`` for
         :func:`~axislab.bending.scenario.default_scenario` (phosphor bronze, 45°, curvature).
-    material, angles, algorithm, gain, bound, tolerance, hardening, max_iterations, parts, spread, seed, mode, move, shaper
-        Override the scenario (``axislab bend``'s options; ``None`` keeps the scenario's value): see
-        :func:`~axislab.bending.scenario.overridden`.
+    material, angles, algorithm, gain, bound, tolerance, hardening : optional
+        Override the scenario (``axislab bend``'s options; ``None`` keeps the scenario's value).
+    max_iterations, parts, spread, seed, mode, move, shaper : optional
+        As above; each is checked and described in :func:`~axislab.bending.scenario.overridden`.
 
     Returns
     -------
