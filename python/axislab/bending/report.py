@@ -21,11 +21,12 @@ import dataclasses
 import os
 
 from axislab.bending._checks import finite
-from axislab.bending import algorithms
+from axislab.bending import algorithms, studies
 from axislab.bending.arm import MOVE_COLUMNS, ArmMove
 from axislab.bending.batch import BatchStatistics, run_batch, statistics_table
 from axislab.bending.cell import BendingCell, check_budget
 from axislab.bending.scenario import BendScenario, default_scenario, overridden, read
+from axislab.bending.studies import SinusoidResponse, moves_figure
 from axislab.exceptions import InputError
 from axislab.results import Report, Result
 from axislab.tables import fixed, general, text_table
@@ -207,8 +208,6 @@ class MovesReport(Report):
 
     def table(self):
         """The loop's line, one row per move shape, and the lines of Figs 4.3 and 4.6."""
-        from axislab.bending.studies import SinusoidResponse
-
         loop, moves = self._of(ArmLoop), self._of(ArmMove)
         shapes, low = moves[:-1], moves[-1]
         lines = [self.title, *(r.table() for r in loop),
@@ -221,8 +220,6 @@ class MovesReport(Report):
     def figures(self):
         """``moves`` (every shape's arm angle overlaid), ``low-gain-step`` (Fig 4.3) and
         ``sinusoid-FREQhz`` (Fig 4.6)."""
-        from axislab.bending.studies import SinusoidResponse, moves_figure
-
         moves = self._of(ArmMove)
         figs = {"moves": moves_figure(moves[:-1]), "low-gain-step": moves[-1].figures()["angle"]}
         for r in self._of(SinusoidResponse):
@@ -262,8 +259,6 @@ def moves_report(scenario=None, *, mode=None, distance=90.0, sinusoids=(0.5, 7.9
     >>> shaped.to_dict()["overshoot_percent"], r.exit_code
     (0.0, 0)
     """
-    from axislab.bending import studies
-
     path, s = _scenario(scenario)
     arm = s.arm if mode is None else dataclasses.replace(s.arm, mode=mode)
     distance = finite("distance", distance)

@@ -20,8 +20,11 @@ import numpy as np
 from scipy.optimize import brentq
 
 from axislab.bending._checks import finite, positive
+from axislab.bending import algorithms
 from axislab.bending.arm import BenderArm
+from axislab.bending.cell import BendingCell
 from axislab.bending.material import Material, _angle
+from axislab.bending.measure import ContinuityGauge
 from axislab.exceptions import InputError
 from axislab.results import Result
 
@@ -308,10 +311,6 @@ def gain_sweep(materials, gains=(0.5, 0.75, 0.9, 1.0, 1.25, 1.5), target=45.0, *
         ``material``, ``gain``, ``status``, ``bends``, ``largest_true_deg``, ``critical_gain``,
         ``slope_at_target``.
     """
-    from axislab.bending import algorithms
-    from axislab.bending.cell import BendingCell
-    from axislab.bending.measure import ContinuityGauge
-
     materials = list(materials) if not isinstance(materials, Material) else [materials]
     if not materials:
         raise InputError("materials", materials, "at least one Material")

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from axislab.exceptions import InputError
+from axislab.locate.geometry import check_casing
+from axislab.locate.optics import Scan, _check_line
 from axislab.motion import _checks as v
 from axislab.results import Result
 from axislab.tables import fixed, text_table
@@ -32,8 +34,6 @@ _IN = 0.0254
 
 
 def _check_scan(scan):
-    from axislab.locate.optics import Scan
-
     if not isinstance(scan, Scan):
         raise InputError("scan", scan, "an axislab.locate Scan (from scan())")
     return scan
@@ -494,9 +494,6 @@ def measure_holes(scan, method="half_range", *, casing=..., threshold=None, hyst
     >>> [(h.hole, round(h.width_error / INCH, 5), round(h.centre_error / INCH, 5)) for h in m.holes]
     [(0, 0.0, 0.0)]
     """
-    from axislab.locate.geometry import check_casing
-    from axislab.locate.optics import _check_line
-
     _check_scan(scan)
     _method(method)
     _floor(floor)

@@ -30,7 +30,7 @@ import numpy as np
 
 from axislab.motion import _checks as v
 from axislab.exceptions import InputError
-from axislab.locate.geometry import INCH, Casing, _axis_index
+from axislab.locate.geometry import INCH, Casing, _axis_index, check_casing
 
 __all__ = ["Sensor", "Phototransistor", "Scan", "scan", "autorange", "samples"]
 
@@ -122,8 +122,6 @@ class Sensor:
         >>> round(float(Sensor().fraction(Casing.thesis(), 0.018 * INCH, 0.0)), 6)  # on hole 0's edge
         0.5
         """
-        from axislab.locate.geometry import check_casing
-
         return check_casing(casing).fraction(x, z, self.spot_diameter / 2, self.profile)
 
 
@@ -395,8 +393,6 @@ def scan(casing, sensor, circuit, axis, start, stop, step, *, at=None, intensity
     ...
     axislab.exceptions.InputError: start = ...: expected a range that covers a whole hole ...
     """
-    from axislab.locate.geometry import check_casing
-
     check_casing(casing)
     check_sensor(sensor)
     check_circuit(circuit)
