@@ -185,11 +185,12 @@ class ArmLoop(Result):
     mode_damping_ratio: float
 
     name = "arm-loop"
+    status = "ok"
 
     def to_dict(self):
         """``name``, ``status``, ``arm_mode`` (``linear`` or ``card``), ``kp``, ``kd``, ``period_s``,
         ``mode_frequency_hz``, ``mode_damping_ratio``."""
-        return {"name": self.name, "status": "ok", "arm_mode": self.arm_mode, "kp": self.kp, "kd": self.kd,
+        return {"name": self.name, "status": self.status, "arm_mode": self.arm_mode, "kp": self.kp, "kd": self.kd,
                 "period_s": self.period, "mode_frequency_hz": self.mode_frequency,
                 "mode_damping_ratio": self.mode_damping_ratio}
 

@@ -397,6 +397,8 @@ class SensitivityCurve(Result):
     vibration: np.ndarray
     damping_ratio: float
 
+    status = "ok"
+
     @property
     def ratio(self):
         """Mode frequency over the design frequency."""
@@ -442,7 +444,7 @@ class SensitivityCurve(Result):
         ``damping_ratio`` (the mode's), ``band_low_hz`` and ``band_high_hz`` (``V <= 5 %``; ``None``
         beyond the curve), ``frequency_hz`` and ``vibration_percent`` (the curve)."""
         low, high = self.band(5.0)
-        return {"name": self.name, "status": "ok", "shaper": self.shaper.name,
+        return {"name": self.name, "status": self.status, "shaper": self.shaper.name,
                 "design_frequency_hz": self.shaper.frequency, "design_damping_ratio": self.shaper.damping_ratio,
                 "damping_ratio": self.damping_ratio, "band_low_hz": low, "band_high_hz": high,
                 "frequency_hz": self.frequency.tolist(), "vibration_percent": self.vibration.tolist()}
