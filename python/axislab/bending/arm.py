@@ -248,7 +248,7 @@ class BenderArm:
                 z if self.shaper_damping is None else self.shaper_damping)
 
     def _shaper(self):
-        return SHAPERS[self.shaper](*self._shaper_mode())
+        return _shaper_for(self.shaper, *self._shaper_mode())
 
     def _profile_duration(self, distance):
         """The unshaped move's duration [s] for ``distance`` radians (closed form, an upper bound for the
@@ -297,7 +297,7 @@ class BenderArm:
 
     def _controller(self):
         if self.mode == "linear":
-            return sampled.filter_controller(ServoCardFilter(kp=self.kp, kd=self.kd).tf(self.period))
+            return dict(_linear_controller(self.kp, self.kd, self.period))
         cpu = self.counts_per_revolution / (2 * math.pi)
         return sampled.card_controller(self.kp, 0, self.kd, 0, cpu, self.output_scale)
 
@@ -319,6 +319,18 @@ class BenderArm:
         return ArmMove(time=r.time, angle=start + np.degrees(r.output),
                        reference=start + np.degrees(ref[:len(r.output)]), start=start, target=target,
                        duration=float(len(ref) * self.period), status=r.status, label=str(label))
+
+
+@functools.lru_cache(maxsize=64)
+def _shaper_for(kind, frequency, damping):
+    """The shaper of ``kind`` for a mode (immutable, so shared by every move of every arm)."""
+    return SHAPERS[kind](frequency, damping)
+
+
+@functools.lru_cache(maxsize=16)
+def _linear_controller(kp, kd, period):
+    """Eq 4.7's filter as the core's controller spec (shared by every move; the core does not modify it)."""
+    return sampled.filter_controller(ServoCardFilter(kp=kp, kd=kd).tf(period))
 
 
 @functools.lru_cache(maxsize=16)
