@@ -150,3 +150,9 @@ def test_help_says_what_is_not_ok(capsys):
         main(["bend", "--help"])
     text = capsys.readouterr().out
     assert "exit 3" in text and "not ok" in text
+
+
+@pytest.mark.parametrize("command", ["bend", "magnet", "locate"])
+def test_a_folder_as_scenario_exits_2(tmp_path, capsys, command):
+    assert main([command, str(tmp_path)]) == 2
+    assert "a TOML file (this is a folder)" in capsys.readouterr().err

@@ -7,6 +7,7 @@ Every key is listed in ``docs/bending.md``; the command line's options override 
 from __future__ import annotations
 
 import dataclasses
+import os
 
 from axislab.bending._checks import finite, non_negative, positive, whole
 from axislab.bending.arm import MOVES, SHAPERS, BenderArm
@@ -270,6 +271,8 @@ def _model(where, make, table):
 
 def read(path):
     """Parse the bend scenario at ``path`` (keys in ``docs/bending.md``)."""
+    if os.path.isdir(path):
+        raise ScenarioError("scenario", str(path), "a TOML file (this is a folder)")
     data = load(path)
     check_top_keys(data, TOP_KEYS)
     top = Table(data, "")

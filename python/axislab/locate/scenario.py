@@ -8,6 +8,7 @@ is listed in ``docs/locate.md``; unknown keys are errors.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 from axislab.exceptions import InputError, ScenarioError
@@ -187,4 +188,6 @@ def from_dict(data, where="scenario"):
 
 def read(path):
     """Parse the locate scenario at ``path``."""
+    if os.path.isdir(path):
+        raise ScenarioError("scenario", str(path), "a TOML file (this is a folder)")
     return from_dict(load(path), str(path))

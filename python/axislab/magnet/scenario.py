@@ -78,6 +78,8 @@ class MagnetScenario:
 
 def read(path):
     """Parse the magnet scenario at ``path``."""
+    if os.path.isdir(path):
+        raise ScenarioError("scenario", str(path), "a TOML file (this is a folder)")
     data = load(path)
     check_top_keys(data, TOP_KEYS)
     top = Table(data, "")
