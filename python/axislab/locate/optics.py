@@ -30,14 +30,14 @@ import numpy as np
 
 from axislab.motion import _checks as v
 from axislab.exceptions import InputError
-from axislab.locate.geometry import INCH, Casing, _axis_index, check_casing
+from axislab.locate.geometry import INCH, MAX_LENGTH, Casing, _axis_index, check_casing
 
 __all__ = ["Sensor", "Phototransistor", "Scan", "scan", "autorange", "samples"]
 
 #: Most samples one scan may take.
 MAX_SAMPLES = 2_000_000
-#: The largest relative lamp intensity taken (the thesis's settings are 1.0-1.4).
-MAX_INTENSITY = 1e6
+#: The range of relative lamp intensities taken (the thesis's settings are 1.0-1.4).
+MIN_INTENSITY, MAX_INTENSITY = 1e-6, 1e6
 
 
 def check_sensor(sensor):
@@ -61,8 +61,8 @@ def check_seed(seed):
 
 def _intensity(intensity, key="intensity"):
     intensity = v.positive(key, intensity)
-    if intensity > MAX_INTENSITY:
-        raise InputError(key, intensity, f"a relative intensity of at most {MAX_INTENSITY:g}")
+    if not MIN_INTENSITY <= intensity <= MAX_INTENSITY:
+        raise InputError(key, intensity, f"a relative intensity in [{MIN_INTENSITY:g}, {MAX_INTENSITY:g}]")
     return intensity
 
 
@@ -402,12 +402,23 @@ def scan(casing, sensor, circuit, axis, start, stop, step, *, at=None, intensity
     if at is None:
         at = casing.holes[0].centre[1 - i]
     at = v.finite("at", at)
+    if abs(at) > MAX_LENGTH:
+        raise InputError("at", at, f"a coordinate within ±{MAX_LENGTH:g} m")
     pos = samples(start, stop, step)
     _check_line(casing, sensor, axis, start, stop, at)
     x, z = (pos, np.full_like(pos, at)) if i == 0 else (np.full_like(pos, at), pos)
     light = intensity * sensor.fraction(casing, x, z)
     rng = np.random.default_rng(seed) if seed is not None else None
     return Scan(pos, circuit.output(light, rng), axis, at, intensity, circuit, sensor, casing)
+
+
+def _regain(circuit, gain, intensity):
+    """The circuit with ``gain``, or InputError on ``intensity`` when no gain of the circuit's range suits it."""
+    try:
+        return circuit.with_gain(gain)
+    except InputError:
+        raise InputError("intensity", intensity, "a lamp setting the gain can bring into range (it would need "
+                                                 f"a gain of {gain:.3g} V)") from None
 
 
 def autorange(casing, sensor, circuit, axis, start, stop, step, *, at=None, intensity=1.0, target=0.8,
@@ -441,9 +452,9 @@ def autorange(casing, sensor, circuit, axis, start, stop, step, *, at=None, inte
         b = s.brightness
         peak, low = float(b.max()), c.dark
         if peak >= 0.995 * vs:
-            c = c.with_gain(c.gain / 2)
+            c = _regain(c, c.gain / 2, intensity)
         elif peak - low < 0.05 * vs:
-            c = c.with_gain(c.gain * 2)
+            c = _regain(c, c.gain * 2, intensity)
         elif abs(peak - target * vs) <= 0.02 * vs:
             return c
         else:
@@ -452,5 +463,5 @@ def autorange(casing, sensor, circuit, axis, start, stop, step, *, at=None, inte
                 gain = c.gain * (vs * math.atanh(target) - low) / (vs * math.atanh(min(peak / vs, 0.999)) - low)
             else:
                 gain = c.gain * (target * vs - low) / (peak - low)
-            c = c.with_gain(gain)
+            c = _regain(c, gain, intensity)
     raise InputError("intensity", intensity, "a lamp setting the gain can bring into range")

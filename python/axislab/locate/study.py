@@ -85,7 +85,10 @@ class ScanLine:
         if self.stop <= self.start:
             raise InputError("stop", self.stop, f"a position beyond start = {self.start!r}")
         if self.at is not None:
-            object.__setattr__(self, "at", v.finite("at", self.at))
+            at = v.finite("at", self.at)
+            if abs(at) > MAX_LENGTH:
+                raise InputError("at", at, f"a coordinate within ±{MAX_LENGTH:g} m")
+            object.__setattr__(self, "at", at)
 
     @property
     def samples(self):
@@ -602,7 +605,7 @@ def intensity_study(casing, intensities, *, sensor=None, circuit=None, lines=Non
     ----------
     casing : Casing
     intensities : sequence of float
-        Relative lamp intensities (> 0, at most 1e6).
+        Relative lamp intensities, each in [1e-6, 1e6].
     sensor : Sensor, optional
     circuit : Phototransistor, optional
         The circuit as set up (its gain is what ``half_range`` and ``local_swing`` use).
