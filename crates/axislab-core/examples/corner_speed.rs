@@ -1,7 +1,7 @@
 //! Steps per second of the 2-axis corner run (simple servo), timed in Rust alone:
 //! `cargo run --release -p axislab-core --example corner_speed`.
 
-use axislab_core::axis::{Dac, DcServoParams, Encoder};
+use axislab_core::axis::{THESIS_AXIS, THESIS_DAC, THESIS_ENCODER};
 use axislab_core::feed_hold::{Allowance, Criterion};
 use axislab_core::integrate::Method;
 use axislab_core::interp::{interpolate, PositionSpline};
@@ -9,20 +9,11 @@ use axislab_core::machine::{simulate, AxisConfig, MachineConfig};
 use std::time::Instant;
 
 fn main() {
-    let plant = DcServoParams {
-        torque_constant: 0.2967,
-        inertia: 0.9636e-3,
-        amplifier_gain: 13.6136,
-        tach_gain: 0.047,
-        encoder_gain: 636.6198,
-        current_limit: 10.0,
-        amplifier_time_constant: 0.0,
-    };
     let axis = |name: &str| AxisConfig {
         name: name.into(),
-        plant,
-        dac: Dac { gain: 0.0049, max_counts: 2048.0, quantize: true },
-        encoder: Encoder { resolution: 1.0 },
+        plant: THESIS_AXIS,
+        dac: THESIS_DAC,
+        encoder: THESIS_ENCODER,
         filter: (33.98971469575208, 0.9014942452054795, -0.33333333333333337),
         pid: None,
         allowance: Allowance { phase_lag: 0.0, delta_static: 0.0 },

@@ -8,7 +8,8 @@
 //! Between samples the analog velocity loop and the plant run at `substeps` per period.
 
 use crate::axis::hybrid::{HybridInput, HybridParams, HybridState};
-use crate::error::{finite, invalid, non_negative, positive, Result};
+use crate::budget;
+use crate::error::{all_finite, at_least, finite, invalid, non_negative, positive, Result};
 
 /// The digital controller's constants.
 #[derive(Debug, Clone, Copy)]
@@ -81,7 +82,12 @@ pub struct ActuatorRun {
 }
 
 /// Run the controller of appendix iii against the actuator for the set points `reference`
-/// [encoder counts, one per sample], with external torque `disturbance[k]` during sample `k`.
+/// [encoder counts, one per sample], with external torque `disturbance[k]` during sample `k` (Pasch 1984,
+/// appendix iii; the feedback of eq ii3 and the plant of [`crate::axis::hybrid`]).
+///
+/// Both arrays must be non-empty, of one length and finite (the error names `reference[i]` or
+/// `disturbance[i]`); a run that would record more than [`budget::MAX_RUN_VALUES`] values
+/// (`6 × samples × substeps + 3 × samples`) is refused before anything is allocated.
 pub fn run(
     params: &HybridParams,
     ctrl: &PaschController,
@@ -92,22 +98,27 @@ pub fn run(
     params.validate()?;
     positive("period", cfg.period)?;
     positive("speed limit", cfg.speed_limit)?;
-    if cfg.substeps == 0 {
-        return Err(invalid("substeps", 0, "an integer >= 1"));
-    }
+    budget::check_substeps("substeps", cfg.substeps)?;
     finite("gain", ctrl.gain)?;
-    for g in ctrl.g {
-        finite("feedback coefficient", g)?;
+    for (i, g) in ctrl.g.into_iter().enumerate() {
+        finite(&format!("feedback coefficient G{i}"), g)?;
     }
+    finite("bias", ctrl.bias)?;
     non_negative("hold band", ctrl.hold_band)?;
     non_negative("hold current", ctrl.hold_current)?;
     positive("counts per radian", ctrl.counts_per_radian)?;
+    at_least("reference", reference.len(), 1, "samples")?;
     if disturbance.len() != reference.len() {
         return Err(invalid("disturbance", disturbance.len(), format!("{} values, one per sample", reference.len())));
     }
-    if let Some(i) = reference.iter().position(|r| !r.is_finite()) {
-        return Err(invalid(format!("reference[{i}]"), reference[i], "a finite number"));
-    }
+    all_finite("reference", reference)?;
+    all_finite("disturbance", disturbance)?;
+    let (samples, m) = (reference.len() as f64, cfg.substeps as f64);
+    budget::check_run(
+        "reference",
+        6.0 * samples * m + 3.0 * samples,
+        &format!("6 series x {samples} samples x {m} substeps + 3 x {samples}"),
+    )?;
     let n = reference.len() * cfg.substeps;
     let mut out = ActuatorRun {
         position: Vec::with_capacity(n),

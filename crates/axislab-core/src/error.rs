@@ -18,6 +18,29 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// The quantity refused (the Python exception's `key`), e.g. `axis 1 inertia` or `reference[3, 0]`.
+    pub fn key(&self) -> &str {
+        match self {
+            Error::InvalidInput { name, .. } => name,
+        }
+    }
+
+    /// The refused value as text (the Python exception's `value`).
+    pub fn value(&self) -> &str {
+        match self {
+            Error::InvalidInput { value, .. } => value,
+        }
+    }
+
+    /// What would have been accepted (the Python exception's `expected`).
+    pub fn expected(&self) -> &str {
+        match self {
+            Error::InvalidInput { expected, .. } => expected,
+        }
+    }
+}
+
 /// Result type of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -52,4 +75,46 @@ pub fn non_negative(name: &str, x: f64) -> Result<()> {
 pub fn finite(name: &str, x: f64) -> Result<()> {
     ensure!(x.is_finite(), name, x, "a finite number");
     Ok(())
+}
+
+/// Check that every value is finite; the error names `name[i]` for the first that is not.
+pub fn all_finite(name: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(invalid(format!("{name}[{i}]"), values[i], "a finite number")),
+    }
+}
+
+/// Check that every value of a row-major array with `columns` columns is finite; the error names
+/// `name[row, column]` for the first that is not.
+pub fn all_finite_rows(name: &str, values: &[f64], columns: usize) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => {
+            let (r, c) = if columns == 0 { (i, 0) } else { (i / columns, i % columns) };
+            Err(invalid(format!("{name}[{r}, {c}]"), values[i], "a finite number"))
+        }
+    }
+}
+
+/// Check a count against `min`; `what` says what is counted (`"samples"`), for the message.
+pub fn at_least(name: &str, count: usize, min: usize, what: &str) -> Result<()> {
+    ensure!(count >= min, name, format!("{count} {what}"), format!("at least {min}"));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_bad_value_is_named_with_its_index() {
+        let e = all_finite("master", &[0.0, 1.0, f64::NAN, f64::INFINITY]).unwrap_err();
+        assert_eq!((e.key(), e.value(), e.expected()), ("master[2]", "NaN", "a finite number"));
+        assert_eq!(e.to_string(), "master[2] = NaN: expected a finite number");
+        let e = all_finite_rows("reference", &[0.0, 1.0, 2.0, f64::NEG_INFINITY], 2).unwrap_err();
+        assert_eq!(e.key(), "reference[1, 1]");
+        assert!(all_finite("x", &[]).is_ok() && all_finite_rows("x", &[1.0], 1).is_ok());
+        assert_eq!(at_least("reference", 0, 1, "samples").unwrap_err().to_string(), "reference = 0 samples: expected at least 1");
+    }
 }

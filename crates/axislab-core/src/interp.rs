@@ -7,6 +7,8 @@
 //! Beyond the ends the master samples are taken as repeated (the axis is at rest before the first and
 //! after the last sample), as the listings pad them.
 
+use crate::budget;
+use crate::ensure;
 use crate::error::{invalid, positive, Result};
 
 /// Which position spline the slave uses between master samples.
@@ -45,20 +47,21 @@ fn period_increment(x: &[f64], i: isize) -> f64 {
     knot(x, i + 1) - knot(x, i)
 }
 
-/// Eq 3.9 at `tau = t/Δt` in `[0, 1]` over the period from `x0` to `x1`, with neighbours `xm1`, `x2`.
+/// The constant-acceleration position spline (Seethaler 1993, eq 3.9) at `tau = t/Δt` in `[0, 1]` over the period from `x0` to `x1`, with neighbours `xm1`, `x2`.
 #[inline]
 pub fn constant_acceleration(xm1: f64, x0: f64, x1: f64, x2: f64, tau: f64) -> f64 {
     x0 + (x1 - x0) * tau + (x2 - x1 - x0 + xm1) * (tau * tau - tau) / 4.0
 }
 
-/// Coefficients `(v0, a0, j0)` of the constant-jerk spline (A2.2, A2.9, A2.10) from the increments
+/// Coefficients `(v0, a0, j0)` of the constant-jerk spline (Seethaler 1993, eqs A2.2, A2.9, A2.10) from the increments
 /// `vm1, v, vp1` of the previous, current and next master periods, per master period.
 #[inline]
 pub fn constant_jerk_coefficients(vm1: f64, v: f64, vp1: f64) -> (f64, f64, f64) {
     (0.5 * (v + vm1), -vp1 + 3.0 * v - 2.0 * vm1, 3.0 * vp1 - 6.0 * v + 3.0 * vm1)
 }
 
-/// The constant-jerk coefficients with the acceleration held to `amax` (per master period², A2.11-A2.19).
+/// The constant-jerk coefficients with the acceleration held to `amax` (per master period²; Seethaler
+/// 1993, eqs A2.11-A2.19).
 ///
 /// Case 1, `|a0| > amax` at the start of the period: A2.12 gives a new mean velocity and A2.14 the jerk;
 /// the start velocity is `(V_i' + V_{i-1})/2`, which equals `(V_{i+1} + 5 V_{i-1} + amax)/6` (the thesis
@@ -80,10 +83,13 @@ pub fn clamped_jerk_coefficients(vm1: f64, v: f64, vp1: f64, amax: f64) -> (f64,
     (v0, a0, j0)
 }
 
-/// Interpolate one axis's master samples `x` (every `dt` seconds) into `m` slave steps per period.
+/// Interpolate one axis's master samples `x` (every `dt` seconds) into `m` slave steps per period:
+/// the position spline of [`PositionSpline`] (Seethaler 1993, eq 3.9 or eqs A2.1-A2.10) and the velocity
+/// spline (eq 3.11) or the clamped jerk spline's velocity (eqs A2.11-A2.19).
 ///
 /// `velocity_average` is the number of master periods the velocity spline averages (2 in the thesis,
-/// 4 as the option of section 4.2.1.3); it must be even. The result has `(len(x) - 1)·m + 1` samples.
+/// 4 as the option of section 4.2.1.3); it must be even. The result has `(len(x) - 1)·m + 1` samples, at most
+/// [`budget::MAX_SAMPLES`]; `x` must be non-empty and finite (the error names `master[i]`).
 pub fn interpolate(
     x: &[f64],
     m: usize,
@@ -92,18 +98,22 @@ pub fn interpolate(
     velocity_average: usize,
 ) -> Result<SlaveReference> {
     if x.is_empty() {
-        return Err(invalid("master samples", 0, "at least one sample"));
+        return Err(invalid("master", "0 samples", "at least one master sample"));
     }
     if m == 0 {
-        return Err(invalid("interpolation steps per master period", 0, "at least 1"));
+        return Err(invalid("steps", 0, "at least 1 slave step per master period"));
     }
     positive("master period", dt)?;
     if velocity_average == 0 || velocity_average % 2 != 0 {
         return Err(invalid("velocity spline average", velocity_average, "an even number of master periods, 2 or more"));
     }
-    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Err(invalid(format!("master sample {i}"), x[i], "a finite number"));
+    crate::error::all_finite("master", x)?;
+    if let PositionSpline::ConstantJerk { max_acceleration } = spline {
+        // Infinity is the documented "no clamp"; NaN or a limit <= 0 would clamp every period to nonsense.
+        ensure!(max_acceleration > 0.0, "max acceleration", max_acceleration, "a number > 0 (inf: no clamp)");
     }
+    let needed = (x.len() - 1) as f64 * m as f64 + 1.0;
+    budget::check_samples("slave reference", needed, &format!("({} master samples - 1) x {m} steps + 1", x.len()))?;
     let q = x.len();
     let n = (q - 1) * m + 1;
     let mut position = Vec::with_capacity(n);

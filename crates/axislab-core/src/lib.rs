@@ -6,7 +6,10 @@
 //! ([`machine`]) and path-error metrics ([`metrics`]). The Python package `axislab` drives these through
 //! the `axislab-py` bindings; this crate never reads files or prints.
 //! Sampled move profiles and input shaping ([`profile`]) give the simulations their references.
+//! Every call checks its input and refuses, with one [`Error`], anything outside its domain or over its
+//! allocation budget ([`budget`]).
 
+pub mod budget;
 pub mod error;
 
 pub mod actuator;

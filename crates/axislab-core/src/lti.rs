@@ -5,7 +5,7 @@
 //! linear plant of the design chapters (the DC servo 2.1-2.2, the compliant arm 2.3-2.16, the velocity
 //! servo of Pasch (1984) ch. 4) runs through one tight loop.
 
-use crate::error::{finite, invalid, Result};
+use crate::error::{all_finite, all_finite_rows, finite, invalid, Result};
 
 /// A single-input single-output discrete state-space block with its state.
 #[derive(Debug, Clone)]
@@ -21,6 +21,9 @@ pub struct DiscreteLti {
 
 impl DiscreteLti {
     /// Build from row-major `a` (n×n), `b` (n), `c` (n) and `d`; the state starts at zero.
+    ///
+    /// Every entry must be finite (the error names `a[i, j]`, `b[i]`, `c[i]` or `d`) and the order at
+    /// most [`crate::budget::MAX_ORDER`].
     pub fn new(a: &[f64], b: &[f64], c: &[f64], d: f64) -> Result<Self> {
         let n = b.len();
         if a.len() != n * n || c.len() != n {
@@ -30,12 +33,11 @@ impl DiscreteLti {
                 "A with n*n entries for n = len(B) = len(C)",
             ));
         }
-        for (name, v) in [("plant A", a), ("plant B", b), ("plant C", c)] {
-            for &x in v {
-                finite(name, x)?;
-            }
-        }
-        finite("plant D", d)?;
+        crate::budget::check_order("plant order", n)?;
+        all_finite_rows("a", a, n)?;
+        all_finite("b", b)?;
+        all_finite("c", c)?;
+        finite("d", d)?;
         Ok(Self { n, a: a.to_vec(), b: b.to_vec(), c: c.to_vec(), d, x: vec![0.0; n], scratch: vec![0.0; n] })
     }
 

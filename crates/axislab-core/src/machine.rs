@@ -8,6 +8,8 @@
 
 use crate::axis::{Dac, DcServo, DcServoParams, Disturbance, Encoder};
 use crate::control::{LeadLag, Pid, PidGains};
+use crate::budget;
+use crate::ensure;
 use crate::error::{invalid, non_negative, positive, Result};
 use crate::feed_hold::{Allowance, Criterion};
 use crate::integrate::Method;
@@ -165,11 +167,10 @@ impl Run {
     }
 }
 
+/// Check the settings, the axes and their references; returns the number of reference samples.
 fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<usize> {
     positive("slave period", cfg.slave_period)?;
-    if cfg.substeps == 0 {
-        return Err(invalid("integration substeps", 0, "at least 1"));
-    }
+    budget::check_substeps("integration substeps", cfg.substeps)?;
     positive("hold timeout", cfg.hold_timeout)?;
     non_negative("settle time", cfg.settle_time)?;
     positive("max time", cfg.max_time)?;
@@ -181,13 +182,20 @@ fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -
         return Err(invalid("references", refs.len(), format!("one per axis ({})", axes.len())));
     }
     let n = refs[0].position.len();
-    for (a, r) in axes.iter().zip(refs) {
-        if r.position.len() != n || r.velocity.len() != n || n == 0 {
+    ensure!(n >= 1, "reference", "0 samples", "at least one reference sample");
+    ensure!(n <= u32::MAX as usize, "reference", format!("{n} samples"), format!("at most {} samples", u32::MAX));
+    for (i, (a, r)) in axes.iter().zip(refs).enumerate() {
+        if r.position.len() != n || r.velocity.len() != n {
             return Err(invalid(
                 format!("{} reference length", a.name),
-                r.position.len(),
-                format!("{n} samples, the same for every axis and its velocity"),
+                format!("{} positions and {} velocities", r.position.len(), r.velocity.len()),
+                format!("{n} of each, the same for every axis"),
             ));
+        }
+        for (name, values) in [("reference", &r.position), ("velocity", &r.velocity)] {
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                return Err(invalid(format!("{name}[{k}, {i}]"), values[k], format!("a finite number ({} sample {k})", a.name)));
+            }
         }
         non_negative(&format!("{} allowance phase lag", a.name), a.allowance.phase_lag)?;
         non_negative(&format!("{} delta_static", a.name), a.allowance.delta_static)?;
@@ -199,14 +207,63 @@ fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -
     Ok(n)
 }
 
-/// Simulate the machine over the slave references (one per axis, from [`crate::interp::interpolate`]).
+/// Recorded columns of a run with `n_axes` axes: time, reference index and state line, and six series
+/// per axis (reference, position, error, filter output, voltage, current).
+pub fn run_columns(n_axes: usize) -> usize {
+    6 * n_axes + 3
+}
+
+/// The most rows a run can record, as `f64` so that any input gives a number: the smaller of
+/// `⌈max_time/ΔT⌉ + 1` and what the reference can take (every sample issued once, each held at most
+/// until the hold timeout unless the criterion never holds, then the settle time).
+pub fn max_rows(n_ref: usize, cfg: &MachineConfig) -> f64 {
+    let dt = cfg.slave_period;
+    let by_time = (cfg.max_time / dt).ceil() + 1.0;
+    let per_sample = if cfg.criterion == Criterion::None { 1.0 } else { (cfg.hold_timeout / dt).ceil() + 2.0 };
+    let by_reference = n_ref as f64 * per_sample + (cfg.settle_time / dt).round() + 1.0;
+    by_time.min(by_reference)
+}
+
+/// Check the cross-coupling data against the reference: `n_ref × n_axes` normals, and tangents and
+/// curvatures together or not at all, every value finite (named by `[sample, axis]`).
+fn validate_coupling(c: &CrossCoupling, n_ref: usize, na: usize) -> Result<()> {
+    if c.coefficients.len() != n_ref * na {
+        return Err(invalid(
+            "coupling normals",
+            format!("{} values", c.coefficients.len()),
+            format!("{} values ({n_ref} samples x {na} axes)", n_ref * na),
+        ));
+    }
+    crate::error::all_finite_rows("coupling normals", &c.coefficients, na)?;
+    if c.tangents.is_empty() != c.curvature.is_empty()
+        || (!c.tangents.is_empty() && (c.tangents.len() != n_ref * na || c.curvature.len() != n_ref))
+    {
+        return Err(invalid(
+            "coupling tangents and curvature",
+            format!("{} and {} values", c.tangents.len(), c.curvature.len()),
+            format!("both empty, or {} tangent values ({n_ref} x {na}) and {n_ref} curvatures", n_ref * na),
+        ));
+    }
+    crate::error::all_finite_rows("coupling tangents", &c.tangents, na)?;
+    crate::error::all_finite("coupling curvature", &c.curvature)?;
+    Ok(())
+}
+
+/// Simulate the machine over the slave references (one per axis, from [`crate::interp::interpolate`]):
+/// the state line of Seethaler (1993, section 3.4, Figs 3.1-3.3) over lead-lag filters (eq 3.3) and the
+/// plant of Figs 3.3-3.5.
 ///
-/// Each axis starts at rest at its first reference sample.
+/// Each axis starts at rest at its first reference sample. The references must be non-empty, of one
+/// length and finite (the error names `reference[sample, axis]` or `velocity[sample, axis]`); a run that
+/// could record more than [`budget::MAX_RUN_VALUES`] values ([`max_rows`] × [`run_columns`]) is refused
+/// before anything is allocated.
 pub fn simulate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<Run> {
     simulate_coupled(axes, refs, cfg, None)
 }
 
-/// [`simulate`] with cross-coupled control of the contour error (section 2.6) when `coupling` is set.
+/// [`simulate`] with cross-coupled control of the contour error (Seethaler 1993, section 2.6) when
+/// `coupling` is set; its normals (and tangents and curvature, if given) are checked against the
+/// reference's length.
 pub fn simulate_coupled(
     axes: &[AxisConfig],
     refs: &[SlaveReference],
@@ -230,32 +287,25 @@ pub fn simulate_coupled(
     }
     let mut ccc = match coupling {
         Some(c) => {
-            if c.coefficients.len() != n_ref * na {
-                return Err(invalid(
-                    "cross-coupling coefficients",
-                    c.coefficients.len(),
-                    format!("{} values (samples x axes)", n_ref * na),
-                ));
-            }
-            if let Some(v) = c.coefficients.iter().chain(&c.tangents).chain(&c.curvature).find(|v| !v.is_finite()) {
-                return Err(invalid("cross-coupling coefficient", v, "finite numbers"));
-            }
-            if !c.tangents.is_empty() && (c.tangents.len() != n_ref * na || c.curvature.len() != n_ref) {
-                return Err(invalid(
-                    "cross-coupling tangents and curvature",
-                    format!("{} and {}", c.tangents.len(), c.curvature.len()),
-                    format!("{} tangent values and {} curvatures", n_ref * na, n_ref),
-                ));
-            }
+            validate_coupling(c, n_ref, na)?;
             let limit = axes.iter().map(|a| a.dac.max_counts).fold(f64::INFINITY, f64::min);
             Some((Pid::new(c.gains, cfg.slave_period, limit, "contour")?, c))
         }
         None => None,
     };
+    // The budget, checked on the most rows the run can reach before anything is allocated.
+    let rows = max_rows(n_ref, cfg);
+    let cols = run_columns(na);
+    budget::check_run(
+        "machine run",
+        rows * cols as f64,
+        &format!("{} rows x {cols} columns", budget::size_text(rows)),
+    )?;
+    // Within the budget every count below fits a usize; saturate anyway so that no sum can wrap.
     let settle_steps = (cfg.settle_time / dt).round() as usize;
     let timeout_steps = (cfg.hold_timeout / dt).ceil() as usize;
     let max_steps = (cfg.max_time / dt).ceil() as usize;
-    let cap = (n_ref + settle_steps + 1).min(max_steps + 1);
+    let cap = (n_ref.saturating_add(settle_steps).saturating_add(1)).min(max_steps.saturating_add(1)).min(rows as usize);
     let mut run = Run {
         n_axes: na,
         time: Vec::with_capacity(cap),
@@ -314,8 +364,7 @@ pub fn simulate_coupled(
             }
         }
         if let Some(f) = finished_at {
-            if k >= f + settle_steps {
-                // Record the final instant, then stop.
+            if k >= f.saturating_add(settle_steps) {
                 // Record the final instant (a divergence found there sets the status itself), then stop.
                 let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, idx, t, line_high, cfg, false);
                 break;

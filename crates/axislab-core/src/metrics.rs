@@ -5,8 +5,9 @@
 //! samples (the splined path the slaves are given). Segments are grouped in blocks with bounding boxes so
 //! that a query skips every block that cannot hold a nearer point; the result is the exact minimum.
 
-use crate::error::{invalid, Result};
+use crate::error::{all_finite_rows, invalid, Result};
 
+/// Segments per bounding-box block.
 const BLOCK: usize = 32;
 
 #[inline(always)]
@@ -27,18 +28,22 @@ fn segment_distance2(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Distance from each of the points (rows of length `n`, row-major) to the polyline `path` (rows of
-/// length `n`). A path of one point is that point.
+/// length `n`). A path of one point is that point; no points give no distances.
+///
+/// Every coordinate must be finite (the error names `points[row, column]` or `path[row, column]`).
 pub fn distance_to_polyline(points: &[f64], path: &[f64], n: usize) -> Result<Vec<f64>> {
-    if n == 0 || points.len() % n != 0 || path.len() % n != 0 || path.is_empty() {
+    if n == 0 || points.len() % n != 0 || path.len() % n != 0 {
         return Err(invalid(
             "path error input",
             format!("{} point values, {} path values, {} dimensions", points.len(), path.len(), n),
-            "whole rows of n >= 1 values and a non-empty path",
+            "whole rows of n >= 1 values",
         ));
     }
-    if points.iter().chain(path).any(|v| !v.is_finite()) {
-        return Err(invalid("path error input", "a non-finite coordinate", "finite coordinates"));
+    if path.is_empty() {
+        return Err(invalid("path", "0 points", "at least one point"));
     }
+    all_finite_rows("points", points, n)?;
+    all_finite_rows("path", path, n)?;
     let m = path.len() / n;
     let segs = m.saturating_sub(1).max(1);
     let vertex = |i: usize| &path[i.min(m - 1) * n..i.min(m - 1) * n + n];

@@ -21,8 +21,8 @@
 
 use crate::error::{finite, invalid, positive, Result};
 
-/// Most samples a profile or a shaped reference may have (8·10⁸ bytes per array).
-pub const MAX_SAMPLES: usize = 100_000_000;
+/// Most samples a profile or a shaped reference may have (the budget of [`crate::budget`]).
+pub use crate::budget::MAX_SAMPLES;
 
 /// Relative distance to the sample grid under which a time counts as on the grid.
 const GRID_TOLERANCE: f64 = 1e-9;
@@ -56,8 +56,16 @@ fn samples_to_cover(duration: f64, period: f64) -> Result<usize> {
     let q = duration / period;
     let r = q.round();
     let whole = if (q - r).abs() <= GRID_TOLERANCE * r.max(1.0) { r } else { q.ceil() };
-    if whole + 1.0 > MAX_SAMPLES as f64 {
-        return Err(invalid("period", period, format!("a period giving at most {MAX_SAMPLES} samples for this move")));
+    if !(whole + 1.0 <= MAX_SAMPLES as f64) {
+        return Err(invalid(
+            "period",
+            period,
+            format!(
+                "a period giving at most {MAX_SAMPLES} samples for this move (it would need {} for {} s)",
+                crate::budget::size_text(whole + 1.0),
+                duration
+            ),
+        ));
     }
     Ok(whole as usize + 1)
 }
@@ -363,8 +371,16 @@ pub fn shape(samples: &[f64], period: f64, amplitudes: &[f64], times: &[f64]) ->
     let mut extra = 0usize;
     for (&a, &t) in amplitudes.iter().zip(times) {
         let q = t / period;
-        if q + samples.len() as f64 + 1.0 > MAX_SAMPLES as f64 {
-            return Err(invalid("times", t, format!("delays giving at most {MAX_SAMPLES} samples")));
+        let needed = q.ceil() + samples.len() as f64 + 1.0;
+        if !(needed <= MAX_SAMPLES as f64) {
+            return Err(invalid(
+                "times",
+                t,
+                format!(
+                    "delays giving at most {MAX_SAMPLES} samples (this one would need {})",
+                    crate::budget::size_text(needed)
+                ),
+            ));
         }
         let r = q.round();
         let (m, f) = if (q - r).abs() <= GRID_TOLERANCE * r.max(1.0) { (r, 0.0) } else { (q.floor(), q - q.floor()) };

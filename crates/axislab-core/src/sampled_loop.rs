@@ -7,7 +7,9 @@
 //! card's step responses (Oei 1996 Figs 4.3-4.4) and Pasch's third-order families (Pasch 1984 Figs 34, 37, 39).
 
 use crate::control::{DifferenceFeedback, DiscreteTf, PidCard};
-use crate::error::{invalid, positive, Result};
+use crate::budget;
+use crate::ensure;
+use crate::error::{all_finite, at_least, positive, Result};
 use crate::lti::DiscreteLti;
 
 /// The controller closing the loop.
@@ -68,11 +70,15 @@ pub struct LoopRun {
     pub status: LoopStatus,
 }
 
-/// Run the loop over the controller-rate `reference`.
+/// Run the loop over the controller-rate `reference`: the controller's law (Oei 1996 eq 4.3, Pasch 1984
+/// eq ii3, or a discrete transfer function) sampled and held (zero-order hold, Oei 1996 eqs 3.7-3.8)
+/// around the discretised plant.
+///
+/// The reference must be non-empty and finite (the error names `reference[i]`), the plant of order at
+/// least 1; a run that would record more than [`budget::MAX_RUN_VALUES`] values
+/// (`samples × substeps + 2 × samples`) is refused before anything is allocated.
 pub fn run(plant: &mut DiscreteLti, controller: &mut Controller, reference: &[f64], cfg: &LoopConfig) -> Result<LoopRun> {
-    if cfg.substeps == 0 {
-        return Err(invalid("substeps", 0, "an integer >= 1"));
-    }
+    budget::check_substeps("substeps", cfg.substeps)?;
     positive("divergence limit", cfg.divergence_limit)?;
     if let Some(l) = cfg.input_limit {
         positive("input limit", l)?;
@@ -84,9 +90,11 @@ pub fn run(plant: &mut DiscreteLti, controller: &mut Controller, reference: &[f6
         positive("counts per unit", *counts_per_unit)?;
         crate::error::finite("output scale", *output_scale)?;
     }
-    if let Some(i) = reference.iter().position(|r| !r.is_finite()) {
-        return Err(invalid(format!("reference[{i}]"), reference[i], "a finite number"));
-    }
+    ensure!(plant.order() >= 1, "plant order", 0, "a plant with at least one state");
+    at_least("reference", reference.len(), 1, "samples")?;
+    all_finite("reference", reference)?;
+    let (n, m) = (reference.len() as f64, cfg.substeps as f64);
+    budget::check_run("reference", n * m + 2.0 * n, &format!("{n} samples x {m} substeps + 2 x {n}"))?;
     let n = reference.len();
     let mut out = LoopRun {
         output: Vec::with_capacity(n * cfg.substeps),

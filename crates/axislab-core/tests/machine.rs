@@ -1,6 +1,6 @@
 //! Properties of the N-axis master/slave loop (Seethaler 1993, chapter 3).
 
-use axislab_core::axis::{Dac, DcServoParams, Encoder};
+use axislab_core::axis::{THESIS_AXIS, THESIS_DAC, THESIS_ENCODER};
 use axislab_core::feed_hold::{Allowance, Criterion};
 use axislab_core::integrate::Method;
 use axislab_core::interp::{interpolate, PositionSpline};
@@ -10,17 +10,9 @@ use proptest::prelude::*;
 fn axis(name: &str, kp: f64, b: f64, delta: f64) -> AxisConfig {
     AxisConfig {
         name: name.into(),
-        plant: DcServoParams {
-            torque_constant: 0.2967,
-            inertia: 0.9636e-3,
-            amplifier_gain: 13.6136,
-            tach_gain: 0.047,
-            encoder_gain: 636.6198,
-            current_limit: 10.0,
-            amplifier_time_constant: 0.0,
-        },
-        dac: Dac { gain: 0.0049, max_counts: 2048.0, quantize: true },
-        encoder: Encoder { resolution: 1.0 },
+        plant: THESIS_AXIS,
+        dac: THESIS_DAC,
+        encoder: THESIS_ENCODER,
         // Table 4.4 filter, designed for ζ = 1 and φss = 3 ms.
         filter: (kp, 0.9015, b),
         pid: None,

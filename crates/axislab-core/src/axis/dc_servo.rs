@@ -29,6 +29,26 @@ pub struct DcServoParams {
     pub amplifier_time_constant: f64,
 }
 
+/// The UBC test bench's axis (Seethaler 1993, Tables 4.2-4.3): `Kt` = 0.2967 N·m/A, `Je` = 0.9636·10⁻³
+/// kg·m², `Ka` = 13.6136 A/V, `Ktsa` = 0.047 V/(rad/s), `Ke` = 636.6198 BLU/rad, `Imax` = 10 A, and an
+/// ideal (instant) current amplifier. Defined once here for every Rust test, example and benchmark.
+pub const THESIS_AXIS: DcServoParams = DcServoParams {
+    torque_constant: 0.2967,
+    inertia: 0.9636e-3,
+    amplifier_gain: 13.6136,
+    tach_gain: 0.047,
+    encoder_gain: 636.6198,
+    current_limit: 10.0,
+    amplifier_time_constant: 0.0,
+};
+
+/// The thesis's D/A converter (Seethaler 1993, Table 4.2 and `main.m`): `Kd` = 0.0049 V per count,
+/// ±2048 counts (12 bits over ±10 V), rounded to whole counts.
+pub const THESIS_DAC: Dac = Dac { gain: 0.0049, max_counts: 2048.0, quantize: true };
+
+/// The thesis's encoder: whole counts, 1 BLU apart.
+pub const THESIS_ENCODER: Encoder = Encoder { resolution: 1.0 };
+
 impl DcServoParams {
     /// Check every constant, naming the axis in the message.
     pub fn validate(&self, axis: &str) -> Result<()> {
@@ -314,15 +334,7 @@ mod tests {
     use super::*;
 
     fn thesis() -> DcServoParams {
-        DcServoParams {
-            torque_constant: 0.2967,
-            inertia: 0.9636e-3,
-            amplifier_gain: 13.6136,
-            tach_gain: 0.047,
-            encoder_gain: 636.6198,
-            current_limit: 10.0,
-            amplifier_time_constant: 0.0,
-        }
+        THESIS_AXIS
     }
 
     #[test]
@@ -338,7 +350,8 @@ mod tests {
         // until the tachometer feedback pulls the command below the limit.
         let mut s = DcServo::new(thesis(), 0.0, None, None, "x").unwrap();
         s.step(10.0, 0.0, 1e-3, 3, Method::Rk2);
-        let expected = 0.2967 * 10.0 / 0.9636e-3 * 1e-3;
+        let p = THESIS_AXIS;
+        let expected = p.torque_constant * p.current_limit / p.inertia * 1e-3;
         assert!((s.omega() - expected).abs() < 1e-9 * expected);
         assert_eq!(s.current(), 10.0);
     }
@@ -350,7 +363,7 @@ mod tests {
         for k in 0..2000 {
             s.step(1.0, k as f64 * 5e-4, 5e-4, 3, Method::Rk4);
         }
-        assert!((s.omega() - 1.0 / 0.047).abs() < 1e-6);
+        assert!((s.omega() - 1.0 / THESIS_AXIS.tach_gain).abs() < 1e-6);
     }
 
     #[test]
@@ -382,7 +395,7 @@ mod tests {
     fn disturbance_torque_decelerates() {
         let d = Disturbance {
             variable: DisturbanceVariable::Time,
-            table: Table::new("td", vec![0.0], vec![0.2967]).unwrap(),
+            table: Table::new("td", vec![0.0], vec![THESIS_AXIS.torque_constant]).unwrap(),
         };
         let mut s = DcServo::new(thesis(), 0.0, Some(d), None, "x").unwrap();
         // With zero volts the amplifier commands zero current at rest; Td = Kt * 1 A decelerates.
@@ -392,7 +405,7 @@ mod tests {
 
     #[test]
     fn dac_saturates_and_quantises() {
-        let d = Dac { gain: 10.0 / 2048.0, max_counts: 2048.0, quantize: true };
+        let d = Dac { gain: 10.0 / 2048.0, ..THESIS_DAC };
         assert_eq!(d.volts(1e9), 10.0);
         assert_eq!(d.volts(-1e9), -10.0);
         assert_eq!(d.volts(10.4), 10.0 * 10.0 / 2048.0);

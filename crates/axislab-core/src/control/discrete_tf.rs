@@ -3,7 +3,7 @@
 //! This is how a compensator designed in continuous time and mapped to z (ZOH, Tustin, Oei 1996 eq 4.1,
 //! the rectangular rules, matched pole-zero) runs against a plant in the core.
 
-use crate::error::{finite, invalid, Result};
+use crate::error::{all_finite, invalid, Result};
 
 /// `C(z) = (b0 + b1 z⁻¹ + … ) / (1 + a1 z⁻¹ + …)` with its delay-line state.
 #[derive(Debug, Clone)]
@@ -14,15 +14,17 @@ pub struct DiscreteTf {
 }
 
 impl DiscreteTf {
-    /// Coefficients in powers of z⁻¹; `a[0]` must be non-zero and is normalised to 1.
+    /// Coefficients in powers of z⁻¹; `a[0]` must be non-zero and is normalised to 1, every coefficient
+    /// finite (the error names `numerator[i]` or `denominator[i]`), the order at most
+    /// [`crate::budget::MAX_ORDER`].
     pub fn new(b: &[f64], a: &[f64]) -> Result<Self> {
         if a.is_empty() || a[0] == 0.0 || !a[0].is_finite() {
             return Err(invalid("denominator[0]", a.first().copied().unwrap_or(f64::NAN), "a finite non-zero number"));
         }
-        for &v in b.iter().chain(a) {
-            finite("filter coefficient", v)?;
-        }
+        all_finite("numerator", b)?;
+        all_finite("denominator", a)?;
         let n = b.len().max(a.len());
+        crate::budget::check_order("filter order", n.saturating_sub(1))?;
         let mut bn = vec![0.0; n];
         let mut an = vec![0.0; n];
         for (i, v) in b.iter().enumerate() {
