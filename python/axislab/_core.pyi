@@ -1,9 +1,38 @@
-"""Type stub of the compiled core (crates/axislab-py): conversion only, the numerics live in axislab-core."""
+"""Type stub of the compiled core (crates/axislab-py): conversion only, the numerics live in axislab-core.
+
+Every function refuses bad input with :class:`CoreInputError` (an :class:`axislab.exceptions.InputError`,
+so a ``ValueError``) naming the argument, the value and what was expected; arrays name the index of
+their first bad value (``reference[12, 0] = NaN: expected a finite number``). A wrong type raises
+``TypeError``. A Python int too large for a float counts as ±inf and is refused where a finite number is
+expected. Anything that would allocate more than a budget below is refused before it is allocated, with
+the size it would need. ``tests/test_core_api.py`` checks this stub against the compiled module.
+"""
 
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
+
+from axislab.exceptions import InputError
+
+MAX_SAMPLES: int
+"""Most samples per output array of a profile, a shaped or an interpolated reference (10**8)."""
+
+MAX_RUN_VALUES: int
+"""Most recorded values (rows x columns, every series) of one simulated run (5 * 10**7)."""
+
+MAX_SUBSTEPS: int
+"""Most plant or integration substeps per controller sample (10**5)."""
+
+MAX_ORDER: int
+"""Highest order of a discrete plant or filter (1000)."""
+
+class CoreInputError(InputError):
+    """A value refused by the compiled core; the message is ``"{key} = {value}: expected {expected}"``."""
+
+    key: str
+    value: str
+    expected: str
 
 def interpolate(
     master: npt.NDArray[np.float64],
@@ -13,19 +42,39 @@ def interpolate(
     max_acceleration: float,
     velocity_average: int,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Slave reference (position, velocity) of one axis from its master samples (eqs 3.9, 3.11, A2)."""
+    """Slave reference (position, velocity) of one axis from its master samples (Seethaler 1993:
+    eq 3.9 or eqs A2.1-A2.19 for the position, eq 3.11 for the velocity). ``spline`` is
+    ``"constant_acceleration"`` or ``"constant_jerk"`` (``max_acceleration`` [BLU/s^2] clamps the latter's
+    velocity; inf for none); ``velocity_average`` is even, >= 2. The result has
+    ``(len(master) - 1) * steps + 1`` samples, at most :data:`MAX_SAMPLES`."""
 
 def simulate(
     axes: Sequence[Mapping[str, Any]],
     reference: npt.NDArray[np.float64],
     velocity: npt.NDArray[np.float64],
     config: Mapping[str, Any],
+    coupling: tuple[
+        Sequence[float],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64] | None,
+        Sequence[float] | None,
+    ]
+    | None = None,
 ) -> dict[str, Any]:
-    """Run the N-axis master/slave machine; returns arrays (time, reference, position, error,
-    filter_output, voltage, current, state_line, reference_index) and the status."""
+    """Run the N-axis master/slave machine (Seethaler 1993, chapter 3) over ``reference`` and
+    ``velocity``, both ``(samples, len(axes))``; returns arrays (time, reference, position, error,
+    filter_output, voltage, current, state_line, reference_index) and the status (``ok``,
+    ``feed_hold_timeout``, ``diverged``, ``time_limit``) with its axis and time.
+
+    ``coupling`` is ``(gains [Kp, Ki, Kd, FF1, FF2], normals (samples, axes), tangents (samples, axes) or
+    None, curvature (samples,) or None)`` for cross-coupled control (section 2.6; tangents and curvature
+    together give the variable-gain form). A run that could record more than :data:`MAX_RUN_VALUES`
+    values (``min(max_time / slave_period + 1, what the reference can take)`` rows of
+    ``6 * axes + 3`` columns) is refused."""
 
 def distance_to_polyline(points: npt.NDArray[np.float64], path: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Distance from each row of ``points`` to the polyline through the rows of ``path``."""
+    """Distance from each row of ``points`` to the polyline through the rows of ``path`` (both
+    ``(rows, dimensions)``, the path with at least one row)."""
 
 def sampled_loop(
     a: npt.NDArray[np.float64],
@@ -39,8 +88,22 @@ def sampled_loop(
     resolution: float | None,
     divergence_limit: float,
 ) -> dict[str, Any]:
-    """Run a discrete controller (card filter eq 4.3, difference feedback eq ii3, or a discrete TF)
-    around a ZOH-discretised plant; returns output, command, saturated and status."""
+    """Run a discrete controller (card filter Oei 1996 eq 4.3, difference feedback Pasch 1984 eq ii3, or
+    a discrete TF) around a ZOH-discretised plant ``(a (n, n), b (n), c (n), d)``, n >= 1; returns
+    output, command, saturated and status (``ok`` or ``diverged`` with ``status_sample``). At most
+    :data:`MAX_RUN_VALUES` values (``samples * substeps + 2 * samples``)."""
+
+def hybrid_actuator(
+    plant: Mapping[str, Any],
+    controller_spec: Mapping[str, Any],
+    reference: npt.NDArray[np.float64],
+    disturbance: npt.NDArray[np.float64],
+) -> dict[str, Any]:
+    """Run the hybrid air-motor / particle-brake actuator under the digital controller of Pasch 1984
+    (appendix iii): ``reference`` [encoder counts] and ``disturbance`` [N m], one per controller sample;
+    returns position, speed, coil_current, brake_torque, motor_torque, pressure (per plant step), dac,
+    holding, valve (per sample) and status (``ok`` or ``diverged`` with ``status_sample``). At most
+    :data:`MAX_RUN_VALUES` values (``6 * samples * substeps + 3 * samples``)."""
 
 def profile_step(
     distance: float, period: float, samples: int
@@ -65,5 +128,5 @@ def profile_s_curve(
 def profile_shape(
     samples: npt.NDArray[np.float64], period: float, amplitudes: Sequence[float], times: Sequence[float]
 ) -> npt.NDArray[np.float64]:
-    """Convolution with an impulse train (off-grid times by linear interpolation), longer by the
-    shaper's duration and ending on the reference's final value."""
+    """Convolution with an impulse train (Singer & Seering 1990; off-grid times by linear interpolation),
+    longer by the shaper's duration and ending on the reference's final value."""

@@ -28,7 +28,22 @@ class InputError(AxislabError, ValueError):
 
     @classmethod
     def from_core(cls, error):
-        """The compiled core's ``ValueError`` (``name = value: expected ...``) as an InputError."""
+        """The compiled core's error as an InputError.
+
+        The core raises :class:`axislab._core.CoreInputError`, already an InputError with ``key``,
+        ``value`` and ``expected``: it is returned unchanged. Any other ``ValueError`` whose text reads
+        ``name = value: expected ...`` is parsed into an InputError of this class.
+
+        Examples
+        --------
+        >>> InputError.from_core(ValueError("period = 0: expected a finite number > 0")).key
+        'period'
+        >>> e = InputError("samples", 0, "at least 1")
+        >>> InputError.from_core(e) is e
+        True
+        """
+        if isinstance(error, InputError):
+            return error
         key, _, rest = str(error).partition(" = ")
         value, _, expected = rest.partition(": expected ")
         return cls(key, value, expected, message=str(error))

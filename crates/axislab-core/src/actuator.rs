@@ -16,7 +16,7 @@ use crate::error::{all_finite, at_least, finite, invalid, non_negative, positive
 pub struct PaschController {
     /// Proportional gain `YG` [D/A counts per encoder count].
     pub gain: f64,
-    /// Feedback coefficients of eq ii3 as the listing uses them: `G0 X0 - G1 X1 + G2 X2`.
+    /// Feedback coefficients of Pasch (1984) eq ii3 as the listing uses them: `G0 X0 - G1 X1 + G2 X2`.
     pub g: [f64; 3],
     /// D/A bias (128 in the listing).
     pub bias: f64,
@@ -147,6 +147,11 @@ pub fn run(
     for (k, (&r, &d)) in reference.iter().zip(disturbance).enumerate() {
         // The encoder: whole counts.
         let x0 = if ctrl.quantize { (s.angle * ctrl.counts_per_radian).floor() } else { s.angle * ctrl.counts_per_radian };
+        if !x0.is_finite() {
+            // The angle in counts overflows (a period long enough to spin the shaft past 10³⁰⁵ rad).
+            out.status = Some(ActuatorStatus::Diverged { sample: k });
+            break;
+        }
         let error = r - x0;
         let holding = ctrl.hold_band > 0.0 && error.abs() <= ctrl.hold_band;
         let f = ctrl.g[0] * x0 - ctrl.g[1] * x1 + ctrl.g[2] * x2;
@@ -166,6 +171,11 @@ pub fn run(
         out.valve.push(valve);
         let v_ref = (dac - ctrl.bias) * params.velocity_per_count;
         for _ in 0..cfg.substeps {
+            if !(s.is_finite() && (s.angle * ctrl.counts_per_radian).is_finite()) {
+                // Overflow within the period (a huge period or gain): stop before recording it.
+                out.status = Some(ActuatorStatus::Diverged { sample: k });
+                return Ok(out);
+            }
             let coil_target = if holding { ctrl.hold_current } else { params.coil_target(v_ref, dir, &s) };
             out.position.push(s.angle * ctrl.counts_per_radian);
             out.speed.push(s.speed);

@@ -45,7 +45,7 @@ pub fn check_order(name: &str, order: usize) -> Result<()> {
 
 /// A size as text: the whole number when it is one below 10¹⁵, else three significant digits.
 pub fn size_text(x: f64) -> String {
-    if x.is_finite() && x >= 0.0 && x < 1e15 && x.fract() == 0.0 {
+    if (0.0..1e15).contains(&x) && x.fract() == 0.0 {
         format!("{x:.0}")
     } else {
         format!("{x:.3e}")

@@ -91,7 +91,10 @@ pub fn all_finite_rows(name: &str, values: &[f64], columns: usize) -> Result<()>
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => {
-            let (r, c) = if columns == 0 { (i, 0) } else { (i / columns, i % columns) };
+            let (r, c) = match i.checked_div(columns) {
+                Some(r) => (r, i % columns),
+                None => (i, 0),
+            };
             Err(invalid(format!("{name}[{r}, {c}]"), values[i], "a finite number"))
         }
     }

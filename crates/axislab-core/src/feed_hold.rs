@@ -10,18 +10,18 @@
 pub enum Criterion {
     /// The simple servo: the line is never pulled low.
     None,
-    /// Static allowed error (eq 4.1): hold while `sign(v)·e > δ_static`.
+    /// Static allowed error (Seethaler 1993, eq 4.1): hold while `sign(v)·e > δ_static`.
     Static,
-    /// Absolute allowed error (eq 3.12): hold while `|e| > |φ v| + δ_static`.
+    /// Absolute allowed error (Seethaler 1993, eq 3.12): hold while `|e| > |φ v| + δ_static`.
     Absolute,
-    /// Sign-sensitive velocity-spline criterion (eq 3.15): hold while `sign(v)·e > sign(v)·φ v + δ_static`.
+    /// Sign-sensitive velocity-spline criterion (Seethaler 1993, eq 3.15): hold while `sign(v)·e > sign(v)·φ v + δ_static`.
     VelocitySpline,
 }
 
 /// The per-axis constants of a criterion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Allowance {
-    /// Phase lag `φ` [s] in the allowed error: the theoretical ramp lag (eq 3.8) times the allowance
+    /// Phase lag `φ` [s] in the allowed error: the theoretical ramp lag (Seethaler 1993, eq 3.8) times the allowance
     /// factor (the thesis's program recommends 1.25).
     pub phase_lag: f64,
     /// `δ_static` [BLU]: room for friction and quantisation.

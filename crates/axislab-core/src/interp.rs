@@ -11,12 +11,16 @@ use crate::budget;
 use crate::ensure;
 use crate::error::{invalid, positive, Result};
 
+/// Most master periods the velocity spline may average (each knot sums that many increments; the thesis
+/// uses 2, and 4 in section 4.2.1.3).
+pub const MAX_VELOCITY_AVERAGE: usize = 1024;
+
 /// Which position spline the slave uses between master samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PositionSpline {
-    /// Constant acceleration over each master period (eq 3.9); velocity jumps at the knots.
+    /// Constant acceleration over each master period (Seethaler 1993, eq 3.9); velocity jumps at the knots.
     ConstantAcceleration,
-    /// Constant jerk over each master period (eqs A2.1-A2.10); continuous velocity. Its velocity, with
+    /// Constant jerk over each master period (Seethaler 1993, eqs A2.1-A2.10); continuous velocity. Its velocity, with
     /// the acceleration held to `max_acceleration` [BLU/s²] (eqs A2.11-A2.19), is the expected velocity
     /// for the state line; `f64::INFINITY` means no clamp.
     ConstantJerk {
@@ -30,7 +34,8 @@ pub enum PositionSpline {
 pub struct SlaveReference {
     /// Reference position at each slave sample; sample `i·m` is master sample `i`.
     pub position: Vec<f64>,
-    /// Expected velocity at each slave sample (velocity spline, eq 3.11, or the clamped A2.4).
+    /// Expected velocity at each slave sample (velocity spline, Seethaler 1993 eq 3.11, or the clamped
+    /// eq A2.4).
     pub velocity: Vec<f64>,
 }
 
@@ -104,8 +109,12 @@ pub fn interpolate(
         return Err(invalid("steps", 0, "at least 1 slave step per master period"));
     }
     positive("master period", dt)?;
-    if velocity_average == 0 || velocity_average % 2 != 0 {
-        return Err(invalid("velocity spline average", velocity_average, "an even number of master periods, 2 or more"));
+    if velocity_average == 0 || velocity_average % 2 != 0 || velocity_average > MAX_VELOCITY_AVERAGE {
+        return Err(invalid(
+            "velocity spline average",
+            velocity_average,
+            format!("an even number of master periods from 2 to {MAX_VELOCITY_AVERAGE}"),
+        ));
     }
     crate::error::all_finite("master", x)?;
     if let PositionSpline::ConstantJerk { max_acceleration } = spline {
@@ -159,6 +168,17 @@ pub fn interpolate(
                     velocity.push((cv0 + tau * (ca0 + tau * cj0 / 2.0)) / dt);
                 }
             }
+        }
+    }
+    // Finite samples whose differences over the period overflow (10³⁰⁰ BLU, or a period of 10⁻³⁰⁰ s)
+    // are refused rather than handed on as infinities.
+    for (what, values) in [("position", &position), ("velocity", &velocity)] {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(
+                "master",
+                format!("samples giving a slave {what} of {} at slave sample {k}", values[k]),
+                "samples and a master period whose spline stays within the range of f64",
+            ));
         }
     }
     Ok(SlaveReference { position, velocity })

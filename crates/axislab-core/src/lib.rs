@@ -9,6 +9,9 @@
 //! Every call checks its input and refuses, with one [`Error`], anything outside its domain or over its
 //! allocation budget ([`budget`]).
 
+// `!(x <= limit)` is this crate's NaN-aware comparison: it refuses NaN with the out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod budget;
 pub mod error;
 

@@ -26,7 +26,7 @@ pub struct AxisConfig {
     pub dac: Dac,
     /// The encoder.
     pub encoder: Encoder,
-    /// Lead-lag filter `(Kp, A, B)` of eq 3.3.
+    /// Lead-lag filter `(Kp, A, B)` of Seethaler (1993), eq 3.3.
     pub filter: (f64, f64, f64),
     /// A PID law with feedforward (section 2.4) that replaces the lead-lag filter when set.
     pub pid: Option<PidGains>,
@@ -429,7 +429,8 @@ fn record_row(
         }
         let volts = axes[i].dac.volts(o);
         let theta = plants[i].theta();
-        let finite = theta.is_finite() && plants[i].omega().is_finite() && o.is_finite();
+        let current = plants[i].current();
+        let finite = theta.is_finite() && plants[i].omega().is_finite() && o.is_finite() && volts.is_finite() && current.is_finite();
         // A filter output a million times past the D/A range cannot come back in any useful time: an
         // unstable filter (a pole outside the unit circle) is caught here before it overflows.
         let runaway = o.abs() > 1e6 * axes[i].dac.max_counts;
@@ -450,7 +451,7 @@ fn record_row(
         run.error.push(e);
         run.filter_output.push(o);
         run.voltage.push(volts);
-        run.current.push(plants[i].current());
+        run.current.push(current);
     }
     run.time.push(t);
     run.reference_index.push(idx as u32);

@@ -78,6 +78,21 @@ fn sample_count(samples: usize) -> Result<()> {
     Ok(())
 }
 
+/// Refuse a profile with a non-finite sample: finite inputs whose products overflow (a distance of 10³⁰⁰
+/// over a period of 10⁻³⁰⁰) would otherwise hand back infinities.
+fn finite_profile(name: &str, p: Profile) -> Result<Profile> {
+    for (what, values) in [("position", &p.position), ("velocity", &p.velocity)] {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(
+                name,
+                format!("a {what} of {} at sample {k}", values[k]),
+                "a distance, limits and period whose samples stay within the range of f64",
+            ));
+        }
+    }
+    Ok(p)
+}
+
 /// Sample `state` at `k·period` for `k < n` into preallocated buffers.
 fn sample(n: usize, period: f64, state: impl Fn(f64) -> State) -> Profile {
     let mut position = Vec::with_capacity(n);
@@ -100,7 +115,7 @@ pub fn step(distance: f64, period: f64, samples: usize) -> Result<Profile> {
     sample_count(samples)?;
     let mut velocity = vec![0.0; samples];
     velocity[0] = distance / period;
-    Ok(Profile { position: vec![distance; samples], velocity })
+    finite_profile("step profile", Profile { position: vec![distance; samples], velocity })
 }
 
 /// Half a period of a sinusoid with a DC offset (Oei 1996 section 4.3, Figure 4.7):
@@ -114,7 +129,7 @@ pub fn half_sine(distance: f64, rise_time: f64, period: f64, samples: usize) -> 
     positive("period", period)?;
     sample_count(samples)?;
     let w = std::f64::consts::PI / rise_time;
-    Ok(sample(samples, period, |t| {
+    finite_profile("half-sine profile", sample(samples, period, |t| {
         if t < rise_time {
             let (s, c) = (w * t).sin_cos();
             State { position: 0.5 * distance * (1.0 - c), velocity: 0.5 * distance * w * s, acceleration: 0.0 }
@@ -314,21 +329,23 @@ fn mirrored(distance: f64, duration: f64, t: f64, first_half: impl Fn(f64) -> St
 }
 
 /// The trapezoidal velocity profile ([`Trapezoid`]) sampled every `period` up to the first sample at
-/// or after its end, which is exactly `distance`.
+/// or after its end, which is exactly `distance`. More than [`MAX_SAMPLES`] samples, or a sample
+/// beyond the range of `f64`, is refused.
 pub fn trapezoid(distance: f64, acceleration: f64, speed: f64, period: f64) -> Result<Profile> {
     let plan = Trapezoid::new(distance, acceleration, speed)?;
     positive("period", period)?;
     let n = samples_to_cover(plan.duration(), period)?;
-    Ok(sample(n, period, |t| plan.state(t)))
+    finite_profile("trapezoid profile", sample(n, period, |t| plan.state(t)))
 }
 
 /// The jerk-limited profile ([`SCurve`]) sampled every `period` up to the first sample at or after
-/// its end, which is exactly `distance`.
+/// its end, which is exactly `distance`. More than [`MAX_SAMPLES`] samples, or a sample beyond the
+/// range of `f64`, is refused.
 pub fn s_curve(distance: f64, acceleration: f64, speed: f64, jerk: f64, period: f64) -> Result<Profile> {
     let plan = SCurve::new(distance, acceleration, speed, jerk)?;
     positive("period", period)?;
     let n = samples_to_cover(plan.duration(), period)?;
-    Ok(sample(n, period, |t| plan.state(t)))
+    finite_profile("s-curve profile", sample(n, period, |t| plan.state(t)))
 }
 
 /// Convolve the sampled reference `samples` (every `period`) with the impulse train `amplitudes` at
@@ -342,6 +359,9 @@ pub fn s_curve(distance: f64, acceleration: f64, speed: f64, jerk: f64, period: 
 /// `t_i = (m + f)·period` with `0 < f < 1` is a delay by linear interpolation between samples: the
 /// impulse is split into `A_i·(1 − f)` at sample `m` and `A_i·f` at sample `m + 1`, which keeps the
 /// amplitude sum (and so the final value) and the mean delay `t_i` of the impulse.
+///
+/// `samples` must be non-empty and finite (the error names `samples[i]`), the output at most
+/// [`MAX_SAMPLES`] samples and finite.
 pub fn shape(samples: &[f64], period: f64, amplitudes: &[f64], times: &[f64]) -> Result<Vec<f64>> {
     if samples.is_empty() {
         return Err(invalid("samples", 0, "at least one sample"));
@@ -411,6 +431,13 @@ pub fn shape(samples: &[f64], period: f64, amplitudes: &[f64], times: &[f64]) ->
             }
         }
         out.push(y);
+    }
+    if let Some(k) = out.iter().position(|v| !v.is_finite()) {
+        return Err(invalid(
+            "shaped samples",
+            format!("{} at sample {k}", out[k]),
+            "amplitudes and samples whose products stay within the range of f64",
+        ));
     }
     Ok(out)
 }

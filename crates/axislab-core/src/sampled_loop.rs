@@ -120,10 +120,25 @@ pub fn run(plant: &mut DiscreteLti, controller: &mut Controller, reference: &[f6
             Controller::Filter(f) => (f.update(r - measured), false),
         };
         let u = raw.clamp(-limit, limit);
+        if !u.is_finite() {
+            // The law overflowed (a huge gain or coefficient): nothing non-finite is recorded.
+            out.status = LoopStatus::Diverged { sample: k };
+            break;
+        }
         out.command.push(u);
         out.saturated.push(card_clamped || u != raw);
+        let mut overflowed = false;
         for _ in 0..cfg.substeps {
-            out.output.push(plant.step(u));
+            let y = plant.step(u);
+            if !y.is_finite() {
+                overflowed = true;
+                break;
+            }
+            out.output.push(y);
+        }
+        if overflowed {
+            out.status = LoopStatus::Diverged { sample: k };
+            break;
         }
         let norm = plant.state_norm_inf();
         if !(norm <= cfg.divergence_limit) {

@@ -2,8 +2,8 @@
 //!
 //! Every refusal, the core's and the bindings' own, reaches Python as one exception class,
 //! `axislab._core.CoreInputError`, created here at import as a subclass of `axislab.exceptions.InputError`
-//! (itself a `ValueError`), with the core error's fields as `key`, `value` and `expected` ([`to_py`]).
-//! Scalars arrive through [`Real`] and [`Int`] so that an out-of-range Python int is refused by name
+//! (itself a `ValueError`), with the core error's fields as `key`, `value` and `expected` (`to_py`, the one mapping).
+//! Scalars arrive through `Real` and `Int` so that an out-of-range Python int is refused by name
 //! instead of raising `OverflowError`; arrays are borrowed when contiguous and copied otherwise.
 
 use std::borrow::Cow;
@@ -296,14 +296,17 @@ fn interpolate<'py>(
     spline: &str,
     max_acceleration: Real,
     velocity_average: Int,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<ProfileArrays<'py>> {
     let spline = match spline {
         "constant_acceleration" => PositionSpline::ConstantAcceleration,
         "constant_jerk" => PositionSpline::ConstantJerk { max_acceleration: max_acceleration.0 },
         other => return Err(bad("spline", other, "'constant_acceleration' or 'constant_jerk'")),
     };
     let steps = steps.count("steps", "at least 1 slave step per master period")?;
-    let average = velocity_average.count("velocity spline average", "an even number of master periods, 2 or more")?;
+    let average = velocity_average.count(
+        "velocity spline average",
+        &format!("an even number of master periods from 2 to {}", interp::MAX_VELOCITY_AVERAGE),
+    )?;
     let x = values1(&master);
     let r = interp::interpolate(&x, steps, master_period.0, spline, average).map_err(to_py)?;
     Ok((r.position.into_pyarray(py), r.velocity.into_pyarray(py)))
@@ -311,7 +314,7 @@ fn interpolate<'py>(
 
 /// A run's interleaved series (`row * n + column`) as a `(rows, n)` array.
 fn rows<'py>(py: Python<'py>, v: Vec<f64>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let r = if n == 0 { 0 } else { v.len() / n };
+    let r = v.len().checked_div(n).unwrap_or(0);
     let a = Array2::from_shape_vec((r, n), v).map_err(|e| bad("run columns", n, format!("whole rows ({e})")))?;
     Ok(a.into_pyarray(py))
 }
@@ -619,7 +622,7 @@ fn hybrid_actuator<'py>(
     Ok(out)
 }
 
-/// Position and velocity arrays of a sampled profile.
+/// Position and velocity arrays of a sampled profile or an interpolated reference.
 type ProfileArrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 fn profile_arrays(py: Python<'_>, p: Profile) -> ProfileArrays<'_> {

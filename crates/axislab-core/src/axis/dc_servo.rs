@@ -25,7 +25,7 @@ pub struct DcServoParams {
     pub encoder_gain: f64,
     /// Amplifier current limit `Imax` [A].
     pub current_limit: f64,
-    /// Amplifier time constant [s]; 0 makes the current follow its command at once (Fig 3.4).
+    /// Amplifier time constant [s]; 0 makes the current follow its command at once (Seethaler 1993, Fig 3.4).
     pub amplifier_time_constant: f64,
 }
 
@@ -62,7 +62,7 @@ impl DcServoParams {
         Ok(())
     }
 
-    /// Current-limited acceleration `α_max = Imax Kt Ke / Je` [BLU/s²] (eq 3.6).
+    /// Current-limited acceleration `α_max = Imax Kt Ke / Je` [BLU/s²] (Seethaler 1993, eq 3.6).
     pub fn max_acceleration(&self) -> f64 {
         self.current_limit * self.torque_constant * self.encoder_gain / self.inertia
     }
@@ -160,7 +160,7 @@ pub struct Disturbance {
     pub table: Table,
 }
 
-/// One simulated axis: the plant of Fig 3.4 with saturation, optional amplifier lag, disturbance and clamp.
+/// One simulated axis: the plant of Seethaler (1993), Fig 3.4, with saturation, optional amplifier lag, disturbance and clamp.
 #[derive(Debug, Clone)]
 pub struct DcServo {
     p: DcServoParams,

@@ -47,7 +47,7 @@ pub struct HybridParams {
     pub brake_offset_current: f64,
     /// Full-braking current [A]: the amplifier's limit on the coil's drive, both signs.
     pub brake_max_current: f64,
-    /// The lowest coil current [A]: 0 with the series diode of Fig 23; negative only in a linear model.
+    /// The lowest coil current [A]: 0 with the series diode of Pasch (1984), Fig 23; negative only in a linear model.
     pub brake_min_current: f64,
     /// Time constant of the brake coil's current [s] (0: the current follows at once).
     pub coil_time_constant: f64,
@@ -55,10 +55,10 @@ pub struct HybridParams {
     pub velocity_per_count: f64,
     /// Gain of the analog velocity loop [A per rad/s].
     pub velocity_loop_gain: f64,
-    /// The analog loop's acceleration feedback, its "damping" pot (Fig 18) [A per rad/s²].
+    /// The analog loop's acceleration feedback, its "damping" pot (Pasch 1984, Fig 18) [A per rad/s²].
     pub velocity_loop_damping: f64,
     /// `true`: the brake is Coulomb friction (opposes motion, holds at rest). `false`: it is a torque
-    /// source against the drive direction, as the linearised model of Fig 26 takes it.
+    /// source against the drive direction, as the linearised model of Pasch (1984), Fig 26, takes it.
     pub brake_coulomb: bool,
 }
 
@@ -77,10 +77,10 @@ impl HybridParams {
         non_negative("brake offset current", self.brake_offset_current)?;
         positive("brake max current", self.brake_max_current)?;
         ensure!(
-            self.brake_min_current <= 0.0 && !self.brake_min_current.is_nan(),
+            self.brake_min_current <= 0.0 && self.brake_min_current.is_finite(),
             "brake min current",
             self.brake_min_current,
-            "a current <= 0 (0: the diode)"
+            "a finite current <= 0 (0: the diode)"
         );
         non_negative("coil time constant", self.coil_time_constant)?;
         finite("velocity per count", self.velocity_per_count)?;
@@ -89,7 +89,7 @@ impl HybridParams {
         Ok(())
     }
 
-    /// Brake torque magnitude for the (hysteresis-filtered) current `i` (Figs 14, 22).
+    /// Brake torque magnitude for the (hysteresis-filtered) current `i` (Pasch 1984, Figs 14, 22).
     #[inline]
     pub fn brake_torque(&self, i: f64) -> f64 {
         match self.brake_saturation_current {
@@ -140,6 +140,13 @@ pub struct HybridState {
 }
 
 impl HybridState {
+    /// Whether every state is a finite number.
+    pub fn is_finite(&self) -> bool {
+        [self.angle, self.speed, self.acceleration, self.pressure, self.coil_current, self.brake_state]
+            .iter()
+            .all(|v| v.is_finite())
+    }
+
     /// At rest at angle 0, air off, coil at `current`.
     pub fn at_rest(current: f64) -> Self {
         Self {
@@ -176,7 +183,7 @@ pub struct HybridTorques {
 }
 
 impl HybridParams {
-    /// The analog loop of Fig 18 and the transform of Fig 23: the coil target for a D/A command
+    /// The analog loop of Pasch (1984), Fig 18, and the transform of Fig 23: the coil target for a D/A command
     /// `v_ref` [rad/s] in the drive direction `dir`, clamped between the diode (0) and full braking.
     #[inline]
     pub fn coil_target(&self, v_ref: f64, dir: f64, s: &HybridState) -> f64 {
@@ -213,7 +220,8 @@ impl HybridParams {
         };
         s.coil_current = next.clamp(self.brake_min_current, self.brake_max_current);
         let half = 0.5 * self.brake_hysteresis;
-        s.brake_state = s.brake_state.clamp(s.coil_current - half, s.coil_current + half);
+        // max/min rather than clamp: no panic should a diverging run hand in a NaN current.
+        s.brake_state = s.brake_state.max(s.coil_current - half).min(s.coil_current + half);
         let brake = self.brake_torque(s.brake_state);
 
         let dir = if s.pressure >= 0.0 { 1.0 } else { -1.0 };

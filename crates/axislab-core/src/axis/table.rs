@@ -30,11 +30,12 @@ impl Table {
         Ok(Self { x, y })
     }
 
-    /// `y(x)`, linear between breakpoints and constant outside them.
+    /// `y(x)`, linear between breakpoints and constant outside them; `y` of the first breakpoint for
+    /// NaN (so that a diverging caller gets a number, not a panic, and detects its own divergence).
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         let n = self.x.len();
-        if x <= self.x[0] {
+        if !(x > self.x[0]) {
             return self.y[0];
         }
         if x >= self.x[n - 1] {
@@ -58,6 +59,15 @@ mod tests {
         assert_eq!(t.eval(0.5), 1.0);
         assert_eq!(t.eval(2.0), 0.0);
         assert_eq!(t.eval(9.0), -2.0);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn eval_is_finite_for_any_argument(x in proptest::num::f64::ANY) {
+            let t = Table::new("t", vec![0.0, 1.0, 3.0], vec![0.0, 2.0, -2.0]).unwrap();
+            let y = t.eval(x);
+            proptest::prop_assert!(y.is_finite() && (-2.0..=2.0).contains(&y));
+        }
     }
 
     #[test]

@@ -17,7 +17,7 @@ pub struct LeadLag {
 }
 
 impl LeadLag {
-    /// A filter at rest with gain `kp`, zero `A` and pole `-B` (eq 3.3).
+    /// A filter at rest with gain `kp`, zero `A` and pole `-B` (Seethaler 1993, eq 3.3).
     pub fn new(kp: f64, a: f64, b: f64, axis: &str) -> Result<Self> {
         finite(&format!("{axis} filter Kp"), kp)?;
         finite(&format!("{axis} filter A"), a)?;

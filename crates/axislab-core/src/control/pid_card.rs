@@ -71,6 +71,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::identity_op)] // the terms of eq 4.7 written out
     fn proportional_difference_matches_eq_4_7() {
         // eq 4.7: y = Kp e[n] + Kd (e[n] - e[n-1]).
         let mut f = PidCard::new(3, 0, 5, 0).unwrap();

@@ -7,7 +7,7 @@
 
 use crate::error::{finite, positive, Result};
 
-/// The difference-equation state feedback of eq ii3 with forward gain `K`.
+/// The difference-equation state feedback of Pasch (1984) eq ii3 with forward gain `K`.
 #[derive(Debug, Clone)]
 pub struct DifferenceFeedback {
     gain: f64,
@@ -19,7 +19,7 @@ pub struct DifferenceFeedback {
 }
 
 impl DifferenceFeedback {
-    /// Coefficients from `Kv`, `Ka` (eqs 51-52) and the sample period `tau`.
+    /// Coefficients from `Kv`, `Ka` (Pasch 1984, eqs 51-52) and the sample period `tau`.
     pub fn new(gain: f64, kv: f64, ka: f64, tau: f64) -> Result<Self> {
         finite("K", gain)?;
         finite("Kv", kv)?;
@@ -36,7 +36,7 @@ impl DifferenceFeedback {
         })
     }
 
-    /// The command for reference `r` and measured position `x` (eq ii3, then `K (r - f)`).
+    /// The command for reference `r` and measured position `x` (Pasch 1984 eq ii3, then `K (r - f)`).
     #[inline]
     pub fn update(&mut self, r: f64, x: f64) -> f64 {
         let f = self.c0 * x + self.c1 * self.x1 + self.c2 * self.x2;
