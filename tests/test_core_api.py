@@ -118,16 +118,19 @@ def test_a_nan_master_sample_names_its_index():
 
 
 def test_machine_reference_raises_the_typed_error():
+    from types import SimpleNamespace
+
     from axislab.contour import ServoAxis, design_filter
     from axislab.contour.machine import Machine, MachineAxis
-    from axislab.contour.strategies import preset
 
     sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, name="x")
     f = design_filter(sx, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)
     m = Machine([MachineAxis(sx, f)], master_period=16e-3, slave_period=0.5e-3)
+    # Machine.reference reads only the spline and the velocity average of its strategy or controller.
+    law = SimpleNamespace(spline="constant_acceleration", velocity_average=2)
     with pytest.raises(InputError) as e:
-        m.reference(np.array([[0.0], [NAN], [2.0]]), preset("simple_servo"))
-    assert e.value.key == "master[1]"
+        m.reference(np.array([[0.0], [NAN], [2.0]]), law)
+    assert type(e.value) is _core.CoreInputError and e.value.key == "master[1]"
 
 
 def test_non_contiguous_arrays_are_read_not_refused():
