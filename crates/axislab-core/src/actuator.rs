@@ -8,14 +8,15 @@
 //! Between samples the analog velocity loop and the plant run at `substeps` per period.
 
 use crate::axis::hybrid::{HybridInput, HybridParams, HybridState};
-use crate::error::{finite, invalid, non_negative, positive, Result};
+use crate::budget;
+use crate::error::{all_finite, at_least, finite, invalid, non_negative, positive, Result};
 
 /// The digital controller's constants.
 #[derive(Debug, Clone, Copy)]
 pub struct PaschController {
     /// Proportional gain `YG` [D/A counts per encoder count].
     pub gain: f64,
-    /// Feedback coefficients of eq ii3 as the listing uses them: `G0 X0 - G1 X1 + G2 X2`.
+    /// Feedback coefficients of Pasch (1984) eq ii3 as the listing uses them: `G0 X0 - G1 X1 + G2 X2`.
     pub g: [f64; 3],
     /// D/A bias (128 in the listing).
     pub bias: f64,
@@ -81,7 +82,12 @@ pub struct ActuatorRun {
 }
 
 /// Run the controller of appendix iii against the actuator for the set points `reference`
-/// [encoder counts, one per sample], with external torque `disturbance[k]` during sample `k`.
+/// [encoder counts, one per sample], with external torque `disturbance[k]` during sample `k` (Pasch 1984,
+/// appendix iii; the feedback of eq ii3 and the plant of [`crate::axis::hybrid`]).
+///
+/// Both arrays must be non-empty, of one length and finite (the error names `reference[i]` or
+/// `disturbance[i]`); a run that would record more than [`budget::MAX_RUN_VALUES`] values
+/// (`6 × samples × substeps + 3 × samples`) is refused before anything is allocated.
 pub fn run(
     params: &HybridParams,
     ctrl: &PaschController,
@@ -92,22 +98,27 @@ pub fn run(
     params.validate()?;
     positive("period", cfg.period)?;
     positive("speed limit", cfg.speed_limit)?;
-    if cfg.substeps == 0 {
-        return Err(invalid("substeps", 0, "an integer >= 1"));
-    }
+    budget::check_substeps("substeps", cfg.substeps)?;
     finite("gain", ctrl.gain)?;
-    for g in ctrl.g {
-        finite("feedback coefficient", g)?;
+    for (i, g) in ctrl.g.into_iter().enumerate() {
+        finite(&format!("feedback coefficient G{i}"), g)?;
     }
+    finite("bias", ctrl.bias)?;
     non_negative("hold band", ctrl.hold_band)?;
     non_negative("hold current", ctrl.hold_current)?;
     positive("counts per radian", ctrl.counts_per_radian)?;
+    at_least("reference", reference.len(), 1, "samples")?;
     if disturbance.len() != reference.len() {
         return Err(invalid("disturbance", disturbance.len(), format!("{} values, one per sample", reference.len())));
     }
-    if let Some(i) = reference.iter().position(|r| !r.is_finite()) {
-        return Err(invalid(format!("reference[{i}]"), reference[i], "a finite number"));
-    }
+    all_finite("reference", reference)?;
+    all_finite("disturbance", disturbance)?;
+    let (samples, m) = (reference.len() as f64, cfg.substeps as f64);
+    budget::check_run(
+        "reference",
+        6.0 * samples * m + 3.0 * samples,
+        &format!("6 series x {samples} samples x {m} substeps + 3 x {samples}"),
+    )?;
     let n = reference.len() * cfg.substeps;
     let mut out = ActuatorRun {
         position: Vec::with_capacity(n),
@@ -136,6 +147,11 @@ pub fn run(
     for (k, (&r, &d)) in reference.iter().zip(disturbance).enumerate() {
         // The encoder: whole counts.
         let x0 = if ctrl.quantize { (s.angle * ctrl.counts_per_radian).floor() } else { s.angle * ctrl.counts_per_radian };
+        if !x0.is_finite() {
+            // The angle in counts overflows (a period long enough to spin the shaft past 10³⁰⁵ rad).
+            out.status = Some(ActuatorStatus::Diverged { sample: k });
+            break;
+        }
         let error = r - x0;
         let holding = ctrl.hold_band > 0.0 && error.abs() <= ctrl.hold_band;
         let f = ctrl.g[0] * x0 - ctrl.g[1] * x1 + ctrl.g[2] * x2;
@@ -155,6 +171,11 @@ pub fn run(
         out.valve.push(valve);
         let v_ref = (dac - ctrl.bias) * params.velocity_per_count;
         for _ in 0..cfg.substeps {
+            if !(s.is_finite() && (s.angle * ctrl.counts_per_radian).is_finite()) {
+                // Overflow within the period (a huge period or gain): stop before recording it.
+                out.status = Some(ActuatorStatus::Diverged { sample: k });
+                return Ok(out);
+            }
             let coil_target = if holding { ctrl.hold_current } else { params.coil_target(v_ref, dir, &s) };
             out.position.push(s.angle * ctrl.counts_per_radian);
             out.speed.push(s.speed);
