@@ -24,34 +24,12 @@ from axislab.actuators import studies as st
 from axislab.actuators.controller import DigitalController
 from axislab.actuators.hybrid import HybridActuator
 from axislab.actuators.run import simulate
+from axislab.actuators.step_table import STEP_COLUMNS, step_table
 from axislab.exceptions import InputError
 from axislab.results import Report
-from axislab.tables import general, percent, text_table, yes_no
 
 __all__ = ["ActuatorReport", "actuator_report", "run_step", "run_study", "gains_line", "step_table",
            "STEP_COLUMNS"]
-
-#: The step table of ``axislab actuator``: (header, ``ActuatorRun.to_dict()`` key, formatter).
-STEP_COLUMNS = [
-    ("step", "name", str), ("model", "model", str), ("status", "status", str),
-    ("rise [s]", "rise_time_s", general(4)), ("overshoot [%]", "overshoot_percent", general(3)),
-    ("settle [s]", "settling_time_s", general(4)), ("final error [counts]", "final_error_counts", general(3)),
-    ("reverses", "reverses", yes_no), ("D/A saturated", "dac_saturated_percent", lambda x: percent(x / 100)),
-]
-
-
-def step_table(runs, columns=STEP_COLUMNS):
-    """The step runs as a text table, one row per run.
-
-    Examples
-    --------
-    >>> from axislab.actuators import HybridActuator, DigitalController, simulate
-    >>> run = simulate(HybridActuator.pasch(), DigitalController(hold_band=3), [50.0] * 150)
-    >>> step_table([run]).splitlines()[0].split()[:3]
-    ['step', 'model', 'status']
-    """
-    return text_table([r.to_dict() for r in runs], columns, left=3)
-
 
 def gains_line(actuator, controller):
     """The controller's gains (Pasch 1984, eqs 50-52) and the analog loop's, as one line of text.

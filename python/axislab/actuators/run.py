@@ -172,7 +172,7 @@ class ActuatorRun(Result):
 
     def table(self):
         """The run as a one-row table (the step columns of ``axislab actuator``)."""
-        from axislab.actuators.report import step_table
+        from axislab.actuators.step_table import step_table
 
         return step_table([self])
 

@@ -230,10 +230,8 @@ class Machine:
                 coupling = (list(controller.cross_coupling), normals, tangents, list(curvature))
             else:
                 coupling = (list(controller.cross_coupling), normals, None, None)
-        try:
-            raw = _core.simulate(args.axes, args.reference, args.velocity, args.config, coupling)
-        except ValueError as e:  # the core names the quantity, its value and what it expected
-            raise InputError("machine", None, str(e), message=str(e)) from None
+        # The core's refusals arrive typed (axislab._core.CoreInputError, an InputError) naming the key.
+        raw = _core.simulate(args.axes, args.reference, args.velocity, args.config, coupling)
         if tolerance is not None:
             tolerance = v.positive("tolerance", tolerance)
         return Run.from_core(raw, machine=self, path=path, controller=controller, master=nominal,
@@ -253,7 +251,11 @@ class Machine:
             pos, vel = controller.prefilter.apply(pos, vel, self)
             pos, vel = np.ascontiguousarray(pos, float), np.ascontiguousarray(vel, float)
         programmed = (len(master) - 1) * self.master_period
-        max_time = self.max_time or (20 * programmed + self.hold_timeout + self.settle_time + 1.0)
+        # By default a run may take 20x its programmed time (feed holds), but no longer than the core's
+        # budget of recorded values allows; a run that needs more ends as time_limit, not refused.
+        budget = (_core.MAX_RUN_VALUES // (6 * self.n_axes + 3) - 2) * self.slave_period
+        max_time = self.max_time or min(20 * programmed + self.hold_timeout + self.settle_time + 1.0,
+                                        max(budget, programmed + self.slave_period))
         config = {
             "slave_period": self.slave_period,
             "substeps": self.substeps,

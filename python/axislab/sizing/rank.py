@@ -185,7 +185,7 @@ class MotorResult(Result):
 
     def table(self):
         """The motor as a one-row table (the columns of ``axislab size``), with its reasons if infeasible."""
-        from axislab.sizing.report import motor_table
+        from axislab.sizing.motor_table import motor_table
 
         text = motor_table([self])
         return text if self.feasible else text + "\n  " + "; ".join(self.reasons)
