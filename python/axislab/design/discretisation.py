@@ -10,6 +10,13 @@ from the rule as given here). The forward rule is ``s = (z - 1)/T``.
 The matched pole-zero method is implemented here rather than taken from python-control: its
 ``sample_system(..., 'matched')`` (0.10.2) divides the DC gain by the mapped one and returns NaN
 coefficients for any plant with a pole at s = 0, and it adds no zeros at z = -1.
+
+Poles and zeros are never taken as roots of the discrete coefficients: at a short period every root
+crowds z = 1 and the coefficients nearly cancel (eq 3.9's denominator sums to about 1e-12), so their
+roots carry rounding noise from the 5th digit on, and a stable plant can show a pole at |z| > 1. The
+poles are the exact images of the continuous poles (``e^{pT}`` for ZOH and matched, ``(K + p)/(K - p)``
+for Tustin, ``1/(1 - pT)`` backward, ``1 + pT`` forward); the ZOH zeros are the invariant zeros of the
+discretised state space, computed in the delta form ``δ = (z - 1)/T`` (:func:`zoh_zeros`).
 """
 
 import math
@@ -20,8 +27,16 @@ import numpy as np
 
 from axislab import _validate as v
 from axislab.exceptions import InputError
+from axislab.results import Result
 
-__all__ = ["METHODS", "Discretisation", "FrequencyComparison", "discretize"]
+__all__ = ["METHODS", "Discretisation", "FrequencyComparison", "discretize", "discretisation_figure",
+           "zoh_zeros"]
+
+#: A discrete equivalent whose frequency error is reported (``max_magnitude_error_db``): up to this
+#: fraction of the Nyquist frequency, where every rule departs from the continuous response by construction.
+ERROR_BAND = 0.1
+#: Most frequencies a comparison evaluates (a budget: each costs a few complex products per root).
+MAX_FREQUENCIES = 1_000_000
 
 METHODS = ("zoh", "tustin", "forward", "backward", "matched")
 
@@ -94,7 +109,7 @@ class FrequencyComparison:
 
 
 @dataclass(frozen=True, eq=False)
-class Discretisation:
+class Discretisation(Result):
     """A continuous system, its discrete equivalent, and how it was made.
 
     Attributes
@@ -110,14 +125,22 @@ class Discretisation:
     prewarp : float or None
         Tustin prewarp frequency [rad/s].
     poles, zeros : numpy.ndarray
-        z-plane poles and zeros (``zeros`` is None for a MIMO system).
+        z-plane poles and zeros (``zeros`` is None for a MIMO system): the exact images of the
+        continuous roots, and for ZOH the zeros of the discretised state space, not the roots of
+        ``discrete``'s rounded coefficients (see the module's note).
+    gain : float or None
+        ``k`` of ``H(z) = k Π(z - zeros)/Π(z - poles)``; None for a MIMO system.
+    continuous_poles : numpy.ndarray or None
+        s-plane poles [rad/s] of ``continuous``, those the z-plane poles are the images of.
+    label : str
+        What the system is (``"plant"``, a loop's name): the first part of :attr:`name`.
 
     Examples
     --------
     >>> import control
     >>> d = discretize(control.tf([2.0], [1.0, 2.0]), 0.5, "zoh")
-    >>> d.discrete.dt, round(float(d.poles[0]), 6)   # e^{-2 T}
-    (0.5, 0.367879)
+    >>> d.discrete.dt, round(float(d.poles[0]), 6), d.status   # e^{-2 T}
+    (0.5, 0.367879, 'ok')
     """
 
     continuous: object
@@ -127,6 +150,32 @@ class Discretisation:
     prewarp: float | None
     poles: np.ndarray
     zeros: np.ndarray | None
+    gain: float | None = None
+    continuous_poles: np.ndarray | None = None
+    label: str = "system"
+
+    @property
+    def name(self):
+        """``label: method``, e.g. ``plant: zoh`` (file names ``plant-zoh``)."""
+        return f"{self.label}: {self.method}"
+
+    @property
+    def status(self):
+        """``"unstable"`` when a continuous pole in the open left half plane maps onto or outside the
+        unit circle (the forward rule at too long a period does), else ``"ok"``.
+
+        Examples
+        --------
+        >>> import control
+        >>> discretize(control.tf([1.0], [1.0, 30.0]), 0.1, "forward").status   # z = 1 - 30 T = -2
+        'unstable'
+        """
+        if self.continuous_poles is None:
+            return "ok"
+        p = np.asarray(self.continuous_poles, complex)
+        z = _pole_images(p, self.method, self.period, self.prewarp)
+        stable = p.real < 0
+        return "unstable" if np.any(stable & ~(np.abs(z) < 1)) else "ok"
 
     @property
     def nyquist(self):
@@ -155,6 +204,8 @@ class Discretisation:
         (400, 0.1)
         """
         self._siso()
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= MAX_FREQUENCIES:
+            raise InputError("n", n, f"an integer in 2..{MAX_FREQUENCIES}")
         num, den = _num_den(self.continuous)
         roots = np.abs(np.concatenate([np.roots(num), np.roots(den)]))
         roots = roots[roots > 0]
@@ -166,6 +217,10 @@ class Discretisation:
 
     def bode(self, frequencies=None):
         """Compare continuous and discrete frequency responses.
+
+        The discrete response is evaluated from the factored form ``k Π(z - zeros)/Π(z - poles)``, not
+        from the coefficients: near z = 1 the coefficient form loses as many digits as its roots crowd
+        (about four for eq 3.9), the factored form none.
 
         Parameters
         ----------
@@ -188,8 +243,13 @@ class Discretisation:
         if frequencies is None:
             w = self.default_frequencies()
         else:
-            w = np.atleast_1d(np.asarray(frequencies, dtype=float))
-            if (w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w <= 0)
+            try:
+                w = np.atleast_1d(np.asarray(frequencies, dtype=float))
+            except (TypeError, ValueError):
+                raise InputError("frequencies", frequencies, "an array of frequencies [rad/s]") from None
+            if w.ndim != 1 or w.size > MAX_FREQUENCIES:
+                raise InputError("frequencies", f"shape {w.shape}", f"a 1-D array of at most {MAX_FREQUENCIES}")
+            if (not w.size or not np.all(np.isfinite(w)) or np.any(w <= 0)
                     or np.any(w > self.nyquist * (1 + 1e-12))):
                 raise InputError("frequencies", frequencies,
                                  f"frequencies > 0 and <= the Nyquist frequency π/T = {self.nyquist:.6g} rad/s")
@@ -197,58 +257,166 @@ class Discretisation:
         s = 1j * w
         hc = np.polyval(num, s) / np.polyval(den, s)
         z = np.exp(s * self.period)
-        nd, dd = self.discrete.num[0][0], self.discrete.den[0][0]
-        hd = np.polyval(nd, z) / np.polyval(dd, z)
+        hd = np.full(z.shape, complex(self.gain))
+        for r in self.zeros:
+            hd *= z - r
+        for r in self.poles:
+            hd /= z - r
         return FrequencyComparison(w, hc, hd)
 
-    def plot(self, frequencies=None):
-        """Bode comparison (magnitude, phase; like Oei Fig 3.11) and the z-plane pole-zero map.
+    def max_errors(self, band=ERROR_BAND):
+        """Largest ``|magnitude error|`` [dB] and ``|phase error|`` [deg] against the continuous response
+        over the default frequencies up to ``band`` × Nyquist (where the rules are meant to agree).
 
         Returns
         -------
-        matplotlib.figure.Figure
+        tuple of float
+            ``(dB, deg)``; ``(None, None)`` for a MIMO system.
 
         Examples
         --------
         >>> import control
-        >>> fig = discretize(control.tf([1.0], [1.0, 1.0]), 0.1, "tustin").plot()
-        >>> len(fig.axes)
-        3
+        >>> db, deg = discretize(control.tf([1.0], [1.0, 1.0]), 1e-3, "zoh").max_errors()
+        >>> round(db, 3), round(deg, 1)      # the hold's half-sample lag ωT/2 is 9° at Nyquist/10
+        (0.035, 8.9)
         """
-        from axislab.plot import figure
+        x = v.positive("band", band)
+        if x > 1:
+            raise InputError("band", band, "a fraction of the Nyquist frequency in (0, 1]")
+        if not self.discrete.issiso():
+            return None, None
+        w = self.default_frequencies()
+        w = w[w <= self.nyquist * x]
+        if not w.size:
+            return None, None
+        c = self.bode(w)
+        return float(np.max(np.abs(c.magnitude_error_db()))), float(np.max(np.abs(c.phase_error())))
 
-        c = self.bode(frequencies)
-        fig = figure(10.0, 5.5)
-        gs = fig.add_gridspec(2, 2, width_ratios=[1.6, 1.0])
-        ax_m = fig.add_subplot(gs[0, 0])
-        ax_p = fig.add_subplot(gs[1, 0], sharex=ax_m)
-        ax_z = fig.add_subplot(gs[:, 1])
-        label = f"discrete ({self.method}, T = {self.period:g} s)"
-        with np.errstate(divide="ignore"):
-            ax_m.semilogx(c.frequencies, 20 * np.log10(c.continuous_magnitude), label="continuous")
-            ax_m.semilogx(c.frequencies, 20 * np.log10(c.discrete_magnitude), "--", label=label)
-        ax_p.semilogx(c.frequencies, c.continuous_phase)
-        ax_p.semilogx(c.frequencies, c.discrete_phase, "--")
-        for ax in (ax_m, ax_p):
-            ax.axvline(self.nyquist, color="grey", lw=0.8, ls=":")
-            ax.grid(True, which="both", alpha=0.3)
-        ax_m.set_ylabel("magnitude [dB]")
-        ax_m.legend(loc="best", fontsize="small")
-        ax_p.set_ylabel("phase [deg]")
-        ax_p.set_xlabel("ω [rad/s] (dotted: Nyquist π/T)")
-        t = np.linspace(0, 2 * np.pi, 361)
-        ax_z.plot(np.cos(t), np.sin(t), color="grey", lw=0.8)
-        ax_z.plot(self.poles.real, np.imag(self.poles), "x", ms=8, label="poles")
-        if self.zeros is not None and len(self.zeros):
-            ax_z.plot(self.zeros.real, np.imag(self.zeros), "o", mfc="none", ms=8, label="zeros")
-        ax_z.axhline(0, color="grey", lw=0.5)
-        ax_z.axvline(0, color="grey", lw=0.5)
-        ax_z.set_aspect("equal", adjustable="datalim")
-        ax_z.set_xlabel("Re z")
-        ax_z.set_ylabel("Im z")
-        ax_z.set_title("z-plane")
-        ax_z.legend(loc="best", fontsize="small")
-        return fig
+    def to_dict(self):
+        """``name``, ``system``, ``method``, ``status``, ``period_s``, ``prewarp_rad_s``, ``poles``, ``zeros``
+        (z-plane, complex as ``[re, im]``), ``gain``, ``numerator``, ``denominator`` (powers of z, highest
+        first; rounded: their roots are not ``poles``/``zeros`` to full precision), ``continuous_poles_rad_s``,
+        ``max_magnitude_error_db``, ``max_phase_error_deg`` (against the continuous response up to
+        ``error_band_rad_s``, a tenth of Nyquist) and ``nyquist_frequency_rad_s``.
+
+        Examples
+        --------
+        >>> import control
+        >>> d = discretize(control.tf([1.0], [1.0, 1.0]), 0.1, "forward")
+        >>> {k: d.to_dict()[k] for k in ("poles", "zeros", "numerator", "denominator")}
+        {'poles': [0.9], 'zeros': [], 'numerator': [0.1], 'denominator': [1.0, -0.9]}
+        """
+        from axislab.results import jsonable
+
+        siso = self.discrete.issiso()
+        db, deg = self.max_errors()
+        coefficients = (lambda a: np.atleast_1d(np.asarray(a, float)).tolist())
+        return jsonable({
+            "name": self.name, "system": self.label, "method": self.method, "status": self.status,
+            "period_s": self.period, "prewarp_rad_s": self.prewarp,
+            "poles": _plain(self.poles), "zeros": None if self.zeros is None else _plain(self.zeros),
+            "gain": self.gain,
+            "numerator": coefficients(self.discrete.num[0][0]) if siso else None,
+            "denominator": coefficients(self.discrete.den[0][0]) if siso else None,
+            "continuous_poles_rad_s": None if self.continuous_poles is None else _plain(self.continuous_poles),
+            "max_magnitude_error_db": db, "max_phase_error_deg": deg,
+            "error_band_rad_s": ERROR_BAND * self.nyquist, "nyquist_frequency_rad_s": self.nyquist,
+        })
+
+    def table(self):
+        """One row: system, method, status, z poles and zeros, the largest errors up to Nyquist/10."""
+        return discretisation_table([self])
+
+    def figures(self):
+        """``{name: Figure}``: the Bode comparison and the z-plane map (:func:`discretisation_figure`)."""
+        if not self.discrete.issiso():
+            return {}
+        return {self.name: discretisation_figure(self)}
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
+
+
+def discretisation_table(results):
+    """The table of ``axislab design discretize``: one row per :class:`Discretisation`."""
+    from axislab.tables import general, roots, text_table
+
+    rows = []
+    for d in results:
+        db, deg = d.max_errors()
+        rows.append({"system": d.label, "method": d.method, "status": d.status, "poles": roots(d.poles, 6),
+                     "zeros": "-" if d.zeros is None else roots(d.zeros, 6), "db": db, "deg": deg})
+    columns = [("system", "system", str), ("method", "method", str), ("status", "status", str),
+               ("z poles", "poles", str), ("z zeros", "zeros", str), ("max |Δ| [dB]", "db", general(3)),
+               ("max |Δ| [deg]", "deg", general(3))]
+    return text_table(rows, columns, left=3)
+
+
+def _plain(roots):
+    """Roots as reals where every imaginary part is 0, else complex."""
+    roots = np.asarray(roots, dtype=complex)
+    return roots.real.tolist() if np.all(roots.imag == 0) else roots.tolist()
+
+
+def discretisation_figure(d, frequencies=None):
+    """Bode comparison (magnitude, phase; like Oei Fig 3.11) and the z-plane pole-zero map of ``d``.
+
+    Parameters
+    ----------
+    d : Discretisation
+        A SISO discretisation.
+    frequencies : array_like, optional
+        As for :meth:`Discretisation.bode`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import control
+    >>> fig = discretisation_figure(discretize(control.tf([1.0], [1.0, 1.0]), 0.1, "tustin"))
+    >>> len(fig.axes)
+    3
+    """
+    from axislab.plot import figure
+
+    if not isinstance(d, Discretisation):
+        raise TypeError(f"d: expected a Discretisation, not {type(d).__name__}")
+    c = d.bode(frequencies)
+    fig = figure(10.0, 5.5)
+    gs = fig.add_gridspec(2, 2, width_ratios=[1.6, 1.0])
+    ax_m = fig.add_subplot(gs[0, 0])
+    ax_p = fig.add_subplot(gs[1, 0], sharex=ax_m)
+    ax_z = fig.add_subplot(gs[:, 1])
+    label = f"discrete ({d.method}, T = {d.period:g} s)"
+    with np.errstate(divide="ignore"):
+        ax_m.semilogx(c.frequencies, 20 * np.log10(c.continuous_magnitude), label="continuous")
+        ax_m.semilogx(c.frequencies, 20 * np.log10(c.discrete_magnitude), "--", label=label)
+    ax_p.semilogx(c.frequencies, c.continuous_phase)
+    ax_p.semilogx(c.frequencies, c.discrete_phase, "--")
+    for ax in (ax_m, ax_p):
+        ax.axvline(d.nyquist, color="grey", lw=0.8, ls=":")
+        ax.grid(True, which="both", alpha=0.3)
+    ax_m.set_ylabel("magnitude [dB]")
+    ax_m.set_title(d.name)
+    ax_m.legend(loc="best", fontsize="small")
+    ax_p.set_ylabel("phase [deg]")
+    ax_p.set_xlabel("ω [rad/s] (dotted: Nyquist π/T)")
+    t = np.linspace(0, 2 * np.pi, 361)
+    ax_z.plot(np.cos(t), np.sin(t), color="grey", lw=0.8)
+    ax_z.plot(d.poles.real, np.imag(d.poles), "x", ms=8, label="poles")
+    if d.zeros is not None and len(d.zeros):
+        ax_z.plot(d.zeros.real, np.imag(d.zeros), "o", mfc="none", ms=8, label="zeros")
+    ax_z.axhline(0, color="grey", lw=0.5)
+    ax_z.axvline(0, color="grey", lw=0.5)
+    ax_z.set_aspect("equal", adjustable="datalim")
+    ax_z.set_xlabel("Re z")
+    ax_z.set_ylabel("Im z")
+    ax_z.set_title("z-plane")
+    ax_z.legend(loc="best", fontsize="small")
+    return fig
 
 
 def _trim(p):
@@ -336,6 +504,111 @@ def _matched(num, den, T):
     return _trim(nz), _trim(np.real(np.poly(pd))), _tidy(zd), _tidy(pd)
 
 
+def _pole_images(p, method, T, prewarp=None):
+    """The exact z-plane images of s-plane roots ``p`` under ``method``'s map."""
+    p = np.asarray(p, dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if method in ("zoh", "matched"):
+            return np.exp(p * T)
+        if method == "tustin":
+            K = 2.0 / T if prewarp is None else prewarp / math.tan(prewarp * T / 2)
+            return (K + p) / (K - p)
+        if method == "forward":
+            return 1.0 + p * T
+        return 1.0 / (1.0 - p * T)
+
+
+#: Where each rational rule sends s = ∞: the zeros (poles) a strictly proper (improper) system gains.
+_IMAGE_OF_INFINITY = {"tustin": -1.0, "backward": 0.0, "forward": None}
+
+
+def _continuous_roots(system, num, den):
+    """s-plane zeros and poles of a SISO system: eigenvalues and invariant zeros for a state space."""
+    if isinstance(system, control.StateSpace):
+        A = np.asarray(system.A, dtype=float)
+        if not A.size:
+            return np.zeros(0, complex), np.zeros(0, complex)
+        z = np.asarray(system.zeros(), dtype=complex)
+        return z[np.isfinite(z)], np.linalg.eigvals(A).astype(complex)
+    z = np.roots(num) if np.any(num) else np.zeros(0)
+    return np.asarray(z, complex), np.asarray(np.roots(den), complex)
+
+
+def _mapped_roots(zs, ps, method, T, prewarp):
+    """z-plane zeros and poles of a rational rule: images of the s-plane ones, and of s = ∞ for the degree
+    difference. A zero mapped to z = ∞ (at s = 2/T for Tustin) drops out, as the numerator's degree does."""
+    zd, pd = _pole_images(zs, method, T, prewarp), _pole_images(ps, method, T, prewarp)
+    zd = zd[np.isfinite(zd)]
+    extra = _IMAGE_OF_INFINITY[method]
+    if extra is not None:
+        k = len(ps) - len(zs)
+        if k > 0:
+            zd = np.concatenate([zd, np.full(k, extra)])
+        elif k < 0:
+            pd = np.concatenate([pd, np.full(-k, extra)])
+    return zd, pd
+
+
+def _realisation(system, num, den):
+    """A state space of a SISO system, balanced (powers of two, exact) so that its pencil is well scaled."""
+    import scipy.linalg
+
+    ss = system if isinstance(system, control.StateSpace) else control.ss(control.tf(num, den))
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
+    n = A.shape[0] if A.size else 0
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), D.reshape(1, 1)
+    S = np.block([[A, B], [C, D]])
+    _, (scale, _) = scipy.linalg.matrix_balance(S, permute=False, separate=True)
+    sx, su = scale[:n], scale[n]
+    return A * sx[None, :] / sx[:, None], B * su / sx[:, None], C * sx[None, :] / su, D
+
+
+def _zoh_delta(A, B, T):
+    """``Aδ = (A_d - I)/T`` and ``Bδ = B_d/T`` of the ZOH equivalent (eq 3.8), without forming
+    ``A_d = e^{AT}``: both are ``φ1(AT) = Σ (AT)^k/(k + 1)!`` times ``A`` or ``B``, and
+    ``expm([[AT, I], [0, 0]])`` holds ``φ1(AT)`` in its upper right block."""
+    import scipy.linalg
+
+    n = A.shape[0]
+    M = np.zeros((2 * n, 2 * n))
+    M[:n, :n], M[:n, n:] = A * T, np.eye(n)
+    phi1 = scipy.linalg.expm(M)[:n, n:]
+    return A @ phi1, phi1 @ B
+
+
+def _zoh_zeros_gain(A, B, C, D, T, poles_s):
+    """Zeros and gain ``k`` of the ZOH equivalent, ``H(z) = k Π(z - zeros)/Π(z - e^{pT})``.
+
+    The zeros are the finite generalised eigenvalues δ of the pencil ``[[Aδ, Bδ], [C, D]] - δ [[I, 0],
+    [0, 0]]`` (the invariant zeros of the discrete state space in the delta form), ``z = 1 + T δ``: no
+    polynomial and no ``A_d`` near the identity is formed, so nothing cancels. There are ``n - 1`` of them
+    (``n`` with a direct feedthrough), the smallest δ; the gain follows from the state space at a point
+    ``δ0`` away from every root.
+    """
+    import scipy.linalg
+
+    n = A.shape[0]
+    if n == 0:
+        return np.zeros(0, complex), float(D[0, 0])
+    Ad, Bd = _zoh_delta(A, B, T)
+    P = np.block([[Ad, Bd], [C, D]])
+    Q = np.zeros_like(P)
+    Q[:n, :n] = np.eye(n)
+    alpha, beta = scipy.linalg.eigvals(P, Q, homogeneous_eigvals=True)
+    finite = np.abs(beta) > 1e-13 * np.hypot(np.abs(alpha), np.abs(beta))
+    delta = alpha[finite] / beta[finite]
+    delta = delta[np.argsort(np.abs(delta))][: n - 1 if D[0, 0] == 0 else n]
+    delta_p = np.expm1(np.asarray(poles_s, complex) * T) / T
+    d0 = 2j * (1.0 + float(np.max(np.abs(np.concatenate([delta, delta_p])), initial=0.0)))
+    h0 = (C @ np.linalg.solve(d0 * np.eye(n) - Ad, Bd) + D)[0, 0]
+    # z0 - r = T (δ0 - δr): the T's of the n poles and m zeros leave T^(n - m).
+    gain = h0 * np.prod(d0 - delta_p) / np.prod(d0 - delta) * T ** (len(delta_p) - len(delta))
+    zeros = 1.0 + T * delta
+    # A real zero from a real pencil has imaginary part exactly 0; pairs are exact conjugates.
+    return zeros, float(gain.real)
+
+
 def _finite(system):
     if isinstance(system, control.TransferFunction):
         arrays = [np.asarray(p) for row in system.num + system.den for p in row]
@@ -344,7 +617,7 @@ def _finite(system):
     return all(np.all(np.isfinite(a)) for a in arrays)
 
 
-def discretize(system, period, method, *, prewarp=None):
+def discretize(system, period, method, *, prewarp=None, label="system"):
     """Discrete equivalent of a continuous system.
 
     Parameters
@@ -363,10 +636,15 @@ def discretize(system, period, method, *, prewarp=None):
     prewarp : float, optional
         Tustin only: the frequency [rad/s], 0 < ω < π/T, at which the discrete response equals the
         continuous one exactly.
+    label : str, optional
+        What the system is, for the result's :attr:`~Discretisation.name` (``"plant"``, a loop's name).
 
     Returns
     -------
     Discretisation
+        Poles are the exact images of the continuous poles; ZOH zeros are the invariant zeros of the
+        discretised state space; Tustin, forward and backward zeros the images of the continuous zeros
+        (and of s = ∞: z = -1 for Tustin, 0 backward).
 
     Examples
     --------
@@ -380,6 +658,8 @@ def discretize(system, period, method, *, prewarp=None):
     [1.0, -0.8]
     """
     T = v.positive("period", period)
+    if not isinstance(label, str):
+        raise TypeError(f"label: expected a string, not {type(label).__name__}")
     if not isinstance(method, str) or method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
     if not isinstance(system, (control.TransferFunction, control.StateSpace)):
@@ -402,26 +682,33 @@ def discretize(system, period, method, *, prewarp=None):
                              f"a SISO system for method {method!r} (MIMO: a StateSpace, with 'zoh' or 'tustin')")
         kw = {"prewarp_frequency": prewarp} if prewarp is not None else {}
         ds = control.sample_system(system, T, "zoh" if method == "zoh" else "bilinear", **kw)
-        return Discretisation(system, control.tf(ds), method, T, prewarp, _tidy(np.linalg.eigvals(ds.A)), None)
+        ps = np.linalg.eigvals(np.asarray(system.A, float)).astype(complex)
+        return Discretisation(system, control.tf(ds), method, T, prewarp,
+                              _tidy(_pole_images(ps, method, T, prewarp)), None, None, ps, label)
 
     num, den = _num_den(system)
     if method in ("zoh", "matched") and len(num) > len(den):
         raise InputError("system", system, f"a proper transfer function for method {method!r}")
-    zeros = poles = None
+    zs, ps = _continuous_roots(system, num, den)
     if method == "zoh":
-        d = control.sample_system(control.tf(num, den), T, "zoh")
-        nz, dz = _trim(d.num[0][0]), _trim(d.den[0][0])
-        nz, dz = nz / dz[0], dz / dz[0]
-    elif method == "tustin":
-        K = 2.0 / T if prewarp is None else prewarp / math.tan(prewarp * T / 2)
-        nz, dz = _substitute(num, den, K, -K, 1.0, 1.0)
-    elif method == "forward":
-        nz, dz = _substitute(num, den, 1.0 / T, -1.0 / T, 0.0, 1.0)
-    elif method == "backward":
-        nz, dz = _substitute(num, den, 1.0, -1.0, T, 0.0)
-    else:
+        # The coefficients from the factored form: those of control.sample_system carry ~1e-8 relative
+        # error in eq 3.9's numerator (they come from a polynomial of the state space); these ~1e-15.
+        zeros, gain = _zoh_zeros_gain(*_realisation(system, num, den), T, ps)
+        poles = _pole_images(ps, "zoh", T)
+        nz, dz = _trim(gain * np.real(np.poly(zeros))), _trim(np.real(np.poly(poles)))
+    elif method == "matched":
         nz, dz, zeros, poles = _matched(num, den, T)
-    if zeros is None:
-        zeros = _tidy(np.roots(nz)) if np.any(nz) else np.zeros(0)
-        poles = _tidy(np.roots(dz))
-    return Discretisation(system, control.tf(nz, dz, T), method, T, prewarp, poles, zeros)
+        gain = float(nz[0] / dz[0])
+    else:
+        a, b, c, e = {"tustin": (None, None, 1.0, 1.0), "forward": (1.0 / T, -1.0 / T, 0.0, 1.0),
+                      "backward": (1.0, -1.0, T, 0.0)}[method]
+        if method == "tustin":
+            K = 2.0 / T if prewarp is None else prewarp / math.tan(prewarp * T / 2)
+            a, b = K, -K
+        nz, dz = _substitute(num, den, a, b, c, e)
+        zeros, poles = _mapped_roots(zs, ps, method, T, prewarp)
+        gain = float(nz[0] / dz[0])
+    if not np.any(nz):
+        zeros, gain = np.zeros(0), 0.0
+    return Discretisation(system, control.tf(nz, dz, T), method, T, prewarp, _tidy(poles), _tidy(zeros), gain,
+                          ps, label)
