@@ -172,7 +172,9 @@ def test_fit_result_is_consistent():
         fit.poles[0] = 0          # frozen
     with pytest.raises(AttributeError):
         fit.gain = 1.0
-    fig = fit.plot()
+    figs = fit.figures()
+    assert list(figs) == ["fit"] and len(fit.plot()) == 1
+    fig = figs["fit"]
     assert isinstance(fig, Figure) and len(fig.axes) == 2
     assert fig.axes[0].get_xscale() == "log"
 

@@ -176,7 +176,8 @@ def test_infeasible_specs_return_a_design_and_say_why(make, reason):
     assert isinstance(d, LoopDesign) and not d.feasible
     assert isinstance(d.compensator, control.TransferFunction)
     assert any(reason in w for w in d.warnings), d.warnings
-    json.dumps(d.summary(), allow_nan=False)
+    assert d.status == "infeasible" and not d.ok
+    json.dumps(d.to_dict(), allow_nan=False)
 
 
 def test_shortfall_matches_control_margin():
@@ -198,8 +199,8 @@ def test_no_lead_needed_gives_proportional():
     lambda: evaluate(P, 1e-3, kind="proportional"),     # no crossover: margins inf, crossover NaN
     lambda: evaluate(control.tf([1], [1, -1]), 0.5, kind="proportional"),   # unstable closed loop
 ])
-def test_summary_is_json_without_nan(design):
-    text = json.dumps(design().summary(), allow_nan=False)
+def test_to_dict_is_json_without_nan(design):
+    text = json.dumps(design().to_dict(), allow_nan=False)
     assert "NaN" not in text and "Infinity" not in text
 
 
@@ -239,11 +240,13 @@ def test_state_space_plant_accepted():
     assert d.feasible and margins(d.compensator)[3] == pytest.approx(3.0, rel=1e-6)
 
 
-def test_plots_mark_the_margins():
+def test_figures_mark_the_margins():
     d = lead_lag(P, 3.0, 60.0)
-    fig = d.bode_plot()
+    figs = d.figures()
+    assert list(figs) == ["lead-lag-bode", "lead-lag-step"] and len(d.plot()) == 2
+    fig = figs["lead-lag-bode"]
     assert isinstance(fig, Figure) and len(fig.axes) == 2
     texts = [t.get_text() for ax in fig.axes for t in ax.texts]
     assert any(t.startswith("PM = 60.5") for t in texts) and any(t.startswith("ωc = 3") for t in texts)
-    step = d.step_plot()
+    step = figs["lead-lag-step"]
     assert isinstance(step, Figure) and step.axes[0].lines

@@ -114,8 +114,8 @@ def test_search_reports_infeasible_with_the_best_found(bender):
     cpu = 8000 / (2 * np.pi)
     res = search_pd(bender, np.full(5000, np.pi / 2), T, counts_per_unit=cpu, output_scale=1 / cpu,
                     kp_values=[2000], kd_values=[0, 25000], max_overshoot_percent=0.0)
-    assert not res.feasible
-    assert res.best.kp == 2000 and res.summary()["feasible"] is False
+    assert not res.feasible and res.status == "infeasible"
+    assert res.best.kp == 2000 and res.to_dict()["feasible"] is False
 
 
 def test_bad_input_names_the_key(bender):

@@ -45,7 +45,7 @@ def test_no_reversal_border_never_overshoots():
     # Fig 34: on the border of eq 39 the velocity never reverses, so no member overshoots.
     fam = no_reversal_family(duration=0.5)
     assert len(fam.responses) == 20
-    for row in fam.table():
+    for row in fam.rows():
         assert row["status"] == "ok" and row["overshoot_percent"] < 0.3, row
 
 
@@ -60,7 +60,7 @@ def test_itae_overshoots_where_the_constrained_itae_does_not():
 def test_three_real_border_slows_away_from_the_cusp():
     # Fig 37: "the settling time degrades as one moves away from the A, B = 3 point".
     fam = three_real_family(duration=0.6)
-    settle = [row["settling_time"] for row in fam.table()]
+    settle = [row["settling_time"] for row in fam.rows()]
     assert all(s is not None for s in settle)
     assert settle[-1] > settle[0] and settle[10] > settle[0]
 

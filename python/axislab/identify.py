@@ -6,13 +6,15 @@ was measured from 4.5 to 2586 rad/s (section 2.5.1, Fig 2.6) and fitted in Matla
 ``7 (s + 30 ± 100j) / ((s + 3)(s + 55 ± 260j))`` (Fig 2.7). The real pole below the band then follows from
 the step error of the position loop under a proportional gain with unity feedback (section 2.5.2,
 eqs 2.19-2.24): ``K = 4``, ``ε = 0.1453`` give ``α = 0.245`` rad/s. :func:`fit_frequency_response` does the
-first step, :func:`pole_from_steady_state_error` the second, :func:`read_frequency_response_csv` reads data.
+first step, :func:`pole_from_steady_state_error` the second, :func:`read_frequency_response_csv` reads data,
+and :func:`identify_report` is ``axislab design identify``: a CSV file (or arrays) in, a report of the fit out.
 """
 
 import csv
 import math
 import os
 from collections.abc import Mapping
+import dataclasses
 from dataclasses import dataclass
 
 import control
@@ -21,13 +23,20 @@ from scipy import optimize, signal
 
 from axislab import _validate as v
 from axislab.exceptions import InputError
+from axislab.results import Report, Result
 
-__all__ = ["FrequencyResponseFit", "fit_frequency_response", "pole_from_steady_state_error",
-           "read_frequency_response_csv"]
+__all__ = ["FrequencyResponseFit", "fit_frequency_response", "fit_figure", "identify_report",
+           "pole_from_steady_state_error", "read_frequency_response_csv", "MAX_ORDER", "MAX_POINTS"]
 
 _DB_PER_NEPER = 20 / math.log(10)
 _ZETA_MIN = 1e-6    # a damping ratio > 0 keeps every complex root strictly in the left half plane
 _OUTSIDE = 3        # decades a root may leave the measured band: further out it is unidentifiable
+#: Most poles, and most zeros, a fit may have (a pair counts two, integrators count): the rational start
+#: is a least-squares problem in monomials up to this power, beyond which it is meaningless in double
+#: precision, and every start costs a Jacobian of points × parameters.
+MAX_ORDER = 20
+#: Most points a fit takes: its Jacobian is 2 × points × parameters doubles (up to 70 MB at the limits).
+MAX_POINTS = 100_000
 
 
 @dataclass(frozen=True)
@@ -253,7 +262,7 @@ def _log_factored(w, gain, poles, zeros, delay):
 
 
 @dataclass(frozen=True, eq=False)
-class FrequencyResponseFit:
+class FrequencyResponseFit(Result):
     """A transfer function ``gain · Π(s - zeros) / Π(s - poles) · exp(-s·delay)`` fitted to a frequency
     response by :func:`fit_frequency_response`.
 
@@ -277,6 +286,15 @@ class FrequencyResponseFit:
         The optimiser's verdict, its message and half the weighted sum of squared residuals.
     frequency, magnitude, phase : numpy.ndarray
         The data fitted [rad/s], [ratio], [deg].
+    orders : dict
+        The structure asked for: ``real_poles``, ``complex_poles``, ``real_zeros``, ``complex_zeros``,
+        ``integrators``, ``delay``.
+    warnings : tuple of str
+        A root or the delay that ended at a bound of its parameter (a damping ratio of 1 or 1e-6, a real
+        root three decades outside the band, a delay of 0): the data does not place it, and a simpler or
+        different structure fits as well.
+    name : str
+        ``fit``.
 
     Examples
     --------
@@ -304,6 +322,68 @@ class FrequencyResponseFit:
     frequency: np.ndarray
     magnitude: np.ndarray
     phase: np.ndarray
+    orders: dict = dataclasses.field(default_factory=dict)
+    warnings: tuple = ()
+    name: str = "fit"
+
+    @property
+    def status(self):
+        """``"ok"``, or ``"not_converged"`` when the least squares stopped before meeting its tolerances
+        (``message`` says why)."""
+        return "ok" if self.success else "not_converged"
+
+    def to_dict(self):
+        """``name``, ``status``, ``gain``, ``poles_rad_s``, ``zeros_rad_s`` (complex as ``[re, im]``; those at
+        s = 0 first), ``integrators``, ``delay_s``, ``orders``, ``numerator``, ``denominator`` (of ``tf``,
+        highest power of s first), ``points``, ``frequency_min_rad_s``, ``frequency_max_rad_s``,
+        ``rms_magnitude_db``, ``rms_phase_deg``, ``cost``, ``success``, ``message``, ``warnings``.
+
+        Examples
+        --------
+        >>> fit = fit_frequency_response([1, 10], [2, 0.2], [-90, -90], real_poles=0, complex_poles=0,
+        ...                              real_zeros=0, complex_zeros=0, integrators=1)
+        >>> d = fit.to_dict()
+        >>> d["poles_rad_s"], d["gain"], d["status"]
+        ([0.0], 2.0, 'ok')
+        """
+        from axislab.results import jsonable
+
+        def roots(r):
+            r = np.asarray(r, complex)
+            return r.real.tolist() if np.all(r.imag == 0) else r.tolist()
+
+        return jsonable({
+            "name": self.name, "status": self.status, "gain": self.gain, "poles_rad_s": roots(self.poles),
+            "zeros_rad_s": roots(self.zeros), "integrators": self.integrators, "delay_s": self.delay,
+            "orders": dict(self.orders),
+            "numerator": np.atleast_1d(np.asarray(self.tf.num[0][0], float)).tolist(),
+            "denominator": np.atleast_1d(np.asarray(self.tf.den[0][0], float)).tolist(),
+            "points": int(self.frequency.size), "frequency_min_rad_s": float(self.frequency[0]),
+            "frequency_max_rad_s": float(self.frequency[-1]), "rms_magnitude_db": self.rms_magnitude_db,
+            "rms_phase_deg": self.rms_phase_deg, "cost": self.cost, "success": self.success,
+            "message": self.message, "warnings": list(self.warnings),
+        })
+
+    def table(self):
+        """The fitted quantities, one per line, and the warnings."""
+        from axislab.tables import general, roots, text_table
+
+        num = general(4)
+        rows = [("gain", num(self.gain)), ("poles [rad/s]", roots(self.poles)), ("zeros [rad/s]", roots(self.zeros)),
+                ("integrators", str(self.integrators)), ("delay [s]", num(self.delay)),
+                ("rms error [dB]", general(3)(self.rms_magnitude_db)),
+                ("rms error [deg]", general(3)(self.rms_phase_deg)), ("status", self.status)]
+        text = text_table([{"what": a, "value": b} for a, b in rows], [("quantity", "what", str),
+                                                                       ("value", "value", str)])
+        return "\n".join([text, *(f"  warning: {w}" for w in self.warnings)])
+
+    def figures(self):
+        """``{"fit": ...}``: data against fit (:func:`fit_figure`, Oei's Fig 2.7)."""
+        return {self.name: fit_figure(self)}
+
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
 
     def response(self, frequency):
         """The model's complex response ``H(jω)`` at ``frequency`` [rad/s], delay included.
@@ -321,37 +401,48 @@ class FrequencyResponseFit:
             raise InputError("frequency", frequency, "finite frequencies > 0 [rad/s]")
         return np.exp(_log_factored(w, self.gain, self.poles, self.zeros, self.delay))
 
-    def plot(self, points=400):
-        """A Figure of the data (dots) against the fit (line), magnitude [dB] and phase [deg] against
-        frequency on a log axis, like Oei's Fig 2.7.
 
-        Examples
-        --------
-        >>> fit = fit_frequency_response([1, 10], [2, 0.2], [-90, -90], real_poles=0, complex_poles=0,
-        ...                              real_zeros=0, complex_zeros=0, integrators=1)
-        >>> [ax.get_ylabel() for ax in fit.plot().axes]
-        ['Magnitude [dB]', 'Phase [deg]']
-        """
-        from axislab.plot import figure
+def fit_figure(fit, points=400):
+    """A Figure of the data (dots) against the fit (line), magnitude [dB] and phase [deg] against
+    frequency on a log axis, like Oei's Fig 2.7.
 
-        w = np.geomspace(self.frequency[0], self.frequency[-1], points)
-        L = _log_factored(w, self.gain, self.poles, self.zeros, self.delay)
-        at_data = np.degrees(_log_factored(self.frequency, self.gain, self.poles, self.zeros, self.delay).imag)
-        # the data drawn on the model's 360° branch, as the fit compared them
-        phase = self.phase + 360 * np.round((at_data - self.phase) / 360)
-        fig = figure(height=5.5)
-        mag, ph = fig.subplots(2, 1, sharex=True)
-        mag.semilogx(self.frequency, 20 * np.log10(self.magnitude), ".", label="measured")
-        mag.semilogx(w, L.real * _DB_PER_NEPER, "-", label="fit")
-        ph.semilogx(self.frequency, phase, ".")
-        ph.semilogx(w, np.degrees(L.imag), "-")
-        mag.set(ylabel="Magnitude [dB]", title=f"rms error {self.rms_magnitude_db:.2g} dB, "
-                f"{self.rms_phase_deg:.2g}°")
-        ph.set(ylabel="Phase [deg]", xlabel="Frequency [rad/s]")
-        mag.legend()
-        for ax in (mag, ph):
-            ax.grid(True, which="both", alpha=0.3)
-        return fig
+    Parameters
+    ----------
+    fit : FrequencyResponseFit
+    points : int, optional
+        Points of the fitted curve, 2..100000.
+
+    Examples
+    --------
+    >>> fit = fit_frequency_response([1, 10], [2, 0.2], [-90, -90], real_poles=0, complex_poles=0,
+    ...                              real_zeros=0, complex_zeros=0, integrators=1)
+    >>> [ax.get_ylabel() for ax in fit_figure(fit).axes]
+    ['Magnitude [dB]', 'Phase [deg]']
+    """
+    from axislab.plot import figure
+
+    if not isinstance(fit, FrequencyResponseFit):
+        raise TypeError(f"fit: expected a FrequencyResponseFit, not {type(fit).__name__}")
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or not 2 <= points <= MAX_POINTS:
+        raise InputError("points", points, f"an integer in 2..{MAX_POINTS}")
+    w = np.geomspace(fit.frequency[0], fit.frequency[-1], points)
+    L = _log_factored(w, fit.gain, fit.poles, fit.zeros, fit.delay)
+    at_data = np.degrees(_log_factored(fit.frequency, fit.gain, fit.poles, fit.zeros, fit.delay).imag)
+    # the data drawn on the model's 360° branch, as the fit compared them
+    phase = fit.phase + 360 * np.round((at_data - fit.phase) / 360)
+    fig = figure(height=5.5)
+    mag, ph = fig.subplots(2, 1, sharex=True)
+    mag.semilogx(fit.frequency, 20 * np.log10(fit.magnitude), ".", label="measured")
+    mag.semilogx(w, L.real * _DB_PER_NEPER, "-", label="fit")
+    ph.semilogx(fit.frequency, phase, ".")
+    ph.semilogx(w, np.degrees(L.imag), "-")
+    mag.set(ylabel="Magnitude [dB]", title=f"rms error {fit.rms_magnitude_db:.2g} dB, "
+            f"{fit.rms_phase_deg:.2g}°")
+    ph.set(ylabel="Phase [deg]", xlabel="Frequency [rad/s]")
+    mag.legend()
+    for ax in (mag, ph):
+        ax.grid(True, which="both", alpha=0.3)
+    return fig
 
 
 def fit_frequency_response(frequency, magnitude, phase, *, real_poles, complex_poles, real_zeros,
@@ -406,22 +497,71 @@ def fit_frequency_response(frequency, magnitude, phase, *, real_poles, complex_p
     >>> round(fit.gain, 4), np.round(fit.poles, 3).tolist(), np.round(fit.zeros, 3).tolist()
     (7.0, [(-3+0j), (-55+260j), (-55-260j)], [(-30+100j), (-30-100j)])
     """
+    problem = _problem(frequency, magnitude, phase, real_poles, complex_poles, real_zeros, complex_zeros,
+                       integrators, delay, weights)
+    starts = _start_values(problem, initial)
+    res, negative = _weighted_least_squares(problem, starts)
+    return _assemble(problem, res, negative)
+
+
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    """A fit's data, weights, parameter layout and bounds, checked (step 1 of :func:`fit_frequency_response`)."""
+
+    w: np.ndarray
+    mag: np.ndarray
+    ph: np.ndarray
+    logH: np.ndarray
+    wm: np.ndarray
+    wp: np.ndarray
+    lay: _Layout
+    lb: np.ndarray
+    ub: np.ndarray
+
+    @property
+    def n(self):
+        return self.w.size
+
+    @property
+    def w_top(self):
+        return self.w[-1]
+
+    @property
+    def sm(self):
+        return np.sqrt(self.wm)
+
+    @property
+    def sp(self):
+        return np.sqrt(self.wp)
+
+
+def _problem(frequency, magnitude, phase, real_poles, complex_poles, real_zeros, complex_zeros, integrators,
+             delay, weights):
+    """Check the data and the structure asked for, and set the parameters' bounds: every root within
+    ``_OUTSIDE`` decades of the band, damping ratios in [1e-6, 1], the delay >= 0."""
     w = _array("frequency", frequency, positive=True)
     if (np.diff(w) <= 0).any():
         k = int(np.flatnonzero(np.diff(w) <= 0)[0]) + 1
         raise InputError(f"frequency[{k}]", float(w[k]), f"> frequency[{k - 1}] = {w[k - 1]!r} (increasing)")
     n = w.size
+    if n > MAX_POINTS:
+        raise InputError("len(frequency)", n, f"at most {MAX_POINTS} points")
     mag, ph = _array("magnitude", magnitude, n, positive=True), _array("phase", phase, n)
     lay = _Layout(_count("real_poles", real_poles), _count("complex_poles", complex_poles),
                   _count("real_zeros", real_zeros), _count("complex_zeros", complex_zeros),
                   _count("integrators", integrators, signed=True), bool(delay))
+    for key, noun, count in (("real_poles + 2 complex_poles + integrators", "poles",
+                               lay.rp + 2 * lay.cp + max(lay.integrators, 0)),
+                              ("real_zeros + 2 complex_zeros - integrators", "zeros",
+                               lay.rz + 2 * lay.cz + max(-lay.integrators, 0))):
+        if count > MAX_ORDER:
+            raise InputError(key, count, f"at most {MAX_ORDER} {noun} (a complex pair counts two, an integrator "
+                             "or differentiator one)")
     if 2 * n < lay.size:
         raise InputError("len(frequency)", n, f">= {math.ceil(lay.size / 2)} points for {lay.size} parameters "
                          "(2 equations per point: magnitude and phase)")
     wm, wp = _weights(weights, n)
-    sm, sp = np.sqrt(wm), np.sqrt(wp)
-    logH, w_top = np.log(mag) + 1j * np.radians(ph), w[-1]
-
+    logH = np.log(mag) + 1j * np.radians(ph)
     lb, ub = np.full(lay.size, -np.inf), np.full(lay.size, np.inf)
     band = (math.log(w[0]) - _OUTSIDE * math.log(10), math.log(w[-1]) + _OUTSIDE * math.log(10))
     nr, npairs = lay.rp + lay.rz, lay.cp + lay.cz
@@ -430,70 +570,191 @@ def fit_frequency_response(frequency, magnitude, phase, *, real_poles, complex_p
     ub[1 + nr:1 + nr + 2 * npairs] = np.tile([band[1], 1.0], npairs)
     if lay.delay:
         lb[-1] = 0.0
+    return _Problem(w, mag, ph, logH, wm, wp, lay, lb, ub)
 
-    def complete(x, gain=None, delay_s=None):
-        """Delay, sign and gain of a start, from the data given its roots."""
-        x = np.clip(x, lb, ub)
-        x[0] = 0.0
-        if lay.delay:
-            x[-1] = 0.0 if delay_s is None else delay_s * w_top
-        L = _model(x, w, lay, False, w_top)[0]
-        r = logH.imag - L.imag
-        if lay.delay and delay_s is None:
-            # the phase left over falls by ωT: fit its unwrapped slope
-            A = np.column_stack([np.ones(n), -w / w_top]) * sp[:, None]
-            x[-1] = max(np.linalg.lstsq(A, np.unwrap(r) * sp, rcond=None)[0][1], 0.0)
-            r = r + w / w_top * x[-1]
-        if gain is not None:
-            x[0] = math.log(abs(gain))
-            return x, gain < 0
-        x[0] = np.average(logH.real - L.real, weights=wm if wm.any() else None)
-        return x, bool(np.sum(wp * np.cos(r - np.pi)) > np.sum(wp * np.cos(r)))    # the sign closer in phase
 
+def _complete(pb, x, gain=None, delay_s=None):
+    """Delay, sign and gain of a start, from the data given its roots."""
+    lay, w, w_top, logH = pb.lay, pb.w, pb.w_top, pb.logH
+    x = np.clip(x, pb.lb, pb.ub)
+    x[0] = 0.0
+    if lay.delay:
+        x[-1] = 0.0 if delay_s is None else delay_s * w_top
+    L = _model(x, w, lay, False, w_top)[0]
+    r = logH.imag - L.imag
+    if lay.delay and delay_s is None:
+        # the phase left over falls by ωT: fit its unwrapped slope
+        A = np.column_stack([np.ones(pb.n), -w / w_top]) * pb.sp[:, None]
+        x[-1] = max(np.linalg.lstsq(A, np.unwrap(r) * pb.sp, rcond=None)[0][1], 0.0)
+        r = r + w / w_top * x[-1]
+    if gain is not None:
+        x[0] = math.log(abs(gain))
+        return x, gain < 0
+    x[0] = np.average(logH.real - L.real, weights=pb.wm if pb.wm.any() else None)
+    return x, bool(np.sum(pb.wp * np.cos(r - np.pi)) > np.sum(pb.wp * np.cos(r)))    # the sign closer in phase
+
+
+def _start_values(pb, initial):
+    """Step 2: the starting points ``(x0, negative)``: the caller's ``initial`` alone, or the rational fits
+    and the peak-and-spread starts of :func:`_starts`, each completed with its gain, sign and delay."""
     if initial is not None:
-        starts = [complete(*_from_initial(initial, lay))]
-    else:
-        guesses = [(_rational_start(w, logH, lay), None)]
-        if lay.delay:
-            # a rational fit bends its roots to mimic a delay: also fit the data with the delay that the
-            # slope of the phase over the top quarter of the band suggests taken out
-            top = slice(3 * n // 4, n)
-            T0 = max(-np.polyfit(w[top], np.unwrap(np.radians(ph))[top], 1)[0], 0.0) if n >= 8 else 0.0
-            guesses.append((_rational_start(w, logH + 1j * w * T0, lay), T0))
-        guesses += [(x, None) for x in _starts(w, logH, lay)]
-        starts = [complete(x, None, T) for x, T in guesses if x is not None]
+        return [_complete(pb, *_from_initial(initial, pb.lay))]
+    w, logH, lay, n = pb.w, pb.logH, pb.lay, pb.n
+    guesses = [(_rational_start(w, logH, lay), None)]
+    if lay.delay:
+        # a rational fit bends its roots to mimic a delay: also fit the data with the delay that the
+        # slope of the phase over the top quarter of the band suggests taken out
+        top = slice(3 * n // 4, n)
+        T0 = max(-np.polyfit(w[top], np.unwrap(np.radians(pb.ph))[top], 1)[0], 0.0) if n >= 8 else 0.0
+        guesses.append((_rational_start(w, logH + 1j * w * T0, lay), T0))
+    guesses += [(x, None) for x in _starts(w, logH, lay)]
+    return [_complete(pb, x, None, T) for x, T in guesses if x is not None]
 
-    def solve(x0, negative, budget=None):
-        def fun(x):
-            d = _model(x, w, lay, negative, w_top)[0] - logH
-            return np.concatenate([sm * d.real, sp * _wrap(d.imag)])
 
-        def jac(x):
-            J = _model(x, w, lay, negative, w_top)[1]
-            return np.vstack([sm[:, None] * J.real, sp[:, None] * J.imag])
+def _solve(pb, x0, negative, budget=None):
+    """One bounded least-squares run from ``x0``; ``(cost, result, negative)``."""
+    lay, w, w_top, logH, sm, sp = pb.lay, pb.w, pb.w_top, pb.logH, pb.sm, pb.sp
 
-        res = optimize.least_squares(fun, x0, jac=jac, bounds=(lb, ub), method="trf", max_nfev=budget)
-        return (res.cost if np.isfinite(res.cost) else np.inf), res, negative
+    def fun(x):
+        d = _model(x, w, lay, negative, w_top)[0] - logH
+        return np.concatenate([sm * d.real, sp * _wrap(d.imag)])
 
-    # every start gets a short run, the two best are run to convergence: a start that wanders costs little
-    tried = sorted((solve(x0, neg, 40) for x0, neg in starts), key=lambda t: t[0])
-    _, res, negative = min((solve(r.x, neg) if r.status == 0 else (c, r, neg) for c, r, neg in tried[:2]),
+    def jac(x):
+        J = _model(x, w, lay, negative, w_top)[1]
+        return np.vstack([sm[:, None] * J.real, sp[:, None] * J.imag])
+
+    res = optimize.least_squares(fun, x0, jac=jac, bounds=(pb.lb, pb.ub), method="trf", max_nfev=budget)
+    return (res.cost if np.isfinite(res.cost) else np.inf), res, negative
+
+
+def _weighted_least_squares(pb, starts):
+    """Step 3: every start gets a short run (40 evaluations), the two best are run to convergence, the best
+    of those is kept: a start that wanders costs little. ``(result, negative)``."""
+    tried = sorted((_solve(pb, x0, neg, 40) for x0, neg in starts), key=lambda t: t[0])
+    _, res, negative = min((_solve(pb, r.x, neg) if r.status == 0 else (c, r, neg) for c, r, neg in tried[:2]),
                            key=lambda t: t[0])
+    return res, negative
 
+
+def _at_bounds(pb, x):
+    """Warnings for the parameters of ``x`` that ended on a bound (the data does not place them)."""
+    lay, out = pb.lay, []
+    rp, rz, cp, cz = lay.unpack(x)
+    lo, hi = pb.lb[1] if lay.rp + lay.rz else None, pb.ub[1] if lay.rp + lay.rz else None
+    at = (lambda a, b: abs(a - b) <= 1e-6 * max(1.0, abs(b)))  # noqa: E731
+    for kind, values in (("pole", rp), ("zero", rz)):
+        for a in values:
+            if at(a, lo) or at(a, hi):
+                where = "below" if at(a, lo) else "above"
+                out.append(f"the real {kind} at {-math.exp(a):.4g} rad/s sits at its bound, {_OUTSIDE} decades "
+                           f"{where} the measured band: the data does not place it (try one {kind} fewer)")
+    for kind, pairs in (("pole", cp), ("zero", cz)):
+        for lw, z in pairs:
+            wn = math.exp(lw)
+            if z >= 1.0 - 1e-6:
+                out.append(f"the complex {kind} pair at ωn = {wn:.4g} rad/s has damping ratio 1, its bound: it is "
+                           f"a double real {kind} (two real {kind}s instead of a pair fit at least as well)")
+            elif z <= 2 * _ZETA_MIN:
+                out.append(f"the complex {kind} pair at ωn = {wn:.4g} rad/s has damping ratio {_ZETA_MIN:g}, its "
+                           "bound: undamped, on the edge of stability")
+            if at(lw, pb.lb[1 + lay.rp + lay.rz]) or at(lw, pb.ub[1 + lay.rp + lay.rz]):
+                out.append(f"the complex {kind} pair at ωn = {wn:.4g} rad/s sits at its bound, {_OUTSIDE} decades "
+                           "outside the measured band: the data does not place it")
+    if lay.delay and x[-1] <= 1e-9:
+        out.append("the delay is 0, its bound: the data shows none (fit without --delay)")
+    return tuple(out)
+
+
+def _assemble(pb, res, negative):
+    """Step 4: the roots, gain, delay, transfer function and residuals of the optimum as a
+    :class:`FrequencyResponseFit` (its arrays read-only), with a warning for each parameter at a bound."""
+    lay, w, w_top = pb.lay, pb.w, pb.w_top
     rp, rz, cp, cz = lay.unpack(res.x)
     gain = -math.exp(res.x[0]) if negative else math.exp(res.x[0])
     poles, zeros = _roots(rp, cp, max(lay.integrators, 0)), _roots(rz, cz, max(-lay.integrators, 0))
     tf = control.tf(gain * np.atleast_1d(np.poly(zeros).real), np.atleast_1d(np.poly(poles).real))
-    d = _model(res.x, w, lay, negative, w_top)[0] - logH
+    d = _model(res.x, w, lay, negative, w_top)[0] - pb.logH
     resid = {"log_magnitude": d.real, "phase_deg": np.degrees(_wrap(d.imag))}
+    mag, ph = pb.mag, pb.ph
     for a in (poles, zeros, w, mag, ph, *resid.values()):
         a.flags.writeable = False    # the dataclass is frozen; so are its arrays
+    orders = {"real_poles": lay.rp, "complex_poles": lay.cp, "real_zeros": lay.rz, "complex_zeros": lay.cz,
+              "integrators": lay.integrators, "delay": lay.delay}
     return FrequencyResponseFit(
         tf=tf, gain=gain, poles=poles, zeros=zeros, delay=float(res.x[-1] / w_top) if lay.delay else 0.0,
         integrators=lay.integrators, residuals=resid,
         rms_magnitude_db=float(np.sqrt(np.mean(d.real ** 2)) * _DB_PER_NEPER),
         rms_phase_deg=float(np.sqrt(np.mean(resid["phase_deg"] ** 2))), success=bool(res.success),
-        message=str(res.message), cost=float(res.cost), frequency=w, magnitude=mag, phase=ph)
+        message=str(res.message), cost=float(res.cost), frequency=w, magnitude=mag, phase=ph, orders=orders,
+        warnings=_at_bounds(pb, res.x))
+
+
+#: The orders of :func:`identify_report` and the command-line flags that set them.
+ORDER_FLAGS = {"real_poles": "--real-poles", "complex_poles": "--complex-poles", "real_zeros": "--real-zeros",
+               "complex_zeros": "--complex-zeros", "integrators": "--integrators"}
+
+
+def identify_report(data, *, real_poles=None, complex_poles=None, real_zeros=None, complex_zeros=None,
+                    integrators=None, delay=False, weights=None, initial=None):
+    """``axislab design identify``: fit a factored transfer function to a measured frequency response
+    (Oei 1996, section 2.5.1) and return it as a report.
+
+    The model's structure is never guessed: at least one of the orders must be given (the others are then
+    0), since the fit of a wrong structure can look as good as the right one where the band cannot tell
+    them apart (``docs/identify.md``). ``real_poles=0`` asks for a pure gain.
+
+    Parameters
+    ----------
+    data : str, path or tuple
+        A CSV file (:func:`read_frequency_response_csv`), or ``(frequency [rad/s], magnitude [ratio],
+        phase [deg])`` arrays.
+    real_poles, complex_poles, real_zeros, complex_zeros, integrators : int, optional
+        As for :func:`fit_frequency_response`; at least one must be given.
+    delay : bool, optional
+        Also fit a dead time.
+    weights, initial : optional
+        As for :func:`fit_frequency_response`.
+
+    Returns
+    -------
+    Report
+        One :class:`FrequencyResponseFit`, ``not_converged`` (exit 3) when the least squares stopped before
+        its tolerances; warnings for roots at their bounds.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> w = np.geomspace(1, 1000, 40)
+    >>> h = 50 / (1j * w + 10)
+    >>> r = identify_report((w, abs(h), np.angle(h, deg=True)), real_poles=1)
+    >>> r.results[0].to_dict()["poles_rad_s"], r.exit_code
+    ([-10.0], 0)
+    >>> identify_report((w, abs(h), np.angle(h, deg=True)))
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.InputError: orders = 'none given': expected the model's structure: ...
+    """
+    given = {"real_poles": real_poles, "complex_poles": complex_poles, "real_zeros": real_zeros,
+             "complex_zeros": complex_zeros, "integrators": integrators}
+    if all(x is None for x in given.values()):
+        raise InputError("orders", "none given", "the model's structure: at least one of "
+                         + ", ".join(given) + " (on the command line " + ", ".join(f"{f} N" for f in ORDER_FLAGS.values())
+                         + "); real_poles=0 (--real-poles 0) for a pure gain")
+    if not isinstance(delay, (bool, np.bool_)):
+        raise TypeError(f"delay: expected True or False, not {type(delay).__name__}")
+    counts = {k: 0 if x is None else x for k, x in given.items()}
+    if isinstance(data, (str, os.PathLike)):
+        path = os.fspath(data)
+        w, m, ph = read_frequency_response_csv(path)
+        title = f"fit of {len(w)} points from {path}"
+    elif isinstance(data, (tuple, list)) and len(data) == 3:
+        path, (w, m, ph) = None, data
+        title = f"fit of {np.size(w)} points"
+    else:
+        raise TypeError("data: expected a CSV path or a (frequency, magnitude, phase) tuple, not "
+                        f"{type(data).__name__}")
+    fit = fit_frequency_response(w, m, ph, **counts, delay=bool(delay), weights=weights, initial=initial)
+    return Report("design identify", path, title, [fit])
 
 
 def pole_from_steady_state_error(plant, gain, error):

@@ -9,6 +9,9 @@
   appendices i-ii).
 - :mod:`~axislab.design.sampled`: a discrete controller around a continuous plant, run in the core.
 - :mod:`~axislab.design.ubc_filter`: the UBC slave filter (Seethaler ch. 3).
+- :mod:`~axislab.design.reports`: the ``axislab design`` subcommands as functions returning reports:
+  :func:`loop_report`, :func:`discretize_report`, :func:`card_report`, :func:`third_order_report`
+  (identification is :func:`axislab.identify.identify_report`).
 """
 
 from axislab._lazy import lazy_exports
@@ -19,7 +22,11 @@ _EXPORTS = {
                                                   "proportional_for_phase_margin")},
     **{n: "axislab.design.plants" for n in ("CompliantArm", "DcServo", "RigidServo", "VelocityServo",
                                               "section_2_3_cases")},
-    "ServoCardFilter": "axislab.design.servo_card", "search_pd": "axislab.design.servo_card",
+    **{n: "axislab.design.servo_card" for n in ("ServoCardFilter", "search_pd", "CardRun", "CardSearch",
+                                                  "card_run")},
+    **{n: "axislab.design.reports" for n in ("loop_report", "discretize_report", "card_report",
+                                               "third_order_report", "LoopReport", "DiscretizeReport",
+                                               "CardReport", "ThirdOrderReport")},
     "UbcFilter": "axislab.design.ubc_filter", "design_filter": "axislab.design.ubc_filter",
 }
 __all__ = sorted(_EXPORTS)

@@ -25,6 +25,8 @@ from axislab.design._loop_input import above_one, fraction, grid, phase, phase_m
 from axislab.design import loop_plots
 from axislab.design.step_metrics import StepMetrics, find_doublets, is_stable, step_metrics
 from axislab.exceptions import InputError
+from axislab.results import Result
+from axislab.tables import general, text_table
 
 KINDS = ("proportional", "lead", "lag", "pi", "lead-lag", "given")
 #: Degrees of phase margin a design may miss its spec by: the designs are exact, this absorbs rounding.
@@ -33,14 +35,14 @@ PM_TOL = 0.05
 WC_TOL = 0.02
 
 
-@dataclass(frozen=True)
-class LoopDesign:
+@dataclass(frozen=True, eq=False)
+class LoopDesign(Result):
     """A compensator for a plant, with the loop it makes and how that loop measures.
 
     Attributes
     ----------
     kind : str
-        One of ``"proportional"``, ``"lead"``, ``"lag"``, ``"pi"``, ``"lead-lag"``.
+        One of ``"proportional"``, ``"lead"``, ``"lag"``, ``"pi"``, ``"lead-lag"``, ``"given"``.
     plant, compensator, loop, closed_loop : control.TransferFunction
         ``P``, ``C``, ``L = C P`` and ``T = L/(1 + L)`` (unity feedback, eq 3.1).
     gain_margin : float
@@ -59,14 +61,16 @@ class LoopDesign:
         Why it is infeasible, what was substituted, doublets (Fig 3.8).
     parameters : dict
         The compensator's named parameters (``gain``, ``alpha``, ``tau``, ``ki``, ``tau_i``, ...).
+    name : str
+        The design's name (a scenario's ``[[loop]]`` name); ``kind`` by default.
 
     Examples
     --------
     >>> import control
     >>> P = control.zpk([-30+100j, -30-100j], [-0.245, -3, -55+260j, -55-260j], 7)   # eq 2.24
     >>> d = proportional_for_phase_margin(P, 60)
-    >>> d.kind, d.feasible, round(d.phase_margin_deg, 2)
-    ('proportional', True, 60.0)
+    >>> d.kind, d.feasible, d.status, round(d.phase_margin_deg, 2)
+    ('proportional', True, 'ok', 60.0)
     """
 
     kind: str
@@ -83,70 +87,115 @@ class LoopDesign:
     spec: dict
     warnings: tuple
     parameters: dict
+    name: str = ""
 
-    def summary(self):
-        """Plain JSON data: floats, strings, lists; ``None`` for undefined values, ``"inf"`` for infinite.
+    def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise TypeError(f"name: expected a string, not {type(self.name).__name__}")
+        if not self.name:
+            object.__setattr__(self, "name", self.kind)
+
+    @property
+    def status(self):
+        """``"ok"`` when the design is feasible, ``"infeasible"`` when it misses its spec, has more than one
+        gain crossover or an unstable closed loop (the warnings say which)."""
+        return "ok" if self.feasible else "infeasible"
+
+    def to_dict(self):
+        """JSON-ready keys (unit suffixes as in ``docs/loop-design.md``).
+
+        ``name``, ``kind``, ``status``, ``feasible``, ``gain_margin`` (ratio; null when the phase never
+        reaches -180°), ``gain_margin_db``, ``phase_margin_deg`` (null without a gain crossover),
+        ``crossover_rad_s``, ``phase_crossover_rad_s``, the step's ``rise_time_s``, ``overshoot_percent``,
+        ``settling_time_s``, ``steady_state_error_percent`` (of the unit step), ``peak``,
+        ``step_horizon_s``, ``parameters``, ``spec``, ``warnings``, ``compensator`` (``numerator``,
+        ``denominator``, highest power of s first) and ``closed_loop_poles_rad_s``.
 
         Examples
         --------
         >>> import json, control
         >>> d = proportional_for_phase_margin(control.tf([1], [1, 2, 1]), 60)
-        >>> s = json.loads(json.dumps(d.summary(), allow_nan=False))
-        >>> s['kind'], round(s['parameters']['gain'], 3)
-        ('proportional', 4.0)
+        >>> s = json.loads(json.dumps(d.to_dict(), allow_nan=False))
+        >>> s["kind"], round(s["parameters"]["gain"], 3), s["gain_margin"]
+        ('proportional', 4.0, None)
         """
-        step = {k: _json(getattr(self.step, k)) for k in self.step.__dataclass_fields__}
-        num, den = (np.asarray(a[0][0], float).tolist() for a in (self.compensator.num, self.compensator.den))
-        return {"kind": self.kind, "feasible": bool(self.feasible),
-                "gain_margin": _json(self.gain_margin), "phase_margin_deg": _json(self.phase_margin_deg),
-                "crossover": _json(self.crossover), "phase_crossover": _json(self.phase_crossover),
-                "step": step, "parameters": {k: _json(x) for k, x in self.parameters.items()},
-                "spec": {k: _json(x) for k, x in self.spec.items()}, "warnings": list(self.warnings),
-                "compensator": {"num": num, "den": den}}
+        from axislab.results import jsonable
 
-    def bode_plot(self, omega=None):
-        """Bode plot of ``P`` (dotted) and ``L = C P`` with the crossover and the margins marked.
+        m = self.step
+        gm = self.gain_margin
+        return jsonable({
+            "name": self.name, "kind": self.kind, "status": self.status, "feasible": bool(self.feasible),
+            "gain_margin": gm, "gain_margin_db": 20 * math.log10(gm) if gm > 0 else None,
+            "phase_margin_deg": self.phase_margin_deg, "crossover_rad_s": self.crossover,
+            "phase_crossover_rad_s": self.phase_crossover, "rise_time_s": m.rise_time,
+            "overshoot_percent": m.overshoot_percent, "settling_time_s": m.settling_time,
+            "steady_state_error_percent": 100 * m.steady_state_error, "peak": m.peak,
+            "step_horizon_s": m.horizon,
+            "parameters": {_json_key(k): x for k, x in self.parameters.items()},
+            "spec": {_json_key(k): x for k, x in self.spec.items()},
+            "warnings": list(self.warnings),
+            "compensator": {"numerator": np.atleast_1d(np.asarray(self.compensator.num[0][0], float)).tolist(),
+                            "denominator": np.atleast_1d(np.asarray(self.compensator.den[0][0], float)).tolist()},
+            "closed_loop_poles_rad_s": np.asarray(self.closed_loop.poles(), complex),
+        })
 
-        Parameters
-        ----------
-        omega : array_like, optional
-            Frequencies [rad/s]; by default a decade beyond the loop's corner frequencies.
+    def table(self):
+        """The design as a one-row table, its compensator and its warnings (see :func:`loop_table`)."""
+        return loop_table([self])
 
-        Returns
-        -------
-        matplotlib.figure.Figure
+    def figures(self):
+        """``{NAME-bode: ..., NAME-step: ...}``: the Bode plot of ``P`` and ``L`` with the crossover and the
+        margins marked, and the closed-loop step with its ±2 % band.
 
         Examples
         --------
         >>> import control
-        >>> fig = proportional_for_phase_margin(control.tf([1], [1, 2, 1]), 60).bode_plot()
-        >>> len(fig.axes)
-        2
+        >>> figs = proportional_for_phase_margin(control.tf([1], [1, 2, 1]), 60).figures()
+        >>> sorted(figs), len(figs["proportional-bode"].axes)
+        (['proportional-bode', 'proportional-step'], 2)
         """
-        return loop_plots.bode_figure(self, omega)
+        return {f"{self.name}-bode": loop_plots.bode_figure(self), f"{self.name}-step": loop_plots.step_figure(self)}
 
-    def step_plot(self):
-        """Closed-loop unit-step response with the ±2 % band and the settling time.
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-
-        Examples
-        --------
-        >>> import control
-        >>> fig = proportional_for_phase_margin(control.tf([1], [1, 2, 1]), 60).step_plot()
-        >>> fig.axes[0].get_xlabel()
-        't [s]'
-        """
-        return loop_plots.step_figure(self)
+    def plot(self):
+        """The figures of :meth:`figures` as a list."""
+        return list(self.figures().values())
 
 
-def _json(x):
-    if isinstance(x, str):
-        return x
-    x = float(x)
-    return None if math.isnan(x) else ("inf" if x == math.inf else "-inf" if x == -math.inf else x)
+#: JSON names of the parameters and spec keys that carry a unit (the others are pure numbers).
+_JSON_KEYS = {"tau": "tau_s", "tau_d": "tau_d_s", "tau_i": "tau_i_s", "tau_lag": "tau_lag_s",
+              "crossover": "crossover_rad_s"}
+
+
+def _json_key(key):
+    return _JSON_KEYS.get(key, key)
+
+
+LOOP_COLUMNS = [
+    ("design", "name", str), ("kind", "kind", str), ("status", "status", str),
+    ("crossover [rad/s]", "crossover_rad_s", general(4)), ("PM [deg]", "phase_margin_deg", general(3)),
+    ("GM", "gain_margin", general(3)), ("rise [s]", "rise_time_s", general(4)),
+    ("overshoot [%]", "overshoot_percent", general(3)), ("settle [s]", "settling_time_s", general(4)),
+    ("ss error [%]", "steady_state_error_percent", general(3)),
+]
+
+
+def _poly_text(c):
+    return "[" + ", ".join(f"{x:.5g}" for x in np.atleast_1d(np.asarray(c, float))) + "]"
+
+
+def loop_table(designs):
+    """The table of ``axislab design loop``: one row per design, then each compensator and its warnings.
+
+    An unbounded margin (the phase never reaches -180°, the gain never 1) is shown as ``inf`` (``null`` in
+    the JSON), a quantity that does not exist (no crossover, an unstable loop's step) as ``-``.
+    """
+    rows = [{**d.to_dict(), "gain_margin": d.gain_margin, "phase_margin_deg": d.phase_margin_deg}
+            for d in designs]
+    lines = [text_table(rows, LOOP_COLUMNS, left=3)]
+    for d in designs:
+        lines.append(f"{d.name}: C(s) = {_poly_text(d.compensator.num[0][0])} / {_poly_text(d.compensator.den[0][0])}")
+        lines += [f"  warning: {w}" for w in d.warnings]
+    return "\n".join(lines)
 
 
 def _s(z):

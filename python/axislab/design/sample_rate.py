@@ -30,9 +30,11 @@ from scipy.optimize import brentq
 
 from axislab import _validate as v
 from axislab.exceptions import InputError
+from axislab.results import Result
 
 __all__ = ["StateFeedbackGains", "state_feedback_gains", "loop_gain_for_bandwidth", "SampleRateError",
-           "sample_rate_error", "sample_rate_rule", "sample_rate_plot", "difference_coefficients"]
+           "sample_rate_error", "sample_rate_rule", "sample_rate_plot", "difference_coefficients",
+           "SampleRateRule"]
 
 
 def _positive_array(key, value):
@@ -172,6 +174,66 @@ def sample_rate_rule(tolerance=None):
     if tol <= e_acc(1e7):
         raise InputError("tolerance", tolerance, "an error reachable with fewer than 10⁷ samples per cycle")
     return float(brentq(lambda n: e_acc(n) - tol, 4.0, 1e7, xtol=1e-12, rtol=1e-12))
+
+
+@dataclass(frozen=True, eq=False)
+class SampleRateRule(Result):
+    """Appendix i's rule as a result: the samples per signal cycle the second difference needs for the
+    error the first difference has at ``reference_samples`` per cycle.
+
+    Attributes
+    ----------
+    samples_per_cycle : float
+        :func:`sample_rate_rule` (about 20).
+    tolerance : float
+        The peak normalised error matched (``E_vel`` at ``reference_samples``).
+    reference_samples : float
+        Samples per cycle of the first difference (10).
+
+    Examples
+    --------
+    >>> r = SampleRateRule.compute()
+    >>> round(r.samples_per_cycle, 2), r.to_dict()["reference_samples_per_cycle"]
+    (20.06, 10.0)
+    """
+
+    samples_per_cycle: float
+    tolerance: float
+    reference_samples: float = 10.0
+
+    @classmethod
+    def compute(cls, reference_samples=10.0):
+        """The rule for the first difference's error at ``reference_samples`` (> 4) per cycle."""
+        n = v.positive("reference_samples", reference_samples)
+        if n <= 4:
+            raise InputError("reference_samples", reference_samples, "more than 4 samples per cycle")
+        tol = float(sample_rate_error(2 * np.pi / n).E_vel)
+        return cls(sample_rate_rule(tol), tol, n)
+
+    @property
+    def name(self):
+        """``sample-rate-rule``."""
+        return "sample-rate-rule"
+
+    @property
+    def status(self):
+        """Always ``"ok"``."""
+        return "ok"
+
+    def to_dict(self):
+        """``name``, ``status``, ``samples_per_cycle``, ``tolerance``, ``reference_samples_per_cycle``."""
+        return {"name": self.name, "status": self.status, "samples_per_cycle": self.samples_per_cycle,
+                "tolerance": self.tolerance, "reference_samples_per_cycle": self.reference_samples}
+
+    def table(self):
+        """One line."""
+        return (f"sample-rate rule (appendix i, corrected): the second difference needs {self.samples_per_cycle:.1f}"
+                f"x the signal frequency for the error of a first difference at {self.reference_samples:g}x "
+                f"({self.tolerance:.4f})")
+
+    def figures(self):
+        """``{"sample-rate-error": ...}``: Fig 47 (:func:`sample_rate_plot`)."""
+        return {"sample-rate-error": sample_rate_plot()}
 
 
 def sample_rate_plot(omega=2 * np.pi, max_period=0.5):

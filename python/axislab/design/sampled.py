@@ -11,6 +11,7 @@ as they do on the machine.
 from __future__ import annotations
 
 import dataclasses
+import numbers
 
 import control
 import numpy as np
@@ -18,6 +19,9 @@ import numpy as np
 from axislab import _core, plot
 from axislab._validate import positive
 from axislab.exceptions import InputError
+
+#: Most plant steps one run records (samples × substeps): 80 MB per recorded series.
+MAX_STEPS = 10_000_000
 
 _EMPTY = dict(kp=0, ki=0, kd=0, lim=0, counts_per_unit=1.0, output_scale=1.0, gain=0.0, kv=0.0, ka=0.0,
               period=1.0, numerator=[0.0], denominator=[1.0])
@@ -182,12 +186,7 @@ def run_loop(plant, controller, reference, period, *, substeps=1, input_limit=No
     >>> round(float(r.output[-1]), 6), r.status
     (1.0, 'ok')
     """
-    period = positive("period", period)
-    if int(substeps) != substeps or substeps < 1:
-        raise InputError("substeps", substeps, "an integer >= 1")
-    reference = np.ascontiguousarray(reference, dtype=float).ravel()
-    if not np.all(np.isfinite(reference)):
-        raise InputError("reference", reference, "finite numbers")
+    period, substeps, reference = _loop_arguments(period, substeps, reference)
     if input_limit is not None:
         input_limit = positive("input_limit", input_limit)
     if resolution is not None:
@@ -197,14 +196,38 @@ def run_loop(plant, controller, reference, period, *, substeps=1, input_limit=No
                         divergence_limit=divergence_limit)
 
 
+def _loop_arguments(period, substeps, reference):
+    """``period``, ``substeps`` and ``reference`` checked: a run within :data:`MAX_STEPS` plant steps."""
+    period = positive("period", period)
+    if isinstance(substeps, bool) or not isinstance(substeps, numbers.Integral) or substeps < 1:
+        raise InputError("substeps", substeps, "an integer >= 1")
+    try:
+        reference = np.ascontiguousarray(reference, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("reference", reference, "an array of numbers") from None
+    if reference.ndim > 1 or reference.size == 0:
+        raise InputError("reference", f"shape {reference.shape}", "a non-empty 1-D array of samples")
+    reference = reference.ravel()
+    if not np.all(np.isfinite(reference)):
+        i = int(np.flatnonzero(~np.isfinite(reference))[0])
+        raise InputError(f"reference[{i}]", float(reference[i]), "a finite number")
+    if reference.size * int(substeps) > MAX_STEPS:
+        raise InputError("len(reference) * substeps", reference.size * int(substeps),
+                         f"at most {MAX_STEPS} plant steps in one run")
+    return period, int(substeps), reference
+
+
 def run_discrete(matrices, controller, reference, period, *, substeps=1, input_limit=None, resolution=None,
                  divergence_limit=1e9):
     """:func:`run_loop` for a plant already discretised at ``period / substeps`` (``zoh_matrices``).
 
     Families of runs on one plant discretise it once and call this.
     """
+    period, substeps, reference = _loop_arguments(period, substeps, reference)
+    if isinstance(divergence_limit, bool) or not isinstance(divergence_limit, numbers.Real):
+        raise InputError("divergence_limit", divergence_limit, "a number > 0")
+    divergence_limit = positive("divergence_limit", divergence_limit)
     a, b, c, d = matrices
-    reference = np.ascontiguousarray(reference, dtype=float).ravel()
     try:
         out = _core.sampled_loop(a, list(b), list(c), d, controller, reference, int(substeps), input_limit,
                                  resolution, float(divergence_limit))

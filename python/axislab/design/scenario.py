@@ -8,17 +8,28 @@ reads ``[plant]``, the loops it refers to and ``[discretize]``; ``axislab design
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import control
 import numpy as np
 
-from axislab.exceptions import ScenarioError
+from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, check_top_keys, load
 from axislab.units import angular_frequency
 
 PLANT_KINDS = ("zpk", "tf", "dc_servo", "rigid_servo", "compliant_arm", "velocity_servo")
 LOOP_KINDS = ("proportional", "lead", "lag", "pi", "lead-lag", "given")
 TOP_KEYS = {"title", "plant", "loop", "discretize", "card"}
+#: Most roots (or polynomial degree) of a plant or compensator in a scenario: the designs solve
+#: eigenvalue problems of this size many times over, and beyond it a polynomial's coefficients no longer
+#: determine its roots in double precision.
+MAX_ORDER = 40
+#: Most ``[[loop]]`` designs in one scenario (each takes up to a second).
+MAX_LOOPS = 100
+#: Most controller samples of a ``[card.move]``.
+MAX_MOVE_SAMPLES = 10_000_000
+#: Most ``[card] gains`` pairs run one by one.
+MAX_CARD_RUNS = 100
 
 _ARM_KEYS = {
     "motor_inertia": "kg*m^2", "motor_damping": "N*m*s/rad", "load_inertia": "kg*m^2",
@@ -28,23 +39,38 @@ _ARM_KEYS = {
 
 
 def _root(key, value):
-    """A root written as a number, ``[re, im]`` or a string like ``"-55+260j"``."""
+    """A root written as a number, ``[re, im]`` or a string like ``"-55+260j"``; finite."""
+    root = None
     try:
-        if isinstance(value, list) and len(value) == 2:
-            return complex(float(value[0]), float(value[1]))
-        if isinstance(value, str):
-            return complex(value.replace(" ", ""))
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return complex(value)
-    except (TypeError, ValueError):
-        pass
-    raise ScenarioError(key, value, "a root: a number, [re, im] or a string such as '-55+260j'")
+        if isinstance(value, list) and len(value) == 2 and not any(isinstance(x, bool) for x in value):
+            root = complex(float(value[0]), float(value[1]))
+        elif isinstance(value, str) and len(value) <= 100:
+            root = complex(value.replace(" ", ""))
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            root = complex(value)
+    except (TypeError, ValueError, OverflowError):
+        root = None
+    if root is None:
+        raise ScenarioError(key, value, "a root: a number, [re, im] or a string such as '-55+260j'")
+    if not (math.isfinite(root.real) and math.isfinite(root.imag)):
+        raise ScenarioError(key, value, "a finite root")
+    return root
+
+
+def _finite_number(t, name, default=...):
+    """``t.number(name)``, finite."""
+    x = t.number(name, default)
+    if not math.isfinite(x):
+        raise ScenarioError(t.key(name), t.raw(name, default), "a finite number")
+    return x
 
 
 def _roots(t, name):
     values = t.raw(name, [])
     if not isinstance(values, list):
         raise ScenarioError(t.key(name), values, "a list of roots")
+    if len(values) > MAX_ORDER:
+        raise ScenarioError(t.key(name), f"{len(values)} roots", f"at most {MAX_ORDER} roots")
     roots = np.array([_root(f"{t.key(name)}[{i}]", v) for i, v in enumerate(values)], dtype=complex)
     # Complex roots must come in conjugate pairs for the transfer function to be real.
     for i, r in enumerate(roots):
@@ -58,6 +84,15 @@ def _coefficients(t, name):
     if not isinstance(v, list) or not v or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                    for x in v):
         raise ScenarioError(t.key(name), v, "a non-empty list of numbers (highest power first)")
+    if len(v) > MAX_ORDER + 1:
+        raise ScenarioError(t.key(name), f"{len(v)} coefficients", f"at most {MAX_ORDER + 1} (degree {MAX_ORDER})")
+    for i, x in enumerate(v):
+        try:
+            ok = math.isfinite(float(x))
+        except OverflowError:
+            ok = False
+        if not ok:
+            raise ScenarioError(f"{t.key(name)}[{i}]", x, "a finite number")
     if not np.any(np.asarray(v, float)):
         raise ScenarioError(t.key(name), v, "coefficients that are not all zero")
     return [float(x) for x in v]
@@ -69,27 +104,48 @@ def read_plant(t: Table):
 
     kind = t.string("kind", choices=PLANT_KINDS)
     if kind == "zpk":
-        gain = t.number("gain")
-        sys = control.zpk(_roots(t, "zeros"), _roots(t, "poles"), gain)
+        gain = _finite_number(t, "gain")
+        if gain == 0:
+            raise ScenarioError(t.key("gain"), t.raw("gain"), "a nonzero gain")
+        zeros, poles = _roots(t, "zeros"), _roots(t, "poles")
+        if len(zeros) > len(poles):
+            raise ScenarioError(t.key("zeros"), t.raw("zeros"), f"at most as many zeros as poles ({len(poles)}): "
+                                "a proper plant")
+        sys = control.zpk(zeros, poles, gain)
     elif kind == "tf":
-        sys = control.tf(_coefficients(t, "numerator"), _coefficients(t, "denominator"))
+        num, den = _coefficients(t, "numerator"), _coefficients(t, "denominator")
+        if not any(den):
+            raise ScenarioError(t.key("denominator"), den, "coefficients that are not all zero")
+        sys = control.tf(num, den)
     elif kind == "dc_servo":
-        sys = plants.DcServo(t.quantity("inertia", "kg*m^2"), t.quantity("damping", "N*m*s/rad")).tf()
+        sys = _plant_object(t, plants.DcServo, t.quantity("inertia", "kg*m^2"),
+                            t.quantity("damping", "N*m*s/rad")).tf()
     elif kind == "rigid_servo":
-        sys = plants.RigidServo(t.quantity("inertia", "kg*m^2"), t.quantity("damping", "N*m*s/rad"),
-                                t.quantity("stiffness", "N*m/rad", 0.0)).tf()
+        sys = _plant_object(t, plants.RigidServo, t.quantity("inertia", "kg*m^2"), t.quantity("damping", "N*m*s/rad"),
+                            t.quantity("stiffness", "N*m/rad", 0.0)).tf()
     elif kind == "compliant_arm":
         kw = {k: t.quantity(k, u, None) for k, u in _ARM_KEYS.items()}
-        arm = plants.CompliantArm(**{k: v for k, v in kw.items() if v is not None})
+        arm = _plant_object(t, plants.CompliantArm, **{k: v for k, v in kw.items() if v is not None})
         output = t.string("output", "position", choices=("position", "velocity", "tachometer"))
         sys = {"position": arm.tf, "velocity": arm.velocity_tf, "tachometer": arm.tachometer_tf}[output]()
     else:
         wn = angular_frequency(t.key("natural_frequency"), t.raw("natural_frequency", "3 Hz"))
-        servo = plants.VelocityServo(wn, t.number("damping_ratio", 0.2), t.number("gain", 1.0))
+        servo = _plant_object(t, plants.VelocityServo, wn, _finite_number(t, "damping_ratio", 0.2),
+                              _finite_number(t, "gain", 1.0))
         output = t.string("output", "position", choices=("position", "velocity"))
         sys = servo.position_tf() if output == "position" else servo.tf()
     t.done()
     return sys
+
+
+def _plant_object(t, cls, *args, **kwargs):
+    """``cls(*args, **kwargs)`` with its field errors named as keys of the ``[plant]`` table."""
+    try:
+        return cls(*args, **kwargs)
+    except ScenarioError:
+        raise
+    except InputError as e:
+        raise ScenarioError(t.key(e.key), e.value, e.expected) from None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,6 +162,8 @@ def read_loops(items, where="loop"):
     """The ``[[loop]]`` list as :class:`LoopSpec` objects, names unique, bases defined earlier."""
     if not isinstance(items, list) or not items:
         raise ScenarioError(where, items, "a list of [[loop]] tables")
+    if len(items) > MAX_LOOPS:
+        raise ScenarioError(where, f"{len(items)} tables", f"at most {MAX_LOOPS} [[loop]] designs")
     specs, names = [], set()
     for i, raw in enumerate(items):
         t = Table(raw, f"{where}[{i}]")
@@ -119,11 +177,11 @@ def read_loops(items, where="loop"):
         if kind in ("lead", "lead-lag"):
             opts["crossover"] = angular_frequency(t.key("crossover"), t.raw("crossover"))
             if t.has("max_alpha"):
-                opts["max_alpha"] = t.number("max_alpha")
+                opts["max_alpha"] = _finite_number(t, "max_alpha")
         if kind in ("lag", "pi", "lead-lag") and t.has("zero_fraction"):
-            opts["zero_fraction"] = t.number("zero_fraction")
+            opts["zero_fraction"] = _finite_number(t, "zero_fraction")
         if kind == "lag" and t.has("ratio"):
-            opts["ratio"] = t.number("ratio")
+            opts["ratio"] = _finite_number(t, "ratio")
         if kind == "given":
             # A compensator written out, e.g. the thesis's eq 3.3 or 3.6, to be measured as designed.
             opts["numerator"] = _coefficients(t, "numerator")
@@ -142,29 +200,62 @@ def read_loops(items, where="loop"):
     return specs
 
 
-def run_loops(plant, specs):
-    """Run every design in order; returns ``{name: LoopDesign}``."""
+#: The loop functions' argument names as the scenario keys they come from.
+_LOOP_KEYS = {"phase_margin_deg": "phase_margin", "spec.phase_margin_deg": "phase_margin",
+              "spec.crossover": "crossover"}
+
+
+def run_loops(plant, specs, names=None):
+    """Run the designs in order; returns ``{name: LoopDesign}``.
+
+    Parameters
+    ----------
+    plant : control.TransferFunction
+    specs : sequence of LoopSpec
+        From :func:`read_loops`.
+    names : collection of str, optional
+        Run only these designs and the earlier ones they are built on.
+
+    An argument a design refuses is reported as the scenario key it came from (``loop[1].crossover``).
+    """
+    if names is not None:
+        needed = set(names)
+        for s in reversed(specs):
+            if s.name in needed and s.base:
+                needed.add(s.base)
+        specs = [s for s in specs if s.name in needed]
+    out = {}
+    for i, s in enumerate(specs):
+        try:
+            out[s.name] = _run_loop(plant, s, out)
+        except ScenarioError:
+            raise
+        except InputError as e:
+            key = e.key if e.key == "plant" else f"loop[{i}].{_LOOP_KEYS.get(e.key, e.key)}"
+            raise ScenarioError(key, e.value, e.expected) from None
+    return out
+
+
+def _run_loop(plant, s, done):
+    """One :class:`LoopSpec` as a :class:`~axislab.design.loop_shape.LoopDesign` named after it."""
     from axislab.design import loop_shape as ls
 
-    out = {}
-    for s in specs:
-        if s.kind == "given":
-            C = control.tf(s.options["numerator"], s.options["denominator"])
-            spec = {k: s.options[k] for k in ("crossover", "phase_margin_deg") if k in s.options}
-            d = ls.evaluate(plant, C, kind="given", spec=spec)
-        elif s.kind == "proportional":
-            d = ls.proportional_for_phase_margin(plant, s.options["phase_margin_deg"])
-        elif s.kind == "lead":
-            d = ls.lead(plant, s.options["crossover"], s.options["phase_margin_deg"],
-                        **{k: v for k, v in s.options.items() if k == "max_alpha"})
-        elif s.kind == "lead-lag":
-            d = ls.lead_lag(plant, s.options["crossover"], s.options["phase_margin_deg"],
-                            **{k: v for k, v in s.options.items() if k in ("max_alpha", "zero_fraction")})
-        else:
-            stage = ls.lag if s.kind == "lag" else ls.pi
-            d = stage(plant, out[s.base], **s.options)
-        out[s.name] = d
-    return out
+    if s.kind == "given":
+        C = control.tf(s.options["numerator"], s.options["denominator"])
+        spec = {k: s.options[k] for k in ("crossover", "phase_margin_deg") if k in s.options}
+        d = ls.evaluate(plant, C, kind="given", spec=spec)
+    elif s.kind == "proportional":
+        d = ls.proportional_for_phase_margin(plant, s.options["phase_margin_deg"])
+    elif s.kind == "lead":
+        d = ls.lead(plant, s.options["crossover"], s.options["phase_margin_deg"],
+                    **{k: v for k, v in s.options.items() if k == "max_alpha"})
+    elif s.kind == "lead-lag":
+        d = ls.lead_lag(plant, s.options["crossover"], s.options["phase_margin_deg"],
+                        **{k: v for k, v in s.options.items() if k in ("max_alpha", "zero_fraction")})
+    else:
+        stage = ls.lag if s.kind == "lag" else ls.pi
+        d = stage(plant, done[s.base], **s.options)
+    return dataclasses.replace(d, name=s.name)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -211,16 +302,26 @@ def read_discretize(scen: DesignScenario):
     if not isinstance(methods, list) or not methods:
         raise ScenarioError(t.key("methods"), methods, "a non-empty list of methods")
     for i, m in enumerate(methods):
-        if m not in METHODS:
+        if not isinstance(m, str) or m not in METHODS:
             raise ScenarioError(f"{t.key('methods')}[{i}]", m, "one of " + ", ".join(METHODS))
+        if m in methods[:i]:
+            raise ScenarioError(f"{t.key('methods')}[{i}]", m, "a method not listed before")
     prewarp = angular_frequency(t.key("prewarp"), t.raw("prewarp")) if t.has("prewarp") else None
+    if prewarp is not None:
+        if "tustin" not in methods:
+            raise ScenarioError(t.key("prewarp"), t.raw("prewarp"), "no prewarp unless methods has 'tustin'")
+        if not 0 < prewarp < math.pi / period:
+            raise ScenarioError(t.key("prewarp"), t.raw("prewarp"),
+                                f"a frequency in (0, π/period) = (0, {math.pi / period:.6g}) rad/s")
     systems = t.raw("systems", ["plant"])
     names = {"plant"} | {s.name for s in scen.loops}
     if not isinstance(systems, list) or not systems:
         raise ScenarioError(t.key("systems"), systems, "a non-empty list of 'plant' or loop names")
     for i, s in enumerate(systems):
-        if s not in names:
+        if not isinstance(s, str) or s not in names:
             raise ScenarioError(f"{t.key('systems')}[{i}]", s, "one of " + ", ".join(sorted(names)))
+        if s in systems[:i]:
+            raise ScenarioError(f"{t.key('systems')}[{i}]", s, "a system not listed before")
     t.done()
     return DiscretizeSpec(period, tuple(methods), prewarp, tuple(systems))
 
@@ -240,9 +341,44 @@ class CardSpec:
 
 
 def half_sine(distance, rise, duration, period):
-    """Oei (1996) section 4.3's shaped step: half a period of a sinusoid with a DC offset, then held."""
-    t = np.arange(int(round(duration / period))) * period
+    """Oei (1996) section 4.3's shaped step: half a period of a sinusoid with a DC offset, then held.
+
+    Parameters
+    ----------
+    distance : float
+        The move, in plant output units.
+    rise, duration, period : float
+        Rise time, length of the move and sample period [s], > 0; at most :data:`MAX_MOVE_SAMPLES` samples.
+
+    Returns
+    -------
+    numpy.ndarray
+        The move at each sample, ``round(duration / period)`` of them.
+
+    Examples
+    --------
+    >>> half_sine(2.0, 0.5, 1.0, 0.25).tolist()
+    [0.0, 1.0, 2.0, 2.0]
+    """
+    from axislab import _validate as v
+
+    distance = v.finite("distance", distance)
+    rise, duration, period = (v.positive(k, x) for k, x in (("rise", rise), ("duration", duration),
+                                                            ("period", period)))
+    n = _move_samples("duration", duration, period)
+    t = np.arange(n) * period
     return distance * np.where(t < rise, 0.5 - 0.5 * np.cos(np.pi * t / rise), 1.0)
+
+
+def _move_samples(key, duration, period):
+    n = duration / period
+    if not n < MAX_MOVE_SAMPLES + 0.5:
+        raise InputError(key, duration, f"at most {MAX_MOVE_SAMPLES} samples of {period:g} s "
+                         f"({n:.3g} asked)")
+    n = int(round(n))
+    if n < 2:
+        raise InputError(key, duration, f"at least two samples of {period:g} s")
+    return n
 
 
 def read_card(scen: DesignScenario):
@@ -250,26 +386,43 @@ def read_card(scen: DesignScenario):
     if "card" not in scen.data:
         raise ScenarioError("card", "missing", "a [card] table")
     t = Table(scen.data["card"], "card")
+    from axislab.design.servo_card import MAX_GAIN
+
     period = t.quantity("period", "s", positive=True)
     cpu = t.quantity("counts_per_unit", "BLU/rad", positive=True)
     scale = t.quantity("output_scale", "V/BLU", positive=True)
     gains = t.raw("gains", [])
     if not isinstance(gains, list) or not all(isinstance(g, list) and len(g) == 2 for g in gains):
         raise ScenarioError(t.key("gains"), gains, "a list of [Kp, Kd] pairs")
+    if len(gains) > MAX_CARD_RUNS:
+        raise ScenarioError(t.key("gains"), f"{len(gains)} pairs", f"at most {MAX_CARD_RUNS} [Kp, Kd] pairs")
+    for i, pair in enumerate(gains):
+        for j, (name, g) in enumerate(zip(("Kp", "Kd"), pair)):
+            if isinstance(g, bool) or not isinstance(g, int) or not 0 <= g <= MAX_GAIN:
+                raise ScenarioError(f"{t.key('gains')}[{i}][{j}]", g,
+                                    f"an integer {name} in 0..{MAX_GAIN} (the card's gains are integers)")
     search = t.boolean("search", False)
     if not gains and not search:
         raise ScenarioError(t.key("gains"), gains, "at least one [Kp, Kd] pair, or search = true")
     move = t.table("move")
     kind = move.string("kind", "half_sine", choices=("half_sine", "step"))
     distance = move.quantity("distance", "rad")
+    if distance == 0:
+        raise ScenarioError(move.key("distance"), move.raw("distance"), "a non-zero distance (a move)")
     duration = move.quantity("duration", "s", positive=True)
     rise = move.quantity("rise", "s", positive=True) if kind == "half_sine" else 0.0
     if rise >= duration:
         raise ScenarioError(move.key("duration"), move.raw("duration"), f"longer than the rise ({rise} s)")
+    try:
+        n = _move_samples(move.key("duration"), duration, period)
+    except InputError as e:
+        raise ScenarioError(e.key, move.raw("duration"), e.expected) from None
     move.done()
-    ref = half_sine(distance, rise, duration, period) if kind == "half_sine" else \
-        np.full(int(round(duration / period)), distance)
-    overshoot = t.number("max_overshoot_percent", 1.0)
-    sse = t.quantity("max_steady_state_error", "rad", None) if t.has("max_steady_state_error") else None
+    ref = half_sine(distance, rise, duration, period) if kind == "half_sine" else np.full(n, distance)
+    overshoot = _finite_number(t, "max_overshoot_percent", 1.0)
+    if overshoot < 0:
+        raise ScenarioError(t.key("max_overshoot_percent"), overshoot, "a percentage >= 0")
+    sse = t.quantity("max_steady_state_error", "rad", None, positive=True) if t.has("max_steady_state_error") \
+        else None
     t.done()
     return CardSpec(period, cpu, scale, tuple(tuple(g) for g in gains), search, ref, overshoot, sse)

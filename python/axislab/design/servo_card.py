@@ -17,21 +17,31 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
+import numbers
 
 import control
 import numpy as np
 
+from axislab import _validate as v
 from axislab.design import sampled
 from axislab.exceptions import InputError
+from axislab.results import Result
+from axislab.tables import fixed, general, text_table
 
 #: The card's gain range (Oei 1996 section 4.3: "any integer value between 0 and 25000").
 MAX_GAIN = 25000
 #: The 16-bit output range of the card.
 OUTPUT_LIMIT = 32767
+#: Most controller samples a gain search may run in all (candidates × samples of the move): about ten
+#: seconds in the core. A search that would need more is refused before it starts.
+MAX_SEARCH_SAMPLES = 100_000_000
 
 
 def _gain(key, value):
-    if isinstance(value, bool) or not float(value).is_integer() or not 0 <= value <= MAX_GAIN:
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) \
+        and float(value).is_integer() and 0 <= value <= MAX_GAIN
+    if not ok:
         raise InputError(key, value, f"an integer in 0..{MAX_GAIN} (the card's gains are integers)")
     return int(value)
 
@@ -62,9 +72,17 @@ class ServoCardFilter:
     def __post_init__(self):
         for k in ("kp", "ki", "kd"):
             object.__setattr__(self, k, _gain(k, getattr(self, k)))
-        if isinstance(self.lim, bool) or not float(self.lim).is_integer() or not 0 <= self.lim <= 32767:
-            raise InputError("lim", self.lim, "an integer in 0..32767")
-        object.__setattr__(self, "lim", int(self.lim))
+        lim = self.lim
+        if not (isinstance(lim, numbers.Real) and not isinstance(lim, bool) and math.isfinite(lim)
+                and float(lim).is_integer() and 0 <= lim <= 32767):
+            raise InputError("lim", lim, "an integer in 0..32767")
+        object.__setattr__(self, "lim", int(lim))
+
+    @property
+    def label(self):
+        """``Kp=2000 Kd=25000`` (with ``Ki`` and ``lim`` when the accumulator is used)."""
+        extra = f" Ki={self.ki} lim={self.lim}" if self.ki else ""
+        return f"Kp={self.kp} Kd={self.kd}{extra}"
 
     def tf(self, period):
         """The filter's z-transfer function (eq 4.4, with the 1/256 of eq 4.3), sample time ``period``.
@@ -123,21 +141,208 @@ class ServoCardFilter:
                                 substeps=substeps, input_limit=input_limit)
 
 
-@dataclasses.dataclass(frozen=True)
-class CardSearch:
-    """The outcome of :func:`search_pd`: the best filter, whether it meets the spec, every candidate."""
+@dataclasses.dataclass(frozen=True, eq=False)
+class CardRun(Result):
+    """The card's filter run against a plant (:meth:`ServoCardFilter.simulate`), as a result.
+
+    Attributes
+    ----------
+    name : str
+        The run's label (``Kp=2000 Kd=25000``, ``best: Kp=2147 Kd=25000``).
+    filter : ServoCardFilter
+    response : axislab.design.sampled.LoopResponse
+    counts_per_unit, output_scale : float
+        The scaling the run used (module note): errors and series are reported in encoder counts, the
+        card's own unit, whatever the plant's.
+
+    Examples
+    --------
+    >>> import control, numpy as np
+    >>> plant = control.tf([1.0], [1.0, 1.0, 0.0])
+    >>> run = card_run(ServoCardFilter(kp=20, kd=200), plant, np.full(2000, 1.0), 1e-3,
+    ...                counts_per_unit=1000, output_scale=1e-3)
+    >>> run.status, sorted(run.timeseries())[:2]
+    ('ok', ['command_counts', 'output_counts'])
+    """
+
+    name: str
+    filter: ServoCardFilter
+    response: sampled.LoopResponse
+    counts_per_unit: float
+    output_scale: float
+
+    @property
+    def status(self):
+        """``"ok"``, or ``"diverged"`` when a state of the loop passed its bound (the run stops there)."""
+        return self.response.status
+
+    def step_info(self):
+        """Rise, overshoot, settling and steady-state error in plant units (:func:`sampled.step_info`)."""
+        return self.response.step_info()
+
+    def to_dict(self):
+        """``name``, ``status``, ``kp``, ``ki``, ``kd``, ``lim``, ``zero`` (eq 4.8; null with an accumulator),
+        ``rise_time_s``, ``overshoot_percent``, ``settling_time_s`` (null where the run does not reach them),
+        ``steady_state_error_counts``, ``saturated_time_s`` (output at its 16-bit limit), ``duration_s``,
+        ``samples``, ``period_s``."""
+        from axislab.results import jsonable
+
+        info, r = self.step_info(), self.response
+        sse = info["steady_state_error"]
+        period = float(r.sample_time[1] - r.sample_time[0]) if len(r.sample_time) > 1 else None
+        return jsonable({
+            "name": self.name, "status": self.status, "kp": self.filter.kp, "ki": self.filter.ki,
+            "kd": self.filter.kd, "lim": self.filter.lim,
+            "zero": None if self.filter.ki or not self.filter.kp + self.filter.kd else self.filter.zero(),
+            "rise_time_s": info["rise_time"], "overshoot_percent": info["overshoot_percent"],
+            "settling_time_s": info["settling_time"],
+            "steady_state_error_counts": None if sse is None else sse * self.counts_per_unit,
+            "saturated_time_s": float(np.count_nonzero(r.saturated)) * (period or 0.0),
+            "duration_s": None if period is None else len(r.sample_time) * period,
+            "samples": len(r.sample_time), "period_s": period,
+        })
+
+    def table(self):
+        """The run as a one-row table (the columns of ``axislab design card``)."""
+        return card_table([self])
+
+    def timeseries(self):
+        """``time_s`` (each plant step), ``reference_counts``, ``output_counts``, ``command_counts`` (the held
+        card output, plant input / output_scale) and ``saturated`` (1 where the output is at its limit)."""
+        r = self.response
+        n = len(r.time)
+        per = max(1, n // max(1, len(r.sample_time)))
+        held = lambda x: np.repeat(np.asarray(x, float), per)[:n]  # noqa: E731
+        return {"time_s": r.time, "reference_counts": held(r.reference) * self.counts_per_unit,
+                "output_counts": np.asarray(r.output) * self.counts_per_unit,
+                "command_counts": held(r.command) / self.output_scale, "saturated": held(r.saturated)}
+
+    def figures(self):
+        """``{NAME-response: ...}``: output and reference against time, and the card's output."""
+        from axislab.plot import figure
+
+        fig = figure(7.0, 5.5)
+        ax, ax_u = fig.subplots(2, 1, sharex=True, height_ratios=[2, 1])
+        ts = self.timeseries()
+        ax.plot(ts["time_s"], ts["output_counts"], label="output")
+        ax.plot(ts["time_s"], ts["reference_counts"], ":", color="0.4", label="reference")
+        ax.set_ylabel("position [counts]")
+        ax.set_title(f"{self.name} ({self.status})")
+        ax.legend(loc="best")
+        ax_u.plot(ts["time_s"], ts["command_counts"], lw=0.8)
+        ax_u.axhline(OUTPUT_LIMIT, color="C3", lw=0.6, ls="--")
+        ax_u.axhline(-OUTPUT_LIMIT, color="C3", lw=0.6, ls="--")
+        ax_u.set_ylabel("card output [counts]")
+        ax_u.set_xlabel("time [s]")
+        for a in (ax, ax_u):
+            a.grid(True, alpha=0.3)
+        return {f"{self.name}-response": fig}
+
+
+CARD_COLUMNS = [("filter", "name", str), ("zero (4.8)", "zero", fixed(6)), ("status", "status", str),
+                ("rise [s]", "rise_time_s", general(4)), ("overshoot [%]", "overshoot_percent", general(3)),
+                ("settle [s]", "settling_time_s", general(4)), ("ss error [counts]", "steady_state_error_counts",
+                                                                 general(3)),
+                ("saturated [s]", "saturated_time_s", general(3))]
+
+
+def card_table(runs):
+    """The table of ``axislab design card``: one row per :class:`CardRun`."""
+    return text_table([r.to_dict() for r in runs], CARD_COLUMNS, left=1)
+
+
+def card_run(filter, plant, reference, period, *, counts_per_unit, output_scale, name=None, substeps=1,
+             input_limit=None):
+    """Run ``filter`` against ``plant`` (:meth:`ServoCardFilter.simulate`) and wrap it as a :class:`CardRun`.
+
+    Parameters are those of :meth:`ServoCardFilter.simulate`; ``name`` defaults to the filter's label.
+    """
+    if not isinstance(filter, ServoCardFilter):
+        raise TypeError(f"filter: expected a ServoCardFilter, not {type(filter).__name__}")
+    r = filter.simulate(plant, reference, period, counts_per_unit=counts_per_unit, output_scale=output_scale,
+                        substeps=substeps, input_limit=input_limit)
+    return CardRun(filter.label if name is None else str(name), filter, r, float(counts_per_unit),
+                   float(output_scale))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class CardSearch(Result):
+    """The outcome of :func:`search_pd`: the best filter, whether it meets the spec, every candidate.
+
+    Attributes
+    ----------
+    best : ServoCardFilter
+    feasible : bool
+        Whether some candidate met the spec (then ``best`` rises fastest among them).
+    step : dict
+        The best run's step metrics in plant units (:func:`axislab.design.sampled.step_info`).
+    candidates : tuple
+        ``(kp, kd, meets_spec, status)`` per candidate run.
+    spec : dict
+        ``max_overshoot_percent`` and ``max_steady_state_error`` (plant units).
+    counts_per_unit : float
+        The scaling the search ran with (errors in the JSON are in counts).
+    """
 
     best: ServoCardFilter
     feasible: bool
     step: dict
     candidates: tuple
     spec: dict
+    counts_per_unit: float = 1.0
 
-    def summary(self):
-        """Plain values for JSON."""
-        return {"kp": self.best.kp, "kd": self.best.kd, "zero": self.best.zero(), "feasible": self.feasible,
-                **{k: v for k, v in self.step.items()}, "spec": self.spec,
-                "candidates_run": len(self.candidates)}
+    @property
+    def name(self):
+        """``search``."""
+        return "search"
+
+    @property
+    def status(self):
+        """``"ok"`` when some candidate met the spec, ``"infeasible"`` when none did (``best`` is then the
+        candidate with the least overshoot)."""
+        return "ok" if self.feasible else "infeasible"
+
+    def to_dict(self):
+        """``name``, ``status``, ``feasible``, the best ``kp``, ``kd``, ``zero`` and its ``rise_time_s``,
+        ``overshoot_percent``, ``settling_time_s``, ``steady_state_error_counts``; ``spec``
+        (``max_overshoot_percent``, ``max_steady_state_error_counts``), ``candidates_run`` and
+        ``candidates`` (``kp``, ``kd``, ``meets_spec``, ``status`` each)."""
+        from axislab.results import jsonable
+
+        cpu = self.counts_per_unit
+        sse = self.step.get("steady_state_error")
+        b = self.best
+        return jsonable({
+            "name": self.name, "status": self.status, "feasible": bool(self.feasible), "kp": b.kp, "kd": b.kd,
+            "zero": b.zero() if b.kp + b.kd else None, "rise_time_s": self.step.get("rise_time"),
+            "overshoot_percent": self.step.get("overshoot_percent"),
+            "settling_time_s": self.step.get("settling_time"),
+            "steady_state_error_counts": None if sse is None else sse * cpu,
+            "spec": {"max_overshoot_percent": self.spec["max_overshoot_percent"],
+                     "max_steady_state_error_counts": self.spec["max_steady_state_error"] * cpu},
+            "candidates_run": len(self.candidates),
+            "candidates": [{"kp": kp, "kd": kd, "meets_spec": bool(ok), "status": st}
+                           for kp, kd, ok, st in self.candidates],
+        })
+
+    def table(self):
+        """One line: how many pairs were run and whether the spec was met."""
+        verdict = "spec met" if self.feasible else "INFEASIBLE: no pair met the spec, least overshoot shown"
+        return (f"search over {len(self.candidates)} (Kp, Kd) pairs: {verdict} (best {self.best.label}; "
+                f"overshoot <= {self.spec['max_overshoot_percent']:g} %, "
+                f"|ss error| <= {self.spec['max_steady_state_error'] * self.counts_per_unit:g} counts)")
+
+
+def _gain_values(key, values):
+    if values is None:
+        return None
+    try:
+        values = list(values)
+    except TypeError:
+        raise InputError(key, values, "a list of integer gains") from None
+    if not values:
+        raise InputError(key, values, "a non-empty list of integer gains")
+    return [_gain(f"{key}[{i}]", g) for i, g in enumerate(values)]
 
 
 def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_overshoot_percent=0.5,
@@ -147,20 +352,21 @@ def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_ov
     Every candidate runs in the core against ``plant`` with the card's quantisation and
     saturations (eq 4.7 as the card computes it). The objective is the 10-90 % rise time among
     candidates whose overshoot and steady-state error are within the spec; if none is, the result
-    is marked infeasible and holds the candidate with the least overshoot.
+    is marked infeasible and holds the candidate with the least overshoot (or, if every run diverged,
+    the first one).
 
     Parameters
     ----------
     plant : control.TransferFunction
         Continuous plant from the held card output (after ``output_scale``) to position.
     reference : array_like
-        The move at the card's rate, in plant output units.
+        The move at the card's rate, in plant output units; its last value, the target, must not be 0.
     period : float
         The card's sample period [s] (1e-4 s in the thesis).
     counts_per_unit, output_scale : float
         See the module's note on scaling.
     max_overshoot_percent, max_steady_state_error : float
-        The spec; the error limit defaults to one encoder count.
+        The spec; the error limit (plant units) defaults to one encoder count.
     kp_values, kd_values : sequence of int, optional
         The grid; log-spaced integers over the card's range by default.
     refine : bool
@@ -169,16 +375,29 @@ def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_ov
     Returns
     -------
     CardSearch
+        :class:`~axislab.InputError` for bad arguments, or a grid whose runs would take more than
+        :data:`MAX_SEARCH_SAMPLES` controller samples in all.
     """
-    reference = np.asarray(reference, dtype=float)
+    reference = _reference(reference)
+    cpu = v.positive("counts_per_unit", counts_per_unit)
+    scale = v.positive("output_scale", output_scale)
+    max_overshoot_percent = v.non_negative("max_overshoot_percent", max_overshoot_percent)
     final = float(reference[-1])
     if final == 0:
         raise InputError("reference[-1]", final, "a non-zero final value (a move)")
     if max_steady_state_error is None:
-        max_steady_state_error = 1.0 / counts_per_unit
-    grid = lambda n: sorted({int(round(v)) for v in np.geomspace(1, MAX_GAIN, n)})  # noqa: E731
-    kps = list(kp_values) if kp_values is not None else grid(14)
-    kds = list(kd_values) if kd_values is not None else [0] + grid(10)
+        max_steady_state_error = 1.0 / cpu
+    max_steady_state_error = v.positive("max_steady_state_error", max_steady_state_error)
+    if not isinstance(refine, bool):
+        raise TypeError(f"refine: expected True or False, not {type(refine).__name__}")
+    grid = lambda n: sorted({int(round(x)) for x in np.geomspace(1, MAX_GAIN, n)})  # noqa: E731
+    kps = _gain_values("kp_values", kp_values) or grid(14)
+    kds = _gain_values("kd_values", kd_values) or [0] + grid(10)
+    runs = len(kps) * len(kds) + (26 if refine else 0)
+    if runs * reference.size > MAX_SEARCH_SAMPLES:
+        raise InputError("len(kp_values) * len(kd_values) * len(reference)", runs * reference.size,
+                         f"at most {MAX_SEARCH_SAMPLES} controller samples in all "
+                         f"({runs} runs of {reference.size} samples asked)")
     rows, seen = [], set()
 
     def run(pairs):
@@ -187,7 +406,7 @@ def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_ov
                 continue
             seen.add((kp, kd))
             f = ServoCardFilter(kp=kp, kd=kd)
-            r = f.simulate(plant, reference, period, counts_per_unit=counts_per_unit, output_scale=output_scale,
+            r = f.simulate(plant, reference, period, counts_per_unit=cpu, output_scale=scale,
                            input_limit=input_limit)
             info = r.step_info(final)
             ok = (r.status == "ok" and info["rise_time"] is not None
@@ -200,6 +419,8 @@ def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_ov
         if good:
             return min(good, key=lambda row: (row[1]["rise_time"], row[0].kp)), True
         finite = [row for row in rows if row[3] == "ok" and row[1]["overshoot_percent"] is not None]
+        if not finite:
+            return rows[0], False
         return min(finite, key=lambda row: (row[1]["overshoot_percent"], abs(row[1]["steady_state_error"]))), False
 
     run(itertools.product(kps, kds))
@@ -210,9 +431,25 @@ def search_pd(plant, reference, period, *, counts_per_unit, output_scale, max_ov
             g = (b.kp, b.kd)[index]
             i = gains.index(g) if g in gains else 0
             lo, hi = gains[max(i - 1, 0)], gains[min(i + 1, len(gains) - 1)]
-            values = sorted({int(round(v)) for v in np.linspace(lo, hi, 13)})
-            run([(v, b.kd) if index == 0 else (b.kp, v) for v in values])
+            values = sorted({int(round(x)) for x in np.linspace(lo, hi, 13)})
+            run([(x, b.kd) if index == 0 else (b.kp, x) for x in values])
     best, feasible = best_row()
     spec = {"max_overshoot_percent": max_overshoot_percent, "max_steady_state_error": max_steady_state_error}
     return CardSearch(best=best[0], feasible=feasible, step=best[1],
-                      candidates=tuple((f.kp, f.kd, ok, st) for f, _, ok, st in rows), spec=spec)
+                      candidates=tuple((f.kp, f.kd, ok, st) for f, _, ok, st in rows), spec=spec,
+                      counts_per_unit=cpu)
+
+
+def _reference(reference):
+    """The move as a finite, non-empty 1-D float array."""
+    try:
+        a = np.asarray(reference, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("reference", reference, "an array of numbers (the move at the card's rate)") from None
+    if a.ndim != 1 or a.size == 0:
+        raise InputError("reference", f"shape {a.shape}", "a non-empty 1-D array")
+    bad = ~np.isfinite(a)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(f"reference[{i}]", float(a[i]), "a finite number")
+    return a

@@ -28,9 +28,10 @@ from axislab.design.sample_rate import (SampleRateError, StateFeedbackGains, _po
                                         difference_coefficients, loop_gain_for_bandwidth, sample_rate_error,
                                         sample_rate_plot, sample_rate_rule, state_feedback_gains)
 from axislab.exceptions import InputError
+from axislab.results import Result, jsonable
 
 __all__ = ["ConstrainedItae", "ItaeOptimum", "CriterionPoint", "CriterionCurve", "NoReversalRow",
-           "ThreeRealRow", "StateFeedbackGains", "REGIONS", "routh_stable", "routh_border",
+           "ThreeRealRow", "BorderTable", "StateFeedbackGains", "REGIONS", "routh_stable", "routh_border",
            "no_reversal_border", "no_reversal_zeta", "three_real_border", "region", "itae",
            "constrained_itae", "unconstrained_itae", "criteria_table", "border_table_no_reversal",
            "border_table_three_real", "ab_chart", "state_feedback_gains", "loop_gain_for_bandwidth",
@@ -38,6 +39,8 @@ __all__ = ["ConstrainedItae", "ItaeOptimum", "CriterionPoint", "CriterionCurve",
            "difference_coefficients"]
 
 REGIONS = ("unstable", "three real roots", "no velocity reversal", "velocity reversal")
+#: Most rows of a border table (Figs 33, 36 have 20).
+MAX_ROWS = 10_000
 
 
 def _ab(A, B):
@@ -343,8 +346,8 @@ def itae(A, B):
     return _ErrorResponse(A, B).itae()
 
 
-@dataclass(frozen=True)
-class ConstrainedItae:
+@dataclass(frozen=True, eq=False)
+class ConstrainedItae(Result):
     """The minimum-ITAE point on the no-velocity-reversal border, ω = 1 (eqs 43-45, Fig 32).
 
     Attributes
@@ -355,17 +358,40 @@ class ConstrainedItae:
         Coefficients of eq 28 (eqs 37-38).
     itae : float
         The minimum ITAE.
+    converged : bool
+        Whether the bounded search met its tolerance.
     """
 
     zeta: float
     A: float
     B: float
     itae: float
+    converged: bool = True
+
+    @property
+    def name(self):
+        """``constrained-itae``."""
+        return "constrained-itae"
+
+    @property
+    def status(self):
+        """``"ok"``, or ``"not_converged"`` if the search ran out of iterations."""
+        return "ok" if self.converged else "not_converged"
 
     @property
     def omega1_ratio(self):
         """``ω1/ω2``, equal to ζ on the border (eq 44)."""
         return self.zeta
+
+    def to_dict(self):
+        """``name``, ``status``, ``zeta``, ``A``, ``B``, ``itae`` (ω = 1)."""
+        return jsonable({"name": self.name, "status": self.status, "zeta": self.zeta, "A": self.A, "B": self.B,
+                         "itae": self.itae})
+
+    def table(self):
+        """One line."""
+        return (f"constrained ITAE (no-velocity-reversal border, ω = 1): ζ = {self.zeta:.4f}, "
+                f"A = {self.A:.4f}, B = {self.B:.4f}, ITAE = {self.itae:.4f}")
 
 
 def constrained_itae():
@@ -389,7 +415,7 @@ def constrained_itae():
     res = minimize_scalar(lambda z: itae(*_border_point(z)), bounds=(0.05, 1.0), method="bounded",
                           options={"xatol": 1e-9})
     z = float(res.x)
-    return ConstrainedItae(z, *map(float, _border_point(z)), float(res.fun))
+    return ConstrainedItae(z, *map(float, _border_point(z)), float(res.fun), bool(res.success))
 
 
 @dataclass(frozen=True)
@@ -436,8 +462,8 @@ def _optima():
     return unconstrained_itae(), constrained_itae()
 
 
-@dataclass(frozen=True)
-class CriterionPoint:
+@dataclass(frozen=True, eq=False)
+class CriterionPoint(Result):
     """One (A, B) choice of the criteria table with its step response at ω = 1.
 
     Attributes
@@ -470,15 +496,62 @@ class CriterionPoint:
     velocity_reverses: bool
     region: str
 
+    @property
+    def status(self):
+        """Always ``"ok"``: a row of the table."""
+        return "ok"
 
-@dataclass(frozen=True)
-class CriterionCurve:
+    def to_dict(self):
+        """``name``, ``A``, ``B``, ``source``, ``roots`` (ω = 1, ``[re, im]``), ``overshoot_percent``,
+        ``settling_time_s`` (2 %, at ω = 1 rad/s: times scale as 1/ω), ``itae``, ``velocity_reverses``,
+        ``region``."""
+        return jsonable({"name": self.name, "kind": "point", "status": self.status, "A": self.A, "B": self.B,
+                         "source": self.source, "roots": list(self.roots), "overshoot_percent": self.overshoot,
+                         "settling_time_s": self.settling_time, "itae": self.itae,
+                         "velocity_reverses": self.velocity_reverses, "region": self.region})
+
+    def table(self):
+        """One row of :func:`criteria_text`."""
+        return criteria_text([self])
+
+
+@dataclass(frozen=True, eq=False)
+class CriterionCurve(Result):
     """A border of the criteria table, given as a function of ``parameter``."""
 
     name: str
     description: str
     function: Callable
     parameter: str
+
+    @property
+    def status(self):
+        """Always ``"ok"``."""
+        return "ok"
+
+    def to_dict(self):
+        """``name``, ``kind`` (``"border"``), ``description``, ``parameter``."""
+        return {"name": self.name, "kind": "border", "status": self.status, "description": self.description,
+                "parameter": self.parameter}
+
+    def table(self):
+        """``name: description``."""
+        return f"{self.name}: {self.description}"
+
+
+CRITERIA_COLUMNS = [("criterion", "name", str), ("A", "A", None), ("B", "B", None), ("source", "source", str),
+                    ("overshoot [%]", "overshoot_percent", None), ("settle 2% [ω=1]", "settling_time_s", None),
+                    ("ITAE", "itae", None), ("region", "region", str)]
+
+
+def criteria_text(points):
+    """The criteria table as text: one row per :class:`CriterionPoint`."""
+    from axislab.tables import general, text_table
+
+    formats = {"A": general(4), "B": general(4), "overshoot_percent": general(3), "settling_time_s": general(4),
+               "itae": general(4)}
+    cols = [(h, k, f or formats[k]) for h, k, f in CRITERIA_COLUMNS]
+    return text_table([p.to_dict() for p in points], cols)
 
 
 def _point(name, A, B, source):
@@ -546,6 +619,50 @@ class ThreeRealRow:
     B: float
 
 
+@dataclass(frozen=True, eq=False)
+class BorderTable(Result):
+    """A border table (Fig 33 or Fig 36) as a result: its rows and a title.
+
+    Examples
+    --------
+    >>> t = BorderTable("no-reversal-border", "Fig 33", tuple(border_table_no_reversal(2)))
+    >>> t.to_dict()["rows"][1]
+    {'A': 3.0, 'B': 3.0, 'zeta': 1.0}
+    """
+
+    name: str
+    title: str
+    rows: tuple
+
+    @property
+    def status(self):
+        """Always ``"ok"``."""
+        return "ok"
+
+    def to_dict(self):
+        """``name``, ``title``, ``status`` and ``rows`` (``A``, ``B``, ``zeta`` or ``ratio``, ``A``, ``B``)."""
+        import dataclasses
+
+        return jsonable({"name": self.name, "title": self.title, "status": self.status,
+                         "rows": [dataclasses.asdict(r) for r in self.rows]})
+
+    def table(self):
+        """The title and the rows to 7 significant figures, as the thesis prints them."""
+        import dataclasses
+
+        from axislab.tables import general, text_table
+
+        rows = [dataclasses.asdict(r) for r in self.rows]
+        keys = list(rows[0]) if rows else []
+        return f"{self.title}\n" + text_table(rows, [(k, k, general(7)) for k in keys], left=0)
+
+
+def _row_count(n, least=1):
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not least <= n <= MAX_ROWS:
+        raise InputError("n", n, f"an integer in {least}..{MAX_ROWS}")
+    return int(n)
+
+
 def border_table_no_reversal(n=20):
     """Fig 33: ``A = 3k/n`` (0.15 k for n = 20), k = 1..n, along the no-reversal border.
 
@@ -563,7 +680,7 @@ def border_table_no_reversal(n=20):
     >>> border_table_no_reversal()[0]
     NoReversalRow(A=0.15, B=20.005, zeta=0.01118033988749895)
     """
-    n = int(v.positive("n", n))
+    n = _row_count(n)
     return [NoReversalRow(a, float(no_reversal_border(a)), float(no_reversal_zeta(a)))
             for a in (3.0 * k / n for k in range(1, n + 1))]
 
@@ -588,9 +705,7 @@ def border_table_three_real(n=20, max_ratio=30.0):
     >>> round(r.ratio, 5), round(r.A, 6), round(r.B, 6)
     (28.47368, 9.979537, 6.214477)
     """
-    n = int(v.positive("n", n))
-    if n < 2:
-        raise InputError("n", n, "an integer >= 2")
+    n = _row_count(n, 2)
     top = v.positive("max_ratio", max_ratio)
     out = []
     for k in range(n):
