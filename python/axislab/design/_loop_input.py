@@ -11,6 +11,9 @@ import numpy as np
 from axislab import _validate as v
 from axislab.exceptions import InputError
 
+#: Most points of a design's frequency grid (400 per decade over 500 decades).
+MAX_GRID = 200_000
+
 
 def wrap(deg):
     """Angle(s) in degrees into (-180, 180].
@@ -127,9 +130,10 @@ def grid(sys, wc=math.nan, decades=2, per_decade=400):
     (0.01, 100.0)
     """
     roots = np.abs(np.concatenate([sys.poles(), sys.zeros()]))
-    roots = roots[roots > 0]
+    roots = roots[(roots > 0) & np.isfinite(roots)]
     lo, hi = (roots.min(), roots.max()) if roots.size else (1.0, 1.0)
     if math.isfinite(wc) and wc > 0:
         lo, hi = min(lo, wc), max(hi, wc)
-    lo, hi = lo / 10.0**decades, hi * 10.0**decades
-    return np.geomspace(lo, hi, int(np.log10(hi / lo) * per_decade) + 2)
+    # In decades, so that roots near the ends of the float range cannot overflow; at most MAX_GRID points.
+    lo, hi = max(math.log10(lo) - decades, -300.0), min(math.log10(hi) + decades, 300.0)
+    return np.logspace(lo, hi, min(int((hi - lo) * per_decade) + 2, MAX_GRID))

@@ -551,9 +551,16 @@ def _mapped_roots(zs, ps, method, T, prewarp):
 
 def _realisation(system, num, den):
     """A state space of a SISO system, balanced (powers of two, exact) so that its pencil is well scaled."""
-    import scipy.linalg
+    import warnings
 
-    ss = system if isinstance(system, control.StateSpace) else control.ss(control.tf(num, den))
+    import scipy.linalg
+    import scipy.signal
+
+    with warnings.catch_warnings():
+        # scipy's tf2ss warns of "badly conditioned" coefficients of widely spread size: the balancing
+        # below is what deals with them.
+        warnings.simplefilter("ignore", scipy.signal.BadCoefficients)
+        ss = system if isinstance(system, control.StateSpace) else control.ss(control.tf(num, den))
     A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
     n = A.shape[0] if A.size else 0
     if n == 0:
@@ -693,7 +700,12 @@ def discretize(system, period, method, *, prewarp=None, label="system"):
     if method == "zoh":
         # The coefficients from the factored form: those of control.sample_system carry ~1e-8 relative
         # error in eq 3.9's numerator (they come from a polynomial of the state space); these ~1e-15.
-        zeros, gain = _zoh_zeros_gain(*_realisation(system, num, den), T, ps)
+        try:
+            with np.errstate(all="ignore"):
+                zeros, gain = _zoh_zeros_gain(*_realisation(system, num, den), T, ps)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            raise InputError("period", period, "a period for which the ZOH equivalent is finite (e^{AT} "
+                             "overflows)") from None
         poles = _pole_images(ps, "zoh", T)
         nz, dz = _trim(gain * np.real(np.poly(zeros))), _trim(np.real(np.poly(poles)))
     elif method == "matched":
@@ -710,5 +722,8 @@ def discretize(system, period, method, *, prewarp=None, label="system"):
         gain = float(nz[0] / dz[0])
     if not np.any(nz):
         zeros, gain = np.zeros(0), 0.0
+    if not all(np.all(np.isfinite(a)) for a in (nz, dz, poles, zeros)) or not math.isfinite(gain):
+        raise InputError("period", period, "a period for which the discrete equivalent is finite (e^{pT} of the "
+                         f"fastest pole, |p| = {np.max(np.abs(ps), initial=0.0):.3g} rad/s, overflows)")
     return Discretisation(system, control.tf(nz, dz, T), method, T, prewarp, _tidy(poles), _tidy(zeros), gain,
                           ps, label)

@@ -202,14 +202,36 @@ def _s(z):
     return f"{z.real:.4g}±{abs(z.imag):.4g}j" if abs(z.imag) > 1e-9 * abs(z) else f"{z.real:.4g}"
 
 
-def _assess(kind, P, C, spec, parameters, warns, *, infeasible=False):
-    """Measure ``C`` on ``P`` with python-control and judge it against ``spec``."""
+def _measure(L, source):
+    """``T``, the margins and every gain crossover of the loop ``L``; an argument that leaves python-control
+    nothing finite to measure (a gain of 1e300, a crossover where the plant's gain underflows) is refused
+    as ``source = (key, value)``."""
+    key, value = source
+    num, den = (np.asarray(a[0][0], float) for a in (L.num, L.den))
+    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den)) and np.any(num)):
+        raise InputError(key, value, "a value whose loop with the plant has finite, nonzero coefficients")
+    try:
+        with np.errstate(all="ignore"):
+            T = control.feedback(L, 1)
+            gm, pm, wpc, wgc = (float(x) for x in control.margin(L))
+            every_wgc = np.asarray(control.stability_margins(L, returnall=True)[4], float)
+            if not np.all(np.isfinite(np.asarray(T.den[0][0], float))):
+                raise ValueError("closed loop with non-finite coefficients")
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as e:
+        raise InputError(key, value, f"a value whose loop python-control can measure ({e})") from None
+    return T, gm, pm, wpc, wgc, every_wgc
+
+
+def _assess(kind, P, C, spec, parameters, warns, *, infeasible=False, source=None):
+    """Measure ``C`` on ``P`` with python-control and judge it against ``spec``; ``source`` is the
+    ``(key, value)`` to blame if the loop cannot be measured."""
     warns = list(warns)
-    C = C if isinstance(C, control.TransferFunction) else control.tf([float(C)], [1.0])
+    if not isinstance(C, control.TransferFunction):
+        if not math.isfinite(float(C)):
+            raise InputError(*(source or ("compensator", C)), "a value giving a finite gain")
+        C = control.tf([float(C)], [1.0])
     L = C * P  # unity feedback, eq 3.1
-    T = control.feedback(L, 1)
-    gm, pm, wpc, wgc = (float(x) for x in control.margin(L))
-    every_wgc = np.asarray(control.stability_margins(L, returnall=True)[4], float)
+    T, gm, pm, wpc, wgc, every_wgc = _measure(L, source or ("compensator", C))
     feasible = not infeasible
     if not is_stable(T):
         feasible = False
@@ -273,7 +295,7 @@ def evaluate(plant, compensator, *, kind="lead-lag", spec=None, parameters=None)
     for key in ("crossover", "phase_margin_deg"):
         if key in spec:
             spec[key] = v.positive(f"spec.{key}", spec[key])
-    return _assess(kind, P, compensator, spec, dict(parameters or {}), warns)
+    return _assess(kind, P, compensator, spec, dict(parameters or {}), warns, source=("compensator", compensator))
 
 
 def proportional_for_phase_margin(plant, phase_margin_deg):
@@ -324,7 +346,7 @@ def proportional_for_phase_margin(plant, phase_margin_deg):
                      f"{w1:.4g} rad/s), so every gain keeps {pm:g}°; returned the gain for crossover there")
     gain = 1.0 / abs(P(1j * w1))
     return _assess("proportional", P, gain, {"phase_margin_deg": pm}, {"gain": gain}, warns,
-                   infeasible=infeasible)
+                   infeasible=infeasible, source=("plant", "its gain at the crossover for this margin"))
 
 
 def _lead_stage(P, wc, phi, max_alpha):
@@ -393,13 +415,13 @@ def lead(plant, crossover, phase_margin_deg, *, max_alpha=20, safety_deg=0.5):
         gain = 1.0 / abs(P(1j * wc))
         warns.append(f"no lead needed: the plant already has {pm + safety - phi:.2f}° of phase margin at "
                      f"{wc:g} rad/s; returned the proportional gain {gain:.4g}")
-        return _assess("proportional", P, gain, spec, {"gain": gain}, warns)
+        return _assess("proportional", P, gain, spec, {"gain": gain}, warns, source=("crossover", crossover))
     alpha, tau, gain, shape, short = _lead_stage(P, wc, phi, max_alpha)
     if short > 0:
         warns.append(_shortfall_warning(phi, short, max_alpha))
     return _assess("lead", P, gain * shape, spec,
                    {"gain": gain, "alpha": alpha, "tau": tau, "phase_lead_deg": phi - short}, warns,
-                   infeasible=short > 0)
+                   infeasible=short > 0, source=("crossover", crossover))
 
 
 def _base(P, base_compensator):
@@ -413,14 +435,14 @@ def _base(P, base_compensator):
     else:
         k = v.positive("base_compensator", base_compensator)
         C, params, spec = control.tf([k], [1.0]), {"gain": k}, {}
-    _, pm, _, wc = (float(x) for x in control.margin(C * P))
+    _, _, pm, _, wc, _ = _measure(C * P, ("base_compensator", base_compensator))
     if not math.isfinite(wc):
         raise InputError("base_compensator", "a loop without gain crossover",
                          "a compensator whose loop with the plant crosses |L| = 1")
     return C, params, spec, pm, wc
 
 
-def _add_stage(kind, plant, base_compensator, make_stage, names):
+def _add_stage(kind, plant, base_compensator, make_stage, names, stage_key="zero_fraction"):
     P, warns = siso_plant(plant)
     C0, params, base_spec, pm0, wc = _base(P, base_compensator)
     shape, extra = make_stage(wc)
@@ -429,7 +451,8 @@ def _add_stage(kind, plant, base_compensator, make_stage, names):
     spec = {"crossover": wc}
     if base_spec.get("phase_margin_deg") is not None:
         spec["phase_margin_deg"] = base_spec["phase_margin_deg"]
-    design = _assess(kind, P, k * shape * C0, spec, {**params, names[0]: k, **extra}, warns)
+    design = _assess(kind, P, k * shape * C0, spec, {**params, names[0]: k, **extra}, warns,
+                     source=(stage_key, "the stage it asks for"))
     loss = pm0 - design.phase_margin_deg
     note = f"the {kind} stage costs {loss:.2f}° of phase margin at {wc:.4g} rad/s ({pm0:.2f}° -> " \
            f"{design.phase_margin_deg:.2f}°)"
@@ -469,7 +492,7 @@ def lag(plant, base_compensator, *, ratio=10, zero_fraction=0.1):
         tau = 1.0 / (zf * wc)
         return control.tf([tau, 1.0], [beta * tau, 1.0]), {"tau_lag": tau, "beta": beta}
 
-    return _add_stage("lag", plant, base_compensator, stage, ("ki",))
+    return _add_stage("lag", plant, base_compensator, stage, ("ki",), "ratio")
 
 
 def pi(plant, base_compensator, *, zero_fraction=0.1):
@@ -569,4 +592,5 @@ def lead_lag(plant, crossover, phase_margin_deg, *, zero_fraction=0.1, max_alpha
     if short > 0:
         warns.append(_shortfall_warning(phi, short, max_alpha))
     return _assess("lead-lag", P, kd * ki * lead_shape * pi_shape, spec,
-                   {"kd": kd, **params, "ki": ki, "tau_i": tau_i}, warns, infeasible=short > 0)
+                   {"kd": kd, **params, "ki": ki, "tau_i": tau_i}, warns, infeasible=short > 0,
+                   source=("crossover", crossover))

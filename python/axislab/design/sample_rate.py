@@ -37,6 +37,10 @@ __all__ = ["StateFeedbackGains", "state_feedback_gains", "loop_gain_for_bandwidt
            "SampleRateRule"]
 
 
+#: Largest ``ωτ`` [rad] evaluated: a signal sampled this coarsely has 1e-6 samples per cycle.
+MAX_OMEGA_TAU = 2 * np.pi * 1e6
+
+
 def _positive_array(key, value):
     """``value`` as a float or float array, every element finite and > 0, else InputError."""
     if np.ndim(value) == 0:
@@ -102,7 +106,7 @@ def sample_rate_error(omega_tau):
     Raises
     ------
     InputError
-        If any ``omega_tau`` is not finite and > 0.
+        If any ``omega_tau`` is not finite and > 0, or above :data:`MAX_OMEGA_TAU`.
 
     Examples
     --------
@@ -115,6 +119,9 @@ def sample_rate_error(omega_tau):
     0.312
     """
     th = _positive_array("omega_tau", omega_tau)
+    if np.any(np.asarray(th) > MAX_OMEGA_TAU):
+        raise InputError("omega_tau", float(np.max(th)), f"at most {MAX_OMEGA_TAU:g} rad per sample "
+                         "(beyond, θ² leaves the float range)")
     # Half-angle forms of the same expressions: 1 - cos θ = 2 sin²(θ/2) and
     # -cos 2θ + 2 cos θ - 1 = 4 sin²(θ/2) cos θ avoid the cancellation that leaves the printed forms
     # with pure rounding noise at 10⁶ samples per cycle.

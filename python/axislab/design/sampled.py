@@ -35,8 +35,10 @@ def card_controller(kp, ki, kd, lim, counts_per_unit, output_scale):
 
 def feedback_controller(gain, kv, ka, period):
     """Controller spec of ``u = K (r - f)`` with ``f`` from eq ii3 of Pasch 1984 appendix ii."""
-    return {**_EMPTY, "kind": "feedback", "gain": float(gain), "kv": float(kv), "ka": float(ka),
-            "period": float(period)}
+    from axislab._validate import finite
+
+    return {**_EMPTY, "kind": "feedback", "gain": finite("gain", gain), "kv": finite("kv", kv),
+            "ka": finite("ka", ka), "period": positive("period", period)}
 
 
 def filter_controller(compensator):
@@ -53,19 +55,30 @@ def filter_controller(compensator):
 
 
 def zoh_matrices(plant, step):
-    """Row-major ``(A, B, C, D)`` of ``plant`` discretised by ZOH at ``step`` seconds (eq 3.8)."""
-    if not isinstance(plant, (control.TransferFunction, control.StateSpace)) or plant.ninputs != 1 \
-            or plant.noutputs != 1:
-        raise InputError("plant", plant, "a SISO python-control TransferFunction or StateSpace")
-    if not plant.isctime(strict=True):
-        raise InputError("plant", plant, "a continuous-time system")
+    """Row-major ``(A, B, C, D)`` of ``plant`` discretised by ZOH at ``step`` seconds (eq 3.8).
+
+    A static gain (no states) is accepted: its ``A`` is 0 × 0.
+    """
+    if not isinstance(plant, (control.TransferFunction, control.StateSpace)):
+        raise InputError("plant", type(plant).__name__, "a SISO python-control TransferFunction or StateSpace")
+    if plant.ninputs != 1 or plant.noutputs != 1:
+        raise InputError("plant", f"{plant.noutputs}x{plant.ninputs} system", "a SISO system")
+    if plant.isdtime(strict=True):
+        raise InputError("plant", f"dt = {plant.dt}", "a continuous-time system")
+    step = positive("step", step)
     if isinstance(plant, control.TransferFunction):
         num, den = np.trim_zeros(plant.num[0][0], "f"), np.trim_zeros(plant.den[0][0], "f")
+        if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))) or not den.size:
+            raise InputError("plant", f"num {num.tolist()}, den {den.tolist()}", "finite coefficients, a nonzero "
+                             "denominator")
         if len(num) > len(den):
-            raise InputError("plant", plant, "a proper transfer function (no more zeros than poles)")
+            raise InputError("plant", f"{len(num) - 1} zeros, {len(den) - 1} poles",
+                             "a proper transfer function (no more zeros than poles)")
     ss = control.ss(plant)
     if not np.all(np.isfinite(ss.A)) or not np.all(np.isfinite(ss.B)):
-        raise InputError("plant", plant, "finite coefficients")
+        raise InputError("plant", "non-finite state-space matrices", "finite coefficients")
+    if ss.nstates == 0:
+        return (np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(np.asarray(ss.D).ravel()[0]))
     d = control.sample_system(ss, step, "zoh")
     return (np.ascontiguousarray(d.A, dtype=float), np.asarray(d.B, float).ravel(),
             np.asarray(d.C, float).ravel(), float(np.asarray(d.D).ravel()[0]))
@@ -85,7 +98,12 @@ def step_info(time, output, final, settling=0.02):
     >>> round(info["rise_time"], 2), info["overshoot_percent"], round(info["settling_time"], 2)
     (2.2, 0.0, 3.92)
     """
+    from axislab._validate import finite
+
+    final = finite("final", final)
     y, t = np.asarray(output, float), np.asarray(time, float)
+    if y.ndim != 1 or t.shape != y.shape:
+        raise InputError("output", f"shape {y.shape}", f"a 1-D array shaped like time {t.shape}")
     if final == 0 or len(y) < 2:
         return {"rise_time": None, "overshoot_percent": None, "settling_time": None, "steady_state_error": None}
     s = y / final

@@ -97,6 +97,7 @@ class ServoCardFilter:
         >>> ServoCardFilter(kp=0, ki=256, lim=2).tf(1e-4).num[0][0].tolist()   # 1 + z^-1 + z^-2
         [1.0, 1.0, 1.0]
         """
+        period = v.positive("period", period)
         # Coefficients of z^-m, m = 0..N; multiplied through by z^N they are the numerator in z.
         n = max(1, self.lim if self.ki else 1)
         c = np.zeros(n + 1)
@@ -127,7 +128,8 @@ class ServoCardFilter:
 
     def controller(self, counts_per_unit, output_scale):
         """The core's controller spec for :func:`axislab.design.sampled.run_loop`."""
-        return sampled.card_controller(self.kp, self.ki, self.kd, self.lim, counts_per_unit, output_scale)
+        return sampled.card_controller(self.kp, self.ki, self.kd, self.lim, v.positive("counts_per_unit",
+                                       counts_per_unit), v.positive("output_scale", output_scale))
 
     def simulate(self, plant, reference, period, *, counts_per_unit, output_scale, substeps=1,
                  input_limit=None):

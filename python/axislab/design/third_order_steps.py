@@ -108,7 +108,7 @@ class ThirdOrderLoop:
                              f"({samples * self.substeps:.3g} asked at period {period:g} s, substeps {self.substeps})")
         n = max(2, int(round(samples)))
         return sampled.run_discrete(self._matrices(period), sampled.feedback_controller(K, kv, ka, period),
-                                    np.full(n, float(size)), period, substeps=self.substeps,
+                                    np.full(n, finite("size", size)), period, substeps=self.substeps,
                                     input_limit=self.input_limit, resolution=self.resolution)
 
     def _matrices(self, period):
