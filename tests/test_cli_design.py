@@ -165,7 +165,8 @@ def test_identify_json_is_identify_report_and_recovers_eq_2_18(capsys, tmp_path)
         assert np.min(np.abs(zeros - z)) / abs(z) < 0.05
     assert fit["gain"] == pytest.approx(7, rel=0.05)
     assert fit["orders"] == {"real_poles": 1, "complex_poles": 1, "real_zeros": 0, "complex_zeros": 1,
-                             "integrators": 0, "delay": False}
+                             "integrators": 0}
+    assert fit["delay_s"] is None                                   # none asked for
     assert (tmp_path / "fit" / "fit.png").exists()
 
 

@@ -334,7 +334,8 @@ class FrequencyResponseFit(Result):
 
     def to_dict(self):
         """``name``, ``status``, ``gain``, ``poles_rad_s``, ``zeros_rad_s`` (complex as ``[re, im]``; those at
-        s = 0 first), ``integrators``, ``delay_s``, ``orders``, ``numerator``, ``denominator`` (of ``tf``,
+        s = 0 first), ``integrators``, ``delay_s`` (null when no delay was fitted), ``orders`` (the counts
+        asked for), ``numerator``, ``denominator`` (of ``tf``,
         highest power of s first), ``points``, ``frequency_min_rad_s``, ``frequency_max_rad_s``,
         ``rms_magnitude_db``, ``rms_phase_deg``, ``cost``, ``success``, ``message``, ``warnings``.
 
@@ -354,8 +355,9 @@ class FrequencyResponseFit(Result):
 
         return jsonable({
             "name": self.name, "status": self.status, "gain": self.gain, "poles_rad_s": roots(self.poles),
-            "zeros_rad_s": roots(self.zeros), "integrators": self.integrators, "delay_s": self.delay,
-            "orders": dict(self.orders),
+            "zeros_rad_s": roots(self.zeros), "integrators": self.integrators,
+            "delay_s": self.delay if self.orders.get("delay", True) else None,
+            "orders": {k: x for k, x in self.orders.items() if k != "delay"},
             "numerator": np.atleast_1d(np.asarray(self.tf.num[0][0], float)).tolist(),
             "denominator": np.atleast_1d(np.asarray(self.tf.den[0][0], float)).tolist(),
             "points": int(self.frequency.size), "frequency_min_rad_s": float(self.frequency[0]),

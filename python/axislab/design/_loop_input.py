@@ -77,6 +77,27 @@ def siso_plant(plant):
     return control.tf(num, den), warns
 
 
+def crossover(P, value):
+    """``crossover`` as a float > 0 at which the plant's gain ``|P(jω)|`` is finite and nonzero.
+
+    Examples
+    --------
+    >>> import control
+    >>> crossover(control.tf([1], [1, 1]), 3)
+    3.0
+    """
+    import warnings
+
+    wc = v.positive("crossover", value)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        g = abs(complex(P(1j * wc)))
+    if not (math.isfinite(g) and g > 0 and math.isfinite(1.0 / g)):
+        raise InputError("crossover", value, f"a frequency at which the plant's gain is finite and nonzero "
+                         f"(|P(jω)| = {g:.3g} there)")
+    return wc
+
+
 def phase_margin(value):
     """``phase_margin_deg`` as a float in (0, 180).
 

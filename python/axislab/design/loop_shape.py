@@ -21,7 +21,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from axislab import _validate as v
-from axislab.design._loop_input import above_one, fraction, grid, phase, phase_margin, siso_plant, wrap
+from axislab.design._loop_input import (above_one, fraction, grid, phase, phase_margin, siso_plant, wrap,
+                                       crossover as crossover_frequency)
 from axislab.design import loop_plots
 from axislab.design.step_metrics import StepMetrics, find_doublets, is_stable, step_metrics
 from axislab.exceptions import InputError
@@ -405,7 +406,7 @@ def lead(plant, crossover, phase_margin_deg, *, max_alpha=20, safety_deg=0.5):
     (True, 3.0, 60.5, 1.428)
     """
     P, warns = siso_plant(plant)
-    wc = v.positive("crossover", crossover)
+    wc = crossover_frequency(P, crossover)
     pm = phase_margin(phase_margin_deg)
     max_alpha = above_one("max_alpha", max_alpha)
     safety = v.non_negative("safety_deg", safety_deg)
@@ -563,7 +564,7 @@ def lead_lag(plant, crossover, phase_margin_deg, *, zero_fraction=0.1, max_alpha
     (True, 3.0, 60.5, True)
     """
     P, warns = siso_plant(plant)
-    wc = v.positive("crossover", crossover)
+    wc = crossover_frequency(P, crossover)
     pm = phase_margin(phase_margin_deg)
     zf = fraction("zero_fraction", zero_fraction)
     max_alpha = above_one("max_alpha", max_alpha)

@@ -38,9 +38,17 @@ OUTPUT_LIMIT = 32767
 MAX_SEARCH_SAMPLES = 100_000_000
 
 
+def _whole(value, top):
+    """Whether ``value`` is a whole number in 0..top (a bool, a string, 10**400 or NaN is not)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return False
+    if isinstance(value, numbers.Integral):
+        return 0 <= value <= top
+    return math.isfinite(value) and float(value).is_integer() and 0 <= value <= top
+
+
 def _gain(key, value):
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) \
-        and float(value).is_integer() and 0 <= value <= MAX_GAIN
+    ok = _whole(value, MAX_GAIN)
     if not ok:
         raise InputError(key, value, f"an integer in 0..{MAX_GAIN} (the card's gains are integers)")
     return int(value)
@@ -73,8 +81,7 @@ class ServoCardFilter:
         for k in ("kp", "ki", "kd"):
             object.__setattr__(self, k, _gain(k, getattr(self, k)))
         lim = self.lim
-        if not (isinstance(lim, numbers.Real) and not isinstance(lim, bool) and math.isfinite(lim)
-                and float(lim).is_integer() and 0 <= lim <= 32767):
+        if not _whole(lim, 32767):
             raise InputError("lim", lim, "an integer in 0..32767")
         object.__setattr__(self, "lim", int(lim))
 

@@ -503,12 +503,12 @@ class CriterionPoint(Result):
 
     def to_dict(self):
         """``name``, ``A``, ``B``, ``source``, ``roots`` (ω = 1, ``[re, im]``), ``overshoot_percent``,
-        ``settling_time_s`` (2 %, at ω = 1 rad/s: times scale as 1/ω), ``itae``, ``velocity_reverses``,
-        ``region``."""
+        ``settling_time_s`` (2 %, at ω = 1 rad/s: times scale as 1/ω), ``itae``, ``reverses`` (whether the
+        velocity of a step, the impulse response, changes sign) and ``region``."""
         return jsonable({"name": self.name, "kind": "point", "status": self.status, "A": self.A, "B": self.B,
                          "source": self.source, "roots": list(self.roots), "overshoot_percent": self.overshoot,
                          "settling_time_s": self.settling_time, "itae": self.itae,
-                         "velocity_reverses": self.velocity_reverses, "region": self.region})
+                         "reverses": self.velocity_reverses, "region": self.region})
 
     def table(self):
         """One row of :func:`criteria_text`."""
