@@ -147,7 +147,7 @@ def test_third_order_json_is_third_order_report_with_plots_and_series(tmp_path, 
     assert sorted(p.name for p in series.glob("*.csv")) == ["family-no-reversal.csv", "family-sample-period.csv",
                                                            "family-three-real.csv"]
     header = (series / "family-sample-period.csv").read_text().splitlines()[0]
-    assert header == "time_s,member,position_counts,command"
+    assert header == "time_s,member,position_counts,command_counts"
     assert not list(tmp_path.glob(".axislab-*"))
 
 

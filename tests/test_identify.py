@@ -57,14 +57,22 @@ def fit_2_18(seed, w=BAND, **kw):
     return fit_frequency_response(w, m, ph, **SHAPE_2_18, **kw)
 
 
+# Tolerances. With the brief's noise (2 % / 1° on 200 points) the roots' standard errors are 0.1-0.3 %
+# (docs/identify.md: 0.12 % for the real pole below the band, less for the others): 3 % is ten of them, for
+# any seed. Noise-free data are recovered to the least squares' stopping tolerance (xtol = ftol = 1e-8 in
+# the log parameters: ~1e-8 relative): 1e-6. The same problem posed twice runs the same arithmetic.
+
+
 def test_eq_2_18_recovered_within_3_percent():
     fit = fit_2_18(seed=0)
     assert fit.success
     assert worst_relative(fit.poles, POLES_2_18) < 0.03     # eq 2.18: -3, -55 ± 260j
     assert worst_relative(fit.zeros, ZEROS_2_18) < 0.03     # eq 2.18: -30 ± 100j
     assert fit.gain == pytest.approx(GAIN_2_18, rel=0.03)   # eq 2.18: 7
-    # the residuals are the noise put in: 2 % ≈ 0.17 dB, 1°
+    # the residuals are the noise put in: 2 % ≈ 0.17 dB, 1°; an rms of 200 draws varies by ~1/√200 = 7 %
+    # of itself, so these ranges are five of those
     assert 0.1 < fit.rms_magnitude_db < 0.25 and 0.7 < fit.rms_phase_deg < 1.3
+    assert fit.status == "ok" and fit.warnings == ()
     assert fit.delay == 0.0 and fit.integrators == 0
 
 
@@ -81,6 +89,8 @@ def test_phase_off_by_whole_turns_fits_the_same():
     turns = np.random.default_rng(9).integers(-2, 3, BAND.size) * 360.0
     plain = fit_frequency_response(BAND, m, ph, **SHAPE_2_18)
     shifted = fit_frequency_response(BAND, m, ph + turns, **SHAPE_2_18)
+    # The wrap takes the turns out up to the rounding of k·2π (~1e-15 rad), so the optimiser may take a
+    # slightly different path to the same optimum: within its xtol = 1e-8, checked to 1e-6.
     np.testing.assert_allclose(shifted.poles, plain.poles, rtol=1e-6)
     np.testing.assert_allclose(shifted.residuals["phase_deg"], plain.residuals["phase_deg"], atol=1e-6)
 
@@ -123,7 +133,7 @@ def test_differentiator_eq_2_17_shape():
     fit = fit_frequency_response(BAND, abs(h), np.angle(h, deg=True), real_poles=2, complex_poles=1,
                                  real_zeros=0, complex_zeros=1, integrators=-1)
     assert fit.zeros[0] == 0
-    assert worst_relative(fit.poles, poles) < 1e-6             # eq 2.24
+    assert worst_relative(fit.poles, poles) < 1e-6             # eq 2.24, noise-free: the stopping tolerance
     assert worst_relative(fit.zeros[1:], ZEROS_2_18) < 1e-6    # eq 2.24
 
 
@@ -142,9 +152,11 @@ def test_zero_weight_ignores_an_outlier():
     weights[50] = 0
     clean = fit_2_18(seed=0)
     fit = fit_frequency_response(BAND, m, ph, **SHAPE_2_18, weights=weights)
+    # One noisy point of 200 left out moves the roots by ~1/200 of the noise's effect (0.1-0.3 %): 1 %.
     np.testing.assert_allclose(fit.poles, clean.poles, rtol=0.01)
     split = fit_frequency_response(BAND, m, ph, **SHAPE_2_18, weights=np.vstack([weights, weights]))
-    np.testing.assert_allclose(split.poles, fit.poles, rtol=1e-6)
+    # The same weights on magnitude and phase: the same arithmetic as one row.
+    np.testing.assert_array_equal(split.poles, fit.poles)
 
 
 def test_initial_guess_from_a_mapping_and_from_a_fit():
@@ -152,9 +164,11 @@ def test_initial_guess_from_a_mapping_and_from_a_fit():
     m, ph = first.magnitude, first.phase
     guess = {"poles": [-5, -40 + 200j, -40 - 200j], "zeros": [-20 + 80j, -20 - 80j]}
     again = fit_frequency_response(BAND, m, ph, **SHAPE_2_18, initial=guess)
+    # Another start, the same optimum: ftol = 1e-8 on the cost fixes the roots in its flattest direction (the
+    # real pole below the band) to ~1e-5: 1e-4.
     np.testing.assert_allclose(again.poles, first.poles, rtol=1e-4)
     refit = fit_frequency_response(BAND, m, ph, **SHAPE_2_18, initial=first)
-    np.testing.assert_allclose(refit.gain, first.gain, rtol=1e-6)
+    np.testing.assert_allclose(refit.gain, first.gain, rtol=1e-6)    # started at the optimum: xtol
     with pytest.raises(InputError, match="initial.poles"):
         fit_frequency_response(BAND, m, ph, **SHAPE_2_18, initial={"poles": [-5], "zeros": guess["zeros"]})
 
@@ -162,7 +176,8 @@ def test_initial_guess_from_a_mapping_and_from_a_fit():
 def test_fit_result_is_consistent():
     fit = fit_2_18(seed=0)
     assert isinstance(fit, FrequencyResponseFit)
-    # the TransferFunction, the response method and the residuals agree
+    # the TransferFunction (coefficients from np.poly of the roots: their rounding amplified by at most
+    # ~1e5 where |H| is small against its terms) and the factored response agree to 1e-9
     np.testing.assert_allclose(fit.tf(1j * BAND), fit.response(BAND), rtol=1e-9)
     resid = np.log(abs(fit.response(BAND))) - np.log(fit.magnitude)
     np.testing.assert_allclose(fit.residuals["log_magnitude"], resid, atol=1e-12)
@@ -197,7 +212,7 @@ def known_part_2_24():
 
 def test_alpha_0_245_from_eq_2_23():
     alpha = pole_from_steady_state_error(known_part_2_24(), 4, 0.1453)
-    assert alpha == pytest.approx(0.245, rel=0.005)                                  # eq 2.24: 0.245
+    assert alpha == pytest.approx(0.245, abs=5e-4)                   # eq 2.24's 0.245: 0.24488, to 3 figures
     assert alpha == pytest.approx(76300 * 4 * 0.1453 / (211875 * (1 - 0.1453)), rel=1e-12)  # eq 2.23
 
 
@@ -209,6 +224,8 @@ def test_alpha_recovered_from_python_controls_closed_loop(alpha, gain):
     assume(np.all(control.poles(loop).real < 0))
     error = float(np.real(control.dcgain(loop)))                               # eq 2.21
     assume(1e-6 < error < 1 - 1e-6)
+    # α = K P(0) ε/(1 - ε): 1 - ε loses at most log10(1e6) digits, and ε comes from dcgain's N(0)/D(0) of
+    # coefficients accurate to ~1e-15: ~1e-9 at worst; rel 1e-6.
     assert pole_from_steady_state_error(known, gain, error) == pytest.approx(alpha, rel=1e-6)
 
 

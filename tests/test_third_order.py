@@ -78,9 +78,9 @@ def constrained():
 def test_constrained_itae_matches_the_corrected_thesis_value(constrained):
     # Fig 32 / table: thesis ζ ≈ 0.575, (2.07, 2.40); recomputed (README errata) ζ ≈ 0.57, (2.06, 2.40).
     r = constrained
-    assert 0.55 <= r.zeta <= 0.60
-    assert r.A == pytest.approx(2.06, abs=0.02)
-    assert r.B == pytest.approx(2.40, abs=0.02)
+    assert 0.55 <= r.zeta <= 0.60                       # the thesis's reading of Fig 32's coarse sweep
+    assert r.A == pytest.approx(2.06, abs=0.005)        # 2.0598 and 2.3993: the errata's 3 figures
+    assert r.B == pytest.approx(2.40, abs=0.005)
     assert r.omega1_ratio == r.zeta
     assert (r.A, r.B) == pytest.approx((3 * r.zeta ** (2 / 3), (1 + 2 * r.zeta**2) / r.zeta ** (2 / 3)),
                                        rel=1e-12)  # eqs 37-38 with ω1* = ζ
@@ -97,9 +97,12 @@ def test_constrained_itae_closed_form(constrained):
     # Along the border (eq 39) the step never overshoots, so ITAE = ∫ t e dt = -E'(0) = B² - A with
     # E(s) = (s² + As + B)/(s³ + As² + Bs + 1). d/dζ of (1 + 2ζ²)²ζ^{-4/3} - 3ζ^{2/3} = 0 gives
     # 16ζ⁴ + ζ² - 2 = 0: ζ² = (√129 - 1)/32. ζ is then stable to far better than 1e-3.
+    # How well the minimiser is determined: the ITAE is computed to ~2e-15 and is flat at its minimum
+    # (d²ITAE/dζ² = 32), so ζ is fixed to √(2·2e-15/32) ≈ 1e-8, and Brent stops within xatol = 1e-9
+    # (measured 1e-10): abs 1e-7. On the border ITAE = B² - A to rounding.
     zeta = math.sqrt((math.sqrt(129) - 1) / 32)
-    assert constrained.zeta == pytest.approx(zeta, abs=1e-6)
-    assert constrained.itae == pytest.approx(constrained.B**2 - constrained.A, rel=1e-9)
+    assert constrained.zeta == pytest.approx(zeta, abs=1e-7)
+    assert constrained.itae == pytest.approx(constrained.B**2 - constrained.A, rel=1e-12)
 
 
 def test_itae_against_direct_quadrature():
@@ -108,7 +111,9 @@ def test_itae_against_direct_quadrature():
         tt = np.linspace(0, horizon, 200_001)
         _, y = signal.step(([1.0], [1.0, A, B, 1.0]), T=tt)
         ref = integrate.trapezoid(tt * np.abs(1 - y), tt)
-        assert t3.itae(A, B) == pytest.approx(ref, rel=1e-6)
+        # The trapezoid rule's O(dt²) error at dt = 4e-4 (1.2e-3 for the long horizon), kinks of |e| included:
+        # measured 5e-9 to 1e-8 relative, the exact ITAE being exact to ~1e-15.
+        assert t3.itae(A, B) == pytest.approx(ref, rel=1e-7)
 
 
 def test_unconstrained_itae_near_graham_lathrop():
@@ -129,21 +134,23 @@ def table():
 
 def test_criteria_table_points(table):
     rows = {r.name: r for r in table}
-    # Table: Butterworth 2, 2 (poles at 120°, 180°, 240°); equal real roots 3, 3 ((s + 1)³).
+    # Table: Butterworth 2, 2 (poles at 120°, 180°, 240°); equal real roots 3, 3 ((s + 1)³): np.poly of unit
+    # roots, a few ulps.
     assert (rows["Butterworth"].A, rows["Butterworth"].B) == pytest.approx((2.0, 2.0), abs=1e-12)
     assert (rows["Equal real roots"].A, rows["Equal real roots"].B) == pytest.approx((3.0, 3.0), abs=1e-12)
     assert rows["Butterworth"].source == "computed" and rows["Phelan"].source == "literature"
     # Table: Phelan 2.15, 2.32 and ITAE 1.75, 2.15 as printed.
     assert (rows["Phelan"].A, rows["Phelan"].B) == (2.15, 2.32)
     assert (rows["ITAE (Graham & Lathrop)"].A, rows["ITAE (Graham & Lathrop)"].B) == (1.75, 2.15)
-    # Without overshoot ITAE = B² - A: 6 for (s + 1)³.
-    assert rows["Equal real roots"].itae == pytest.approx(6.0, rel=1e-9)
+    # Without overshoot ITAE = B² - A: 6 for (s + 1)³ (no sign change: the closed form at t = 0, rounding only).
+    assert rows["Equal real roots"].itae == pytest.approx(6.0, rel=1e-12)
     assert rows["Equal real roots"].overshoot == 0.0 and not rows["Equal real roots"].velocity_reverses
     assert rows["Constrained ITAE"].overshoot == 0.0 and not rows["Constrained ITAE"].velocity_reverses
     assert rows["ITAE"].velocity_reverses and rows["ITAE"].overshoot > 0
-    # Third-order Butterworth step: overshoot 8.15 %, from the closed form of scipy's step response.
+    # Third-order Butterworth step: overshoot 8.15 %, from the closed form of scipy's step response; its grid
+    # (dt = 1e-4) misses the peak by ~dt² |y''| ≈ 1e-8 (measured 1e-9 percentage points): abs 1e-6.
     _, y = signal.step(([1.0], [1.0, 2.0, 2.0, 1.0]), T=np.linspace(0, 20, 200_001))
-    assert rows["Butterworth"].overshoot == pytest.approx(100 * (y.max() - 1), abs=1e-4)
+    assert rows["Butterworth"].overshoot == pytest.approx(100 * (y.max() - 1), abs=1e-6)
     curves = [r for r in table if isinstance(r, t3.CriterionCurve)]
     assert {c.name for c in curves} == {"Routh's criterion", "Three real roots", "No velocity reversal"}
 
@@ -153,6 +160,7 @@ def test_settling_time_against_scipy():
     _, y = signal.step(([1.0], [1.0, 1.75, 2.15, 1.0]), T=tt)
     ts = tt[np.nonzero(np.abs(1 - y) > 0.02)[0][-1]]
     row = t3._point("x", 1.75, 2.15, "literature")
+    # The last grid point outside the band is within one step (dt = 1e-4) of the exact crossing: abs 2 dt.
     assert row.settling_time == pytest.approx(ts, abs=2e-4)
 
 
@@ -205,6 +213,7 @@ def test_three_real_border_has_a_double_root():
 
 
 def test_fig_33_table():
+    # The thesis prints 7 significant figures, some one off in the last (3.513334 for 3.5133333): rel 1e-6.
     rows = t3.border_table_no_reversal()
     assert len(rows) == 20
     for row, (A, B, zeta) in zip(rows, _table(FIG_33)):
@@ -214,6 +223,7 @@ def test_fig_33_table():
 
 
 def test_fig_36_table_with_errata():
+    # 7 significant figures, as for Fig 33: rel 1e-6.
     rows = t3.border_table_three_real()
     assert len(rows) == 20
     for row, (A, B, ratio) in zip(rows, _table(FIG_36)):
@@ -242,7 +252,8 @@ def test_gains_place_the_poles_with_python_control():
         G = control.tf([K * Kc * Ke * wn**2], [1, 2 * z * wn, wn**2, 0])
         H = control.tf([g.Ka, g.Kv, 1.0], [1.0])                 # eq ii1
         den = np.asarray(control.feedback(G, H).den[0][0], float)
-        assert den / den[0] == pytest.approx([1, A * w, B * w**2, w**3], rel=1e-9)   # eq 28 = eq 48
+        # eq 28 = eq 48: sums of two or three products whose terms do not cancel (measured 4e-16): rel 1e-12.
+        assert den / den[0] == pytest.approx([1, A * w, B * w**2, w**3], rel=1e-12)
         assert g.forward_gain() == pytest.approx(w**3, rel=1e-12)
 
 
@@ -255,6 +266,7 @@ def test_difference_coefficients_eq_ii3():
     # difference lags the exact 2t by T.
     tn = 0.37
     x = np.array([tn**2, (tn - T) ** 2, (tn - 2 * T) ** 2])
+    # Terms of ~3e4 (Ka/T² x) cancelling to ~0.2: ~1e5 x eps ≈ 1e-11 relative; rel 1e-9.
     assert float(np.dot(c, x)) == pytest.approx(tn**2 + Kv * (2 * tn - T) + 2 * Ka, rel=1e-9)
     c2 = t3.difference_coefficients(0.0, 1.0, T)
     assert float(np.dot(c2, x)) - tn**2 == pytest.approx(2.0, rel=1e-9)
@@ -278,9 +290,11 @@ def test_sample_rate_errors_against_the_definitions():
     assert ev == pytest.approx(0.311, abs=1e-3)                 # appendix i: ≈ 0.31 at τ = 0.1
     assert ea == pytest.approx(0.312, abs=1e-3)                 # ≈ 0.31 at τ = 0.05
     r1, r2 = t3.sample_rate_error(2 * np.pi * 0.1), t3.sample_rate_error(2 * np.pi * 0.05)
+    # The grid's largest |error| misses the sinusoid's peak by at most (π/20000)²/2 ≈ 1.2e-8 relative.
     assert r1.E_vel == pytest.approx(ev, rel=1e-6)
     assert r2.E_acc == pytest.approx(ea, rel=1e-6)
-    # eqs i5 and i13 pointwise, with C of eq i6 corrected and the -1 of eq i15 restored.
+    # eqs i5 and i13 pointwise, with C of eq i6 corrected and the -1 of eq i15 restored; the definitions
+    # divide differences of sines by τ and τ² (eps/τ² ≈ 1e-13 here): 1e-12.
     w = 2 * np.pi
     assert np.abs(r1.C * np.cos(w * t) + r1.D * np.sin(w * t) - vel).max() < 1e-12
     assert np.abs(r2.F * np.cos(w * t) + r2.G * np.sin(w * t) - acc).max() < 1e-12
@@ -303,6 +317,7 @@ def test_sample_rate_rule():
     n = t3.sample_rate_rule()                                   # appendix i: "20 times"
     assert 19 <= n <= 21
     err = t3.sample_rate_error(2 * np.pi / 10).E_vel
+    # brentq solved E_acc(2π/n) = err with xtol = rtol = 1e-12 in n; E_acc's slope there keeps that ~1e-12.
     assert t3.sample_rate_error(2 * np.pi / n).E_acc == pytest.approx(err, rel=1e-9)
     assert t3.sample_rate_rule(0.05) > n
     assert len(t3.sample_rate_plot().axes) == 2

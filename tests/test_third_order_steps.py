@@ -17,7 +17,9 @@ def continuous_step(A, B, omega, t, size):
 
 @pytest.mark.parametrize("A,B", [(3.0, 3.0), (2.06, 2.40), (1.75, 2.15), (2.0, 2.0)])
 def test_fast_sampling_reproduces_the_continuous_loop(A, B):
-    # Fig 26 with difference equations (ii3) at 0.1 ms: ωτ = 0.0064, so eq 48 holds to well under 1 %.
+    # Fig 26 with difference equations (ii3) at 0.1 ms: ωτ = 0.0064, so eq 48 holds to well under 1 %: the
+    # backward differences and the hold lag the continuous loop by about a sample, which moves the response
+    # by 0.2-0.33 % of the step (measured); not rounding, so 1 % is the claim checked.
     loop = ThirdOrderLoop(period=1e-4, substeps=1)
     r = loop.step(A, B, size=50.0, duration=0.2)
     y = continuous_step(A, B, loop.omega, r.time, 50.0)
@@ -34,7 +36,8 @@ def test_sampled_poles_are_the_images_of_eq_28():
     H = control.tf([c0, c1, c2], [1, 0, 0], T)
     cl = control.feedback(K * P, H)
     poles = np.sort_complex(cl.poles())
-    # Three poles near e^{-ωT} (the triple root of A = B = 3) ...
+    # Three poles near e^{-ωT} (the triple root of A = B = 3: as roots of python-control's coefficients they
+    # split by ~eps^(1/3), and sampling moves them by O(ωT)² ≈ 4e-5; 0.01 is far from both) ...
     near = poles[np.abs(poles - np.exp(-loop.omega * T)) < 0.01]
     assert len(near) == 3
     # ... the rest are the difference equations' own, fast (near the origin).
@@ -43,8 +46,9 @@ def test_sampled_poles_are_the_images_of_eq_28():
 
 def test_no_reversal_border_never_overshoots():
     # Fig 34: on the border of eq 39 the velocity never reverses, so no member overshoots.
+    # Sampling at 0.1 ms adds a trace (measured 7e-4 % at most): 0.3 % is far below a reversal's overshoot.
     fam = no_reversal_family(duration=0.5)
-    assert len(fam.responses) == 20
+    assert len(fam.responses) == 20 and fam.status == "ok"
     for row in fam.rows():
         assert row["status"] == "ok" and row["overshoot_percent"] < 0.3, row
 
@@ -82,7 +86,8 @@ def test_amplifier_saturation_slows_large_steps_only():
     # Fig 40: with a saturating amplifier, large steps take longer in proportion; the linear loop scales.
     lin = ThirdOrderLoop(period=1e-3)
     small, large = lin.step(3, 3, size=50, duration=0.3), lin.step(3, 3, size=6400, duration=0.3)
-    assert np.allclose(small.output / 50, large.output / 6400, atol=1e-9)
+    # 6400 = 128 × 50, a power of two: every product and sum of the linear loop scales exactly, bit for bit.
+    np.testing.assert_array_equal(128 * small.output, large.output)
     sat = ThirdOrderLoop(period=1e-3, input_limit=50.0)  # the 50-count step peaks at 37
     s_small, s_large = sat.step(3, 3, size=50, duration=0.6), sat.step(3, 3, size=6400, duration=0.6)
     assert not s_small.saturated.any() and s_large.saturated.any()
@@ -97,3 +102,14 @@ def test_run_discrete_rejects_a_bad_reference():
     loop = ThirdOrderLoop()
     with pytest.raises(ValueError, match="reference"):
         sampled.run_loop(loop.plant(), sampled.feedback_controller(1, 0, 0, 1e-3), [0.0, np.nan], 1e-3)
+
+
+def test_families_are_results_with_long_time_series():
+    fam = sample_period_family(periods=(1e-3, 2e-3), duration=0.05)
+    d = fam.to_dict()
+    assert d["name"] == "family-sample-period" and [m["member"] for m in d["members"]] == ["T=1 ms", "T=2 ms"]
+    ts = fam.timeseries()
+    assert list(ts) == ["time_s", "member", "position_counts", "command_counts"]
+    # The two members' plant steps (0.25 and 0.5 ms) one after the other: 200 + 100 rows.
+    assert np.count_nonzero(ts["member"] == 0) == 200 and np.count_nonzero(ts["member"] == 1) == 100
+    assert list(fam.figures()) == ["family-sample-period"]

@@ -169,16 +169,16 @@ class StepFamily(Result):
 
     def timeseries(self):
         """Every member in one long table: ``time_s``, ``member`` (the index into ``labels``),
-        ``position_counts`` and ``command`` (the held input), member after member (their time steps differ
-        where the sample period does)."""
-        cols = {"time_s": [], "member": [], "position_counts": [], "command": []}
+        ``position_counts`` and ``command_counts`` (the held command to the velocity servo, in D/A counts:
+        Ke is per count), member after member (their time steps differ where the sample period does)."""
+        cols = {"time_s": [], "member": [], "position_counts": [], "command_counts": []}
         for i, r in enumerate(self.responses):
             n = len(r.time)
             per = max(1, n // max(1, len(r.sample_time)))
             cols["time_s"].append(r.time)
             cols["member"].append(np.full(n, i))
             cols["position_counts"].append(r.output)
-            cols["command"].append(np.repeat(np.asarray(r.command, float), per)[:n])
+            cols["command_counts"].append(np.repeat(np.asarray(r.command, float), per)[:n])
         return {k: np.concatenate(v) for k, v in cols.items()}
 
     def figures(self):
