@@ -21,6 +21,7 @@ from axislab.design.servo_card import ServoCardFilter, card_run, search_pd
 from axislab.design.third_order_steps import ThirdOrderLoop, no_reversal_family, sample_period_family
 from axislab.exceptions import InputError
 from axislab.identify import fit_frequency_response, identify_report
+from axislab.plot import unmanaged
 from axislab.results import Result, has_unit_suffix, names_a_quantity
 
 P = control.zpk([-30 + 100j, -30 - 100j], [-0.245, -3, -55 + 260j, -55 - 260j], 7)   # eq 2.24
@@ -96,7 +97,12 @@ def one_of_each():
 
 def test_every_result_follows_the_protocol():
     points = [r for r in t3.criteria_table() if isinstance(r, t3.CriterionPoint)]
-    for r in one_of_each() + points[:1]:
+    with unmanaged():            # bare figures even if another test has imported pyplot: none is kept
+        check_protocol(one_of_each() + points[:1])
+
+
+def check_protocol(results):
+    for r in results:
         kind = type(r).__name__
         assert isinstance(r, Result), kind
         assert isinstance(r.name, str) and r.name and isinstance(r.status, str) and r.ok == (r.status == "ok")
