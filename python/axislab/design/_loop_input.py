@@ -11,6 +11,9 @@ import numpy as np
 from axislab import _validate as v
 from axislab.exceptions import InputError
 
+#: Most points of a design's frequency grid (400 per decade over 500 decades).
+MAX_GRID = 200_000
+
 
 def wrap(deg):
     """Angle(s) in degrees into (-180, 180].
@@ -74,6 +77,27 @@ def siso_plant(plant):
     return control.tf(num, den), warns
 
 
+def crossover(P, value):
+    """``crossover`` as a float > 0 at which the plant's gain ``|P(jω)|`` is finite and nonzero.
+
+    Examples
+    --------
+    >>> import control
+    >>> crossover(control.tf([1], [1, 1]), 3)
+    3.0
+    """
+    import warnings
+
+    wc = v.positive("crossover", value)
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        g = abs(complex(P(1j * wc)))
+    if not (math.isfinite(g) and g > 0 and math.isfinite(1.0 / g)):
+        raise InputError("crossover", value, f"a frequency at which the plant's gain is finite and nonzero "
+                         f"(|P(jω)| = {g:.3g} there)")
+    return wc
+
+
 def phase_margin(value):
     """``phase_margin_deg`` as a float in (0, 180).
 
@@ -127,9 +151,10 @@ def grid(sys, wc=math.nan, decades=2, per_decade=400):
     (0.01, 100.0)
     """
     roots = np.abs(np.concatenate([sys.poles(), sys.zeros()]))
-    roots = roots[roots > 0]
+    roots = roots[(roots > 0) & np.isfinite(roots)]
     lo, hi = (roots.min(), roots.max()) if roots.size else (1.0, 1.0)
     if math.isfinite(wc) and wc > 0:
         lo, hi = min(lo, wc), max(hi, wc)
-    lo, hi = lo / 10.0**decades, hi * 10.0**decades
-    return np.geomspace(lo, hi, int(np.log10(hi / lo) * per_decade) + 2)
+    # In decades, so that roots near the ends of the float range cannot overflow; at most MAX_GRID points.
+    lo, hi = max(math.log10(lo) - decades, -300.0), min(math.log10(hi) + decades, 300.0)
+    return np.logspace(lo, hi, min(int((hi - lo) * per_decade) + 2, MAX_GRID))

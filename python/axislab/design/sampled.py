@@ -11,6 +11,7 @@ as they do on the machine.
 from __future__ import annotations
 
 import dataclasses
+import numbers
 
 import control
 import numpy as np
@@ -18,6 +19,9 @@ import numpy as np
 from axislab import _core, plot
 from axislab._validate import positive
 from axislab.exceptions import InputError
+
+#: Most plant steps one run records (samples × substeps): 80 MB per recorded series.
+MAX_STEPS = 10_000_000
 
 _EMPTY = dict(kp=0, ki=0, kd=0, lim=0, counts_per_unit=1.0, output_scale=1.0, gain=0.0, kv=0.0, ka=0.0,
               period=1.0, numerator=[0.0], denominator=[1.0])
@@ -31,8 +35,10 @@ def card_controller(kp, ki, kd, lim, counts_per_unit, output_scale):
 
 def feedback_controller(gain, kv, ka, period):
     """Controller spec of ``u = K (r - f)`` with ``f`` from eq ii3 of Pasch 1984 appendix ii."""
-    return {**_EMPTY, "kind": "feedback", "gain": float(gain), "kv": float(kv), "ka": float(ka),
-            "period": float(period)}
+    from axislab._validate import finite
+
+    return {**_EMPTY, "kind": "feedback", "gain": finite("gain", gain), "kv": finite("kv", kv),
+            "ka": finite("ka", ka), "period": positive("period", period)}
 
 
 def filter_controller(compensator):
@@ -49,19 +55,30 @@ def filter_controller(compensator):
 
 
 def zoh_matrices(plant, step):
-    """Row-major ``(A, B, C, D)`` of ``plant`` discretised by ZOH at ``step`` seconds (eq 3.8)."""
-    if not isinstance(plant, (control.TransferFunction, control.StateSpace)) or plant.ninputs != 1 \
-            or plant.noutputs != 1:
-        raise InputError("plant", plant, "a SISO python-control TransferFunction or StateSpace")
-    if not plant.isctime(strict=True):
-        raise InputError("plant", plant, "a continuous-time system")
+    """Row-major ``(A, B, C, D)`` of ``plant`` discretised by ZOH at ``step`` seconds (eq 3.8).
+
+    A static gain (no states) is accepted: its ``A`` is 0 × 0.
+    """
+    if not isinstance(plant, (control.TransferFunction, control.StateSpace)):
+        raise InputError("plant", type(plant).__name__, "a SISO python-control TransferFunction or StateSpace")
+    if plant.ninputs != 1 or plant.noutputs != 1:
+        raise InputError("plant", f"{plant.noutputs}x{plant.ninputs} system", "a SISO system")
+    if plant.isdtime(strict=True):
+        raise InputError("plant", f"dt = {plant.dt}", "a continuous-time system")
+    step = positive("step", step)
     if isinstance(plant, control.TransferFunction):
         num, den = np.trim_zeros(plant.num[0][0], "f"), np.trim_zeros(plant.den[0][0], "f")
+        if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))) or not den.size:
+            raise InputError("plant", f"num {num.tolist()}, den {den.tolist()}", "finite coefficients, a nonzero "
+                             "denominator")
         if len(num) > len(den):
-            raise InputError("plant", plant, "a proper transfer function (no more zeros than poles)")
+            raise InputError("plant", f"{len(num) - 1} zeros, {len(den) - 1} poles",
+                             "a proper transfer function (no more zeros than poles)")
     ss = control.ss(plant)
     if not np.all(np.isfinite(ss.A)) or not np.all(np.isfinite(ss.B)):
-        raise InputError("plant", plant, "finite coefficients")
+        raise InputError("plant", "non-finite state-space matrices", "finite coefficients")
+    if ss.nstates == 0:
+        return (np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(np.asarray(ss.D).ravel()[0]))
     d = control.sample_system(ss, step, "zoh")
     return (np.ascontiguousarray(d.A, dtype=float), np.asarray(d.B, float).ravel(),
             np.asarray(d.C, float).ravel(), float(np.asarray(d.D).ravel()[0]))
@@ -81,7 +98,12 @@ def step_info(time, output, final, settling=0.02):
     >>> round(info["rise_time"], 2), info["overshoot_percent"], round(info["settling_time"], 2)
     (2.2, 0.0, 3.92)
     """
+    from axislab._validate import finite
+
+    final = finite("final", final)
     y, t = np.asarray(output, float), np.asarray(time, float)
+    if y.ndim != 1 or t.shape != y.shape:
+        raise InputError("output", f"shape {y.shape}", f"a 1-D array shaped like time {t.shape}")
     if final == 0 or len(y) < 2:
         return {"rise_time": None, "overshoot_percent": None, "settling_time": None, "steady_state_error": None}
     s = y / final
@@ -182,12 +204,7 @@ def run_loop(plant, controller, reference, period, *, substeps=1, input_limit=No
     >>> round(float(r.output[-1]), 6), r.status
     (1.0, 'ok')
     """
-    period = positive("period", period)
-    if int(substeps) != substeps or substeps < 1:
-        raise InputError("substeps", substeps, "an integer >= 1")
-    reference = np.ascontiguousarray(reference, dtype=float).ravel()
-    if not np.all(np.isfinite(reference)):
-        raise InputError("reference", reference, "finite numbers")
+    period, substeps, reference = _loop_arguments(period, substeps, reference)
     if input_limit is not None:
         input_limit = positive("input_limit", input_limit)
     if resolution is not None:
@@ -197,14 +214,38 @@ def run_loop(plant, controller, reference, period, *, substeps=1, input_limit=No
                         divergence_limit=divergence_limit)
 
 
+def _loop_arguments(period, substeps, reference):
+    """``period``, ``substeps`` and ``reference`` checked: a run within :data:`MAX_STEPS` plant steps."""
+    period = positive("period", period)
+    if isinstance(substeps, bool) or not isinstance(substeps, numbers.Integral) or substeps < 1:
+        raise InputError("substeps", substeps, "an integer >= 1")
+    try:
+        reference = np.ascontiguousarray(reference, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("reference", reference, "an array of numbers") from None
+    if reference.ndim > 1 or reference.size == 0:
+        raise InputError("reference", f"shape {reference.shape}", "a non-empty 1-D array of samples")
+    reference = reference.ravel()
+    if not np.all(np.isfinite(reference)):
+        i = int(np.flatnonzero(~np.isfinite(reference))[0])
+        raise InputError(f"reference[{i}]", float(reference[i]), "a finite number")
+    if reference.size * int(substeps) > MAX_STEPS:
+        raise InputError("len(reference) * substeps", reference.size * int(substeps),
+                         f"at most {MAX_STEPS} plant steps in one run")
+    return period, int(substeps), reference
+
+
 def run_discrete(matrices, controller, reference, period, *, substeps=1, input_limit=None, resolution=None,
                  divergence_limit=1e9):
     """:func:`run_loop` for a plant already discretised at ``period / substeps`` (``zoh_matrices``).
 
     Families of runs on one plant discretise it once and call this.
     """
+    period, substeps, reference = _loop_arguments(period, substeps, reference)
+    if isinstance(divergence_limit, bool) or not isinstance(divergence_limit, numbers.Real):
+        raise InputError("divergence_limit", divergence_limit, "a number > 0")
+    divergence_limit = positive("divergence_limit", divergence_limit)
     a, b, c, d = matrices
-    reference = np.ascontiguousarray(reference, dtype=float).ravel()
     try:
         out = _core.sampled_loop(a, list(b), list(c), d, controller, reference, int(substeps), input_limit,
                                  resolution, float(divergence_limit))
