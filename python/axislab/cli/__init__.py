@@ -48,9 +48,6 @@ def common(p, *, csv=False):
     p.epilog = EXIT_CODES
 
 
-# Kept for the subcommand modules not yet moved to the result protocol.
-_common = common
-
 
 def build_parser():
     """The argument parser of ``axislab``."""
@@ -89,8 +86,6 @@ def _run(args):
     # Figures are rendered to files and dropped: none is kept by pyplot, even where pyplot is loaded.
     with unmanaged():
         result = args.func(args)
-        if isinstance(result, int):  # a subcommand that printed for itself
-            return result
         output.emit(result, args)
     return result.exit_code
 
