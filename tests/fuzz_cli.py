@@ -75,6 +75,16 @@ FILE_CHANGES = [
 ]
 
 _ASSIGN = re.compile(rb"^(\s*[A-Za-z_][\w.\-]*\s*=\s*)([^#\n]+?)(\s*(#.*)?)$", re.M)
+_QUANTITY_LIKE = re.compile(rb'^("?)[+-]?(\d|\.\d)')
+
+
+def _refused(value, refuse, original):
+    """Whether ``value`` in place of ``original`` can only be refused: a string that is not a quantity
+    (``"9**9**9 ms"``) is a fine name or title, so it must be refused only where a number or a quantity
+    stood."""
+    if value.startswith('"'):
+        return refuse and bool(_QUANTITY_LIKE.match(original.strip()))
+    return refuse
 
 
 def cases(seed, n):
@@ -89,8 +99,11 @@ def cases(seed, n):
                 for value, refuse in VALUES:
                     key = m.group(1).decode().split("=")[0].strip()
                     pool.append((f"{example} {key} = {value[:20]}", example, cmd, ("value", m.start(2), m.end(2),
-                                 value.encode()), refuse))
+                                 value.encode()), _refused(value, refuse, m.group(2))))
             for name, _, refuse in FILE_CHANGES:
+                # After its end marker (%, M2) a G-code program may hold anything: RS-274 ignores it.
+                if example.endswith(".ngc") and name in ("unknown key", "deep nesting"):
+                    refuse = False
                 pool.append((f"{example}: {name}", example, cmd, ("file", name), refuse))
             pool.append((f"{example}: a folder", example, cmd, ("folder",), True))
             for bad in ("file", "input", "empty"):
@@ -200,14 +213,18 @@ def verdict(case, code, stderr, seconds):
 
 
 def campaign(seed, n, stream=None):
-    """Run ``n`` cases in this process; returns a list of (case label, command, verdict or None, code)."""
+    """Run ``n`` cases in this process; returns a list of (case label, command, verdict or None, code).
+
+    With ``stream``, one line per case (its verdict, code and time) as it ends.
+    """
     out = []
     for case in cases(seed, n):
-        if stream:
-            print(f"start {case[0]}", file=stream, flush=True)
         code, stderr, seconds = run_case(case)
-        out.append((case[0], case[2][0] if case[2][0] != "design" else " ".join(case[2][:2]),
-                    verdict(case, code, stderr, seconds), code))
+        bad = verdict(case, code, stderr, seconds)
+        out.append((case[0], case[2][0] if case[2][0] != "design" else " ".join(case[2][:2]), bad, code))
+        if stream:
+            print(f"{'FAIL' if bad else 'ok  '} {code!s:>4} {seconds:6.2f} s  {case[0]}" + (f"  -> {bad}" if bad else ""),
+                  file=stream, flush=True)
     return out
 
 
@@ -227,9 +244,11 @@ def main(argv=None):
     ap.add_argument("--cases", type=int, default=300)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--log", metavar="FILE", help="write one line per case as it ends")
     args = ap.parse_args(argv)
     os.environ.setdefault("MPLBACKEND", "Agg")
-    results = campaign(args.seed, args.cases)
+    log = open(args.log, "w") if args.log else None
+    results = campaign(args.seed, args.cases, stream=log)
     t = tally(results)
     if args.json:
         print(json.dumps({"tally": {k: dict(v) for k, v in t.items()},

@@ -82,6 +82,30 @@ def non_negative(key, value):
     return value
 
 
+#: The range of a physical parameter of a model in SI units (an inertia, a gain, a period): any real
+#: machine's lies far inside, and products of a handful of them stay far from overflow and underflow.
+PHYSICAL = (1e-15, 1e15)
+
+
+def physical(key, value, *, zero=False):
+    """Return ``value`` as a float if ``1e-15 <= value <= 1e15`` (or 0 with ``zero``).
+
+    Examples
+    --------
+    >>> physical("inertia", 0.9636e-3), physical("lag", 0, zero=True)
+    (0.0009636, 0.0)
+    >>> physical("inertia", 1e300)
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.InputError: inertia = 1e+300: expected a number from 1e-15 to 1e+15 (SI units)
+    """
+    value = _number(key, value)
+    low, high = PHYSICAL
+    if not (low <= value <= high or (zero and value == 0)):
+        raise InputError(key, value, f"a number from {low:g} to {high:g} (SI units)" + (" or 0" if zero else ""))
+    return value
+
+
 def finite(key, value):
     """Return ``value`` as a float if it is finite."""
     return _number(key, value)

@@ -24,6 +24,7 @@ and the hold band.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -166,6 +167,14 @@ RESPONSE_COLUMNS = (("rise [s]", "rise_time_s", general(4)), ("overshoot [%]", "
                     ("status", "status", str))
 
 
+def _rms_difference(nl, lin, size):
+    """RMS departure of the non-linear run from the linear one [% of the step]; None when either run
+    diverged (the core cut it short, so the two do not cover the same time)."""
+    if nl.status == "diverged" or lin.status == "diverged" or len(nl.position) != len(lin.position):
+        return None
+    return float(100 * np.sqrt(np.mean((nl.position - lin.position) ** 2)) / abs(size))
+
+
 def border_study(border="no_reversal", *, actuator=None, n=20, size=50.0, duration=0.3, hold_band=3.0):
     """Linear and non-linear step responses at each border point of Fig 33 or Fig 36 (Pasch 1984).
 
@@ -202,17 +211,20 @@ def border_study(border="no_reversal", *, actuator=None, n=20, size=50.0, durati
                      "linear_overshoot_percent": li["overshoot_percent"],
                      "overshoot_percent": ni["overshoot_percent"], "final_error_counts": float(size - nl.position[-1]),
                      "reverses": nl.velocity_reverses(), "status": nl.status,
-                     "rms_difference_percent": float(100 * np.sqrt(np.mean((nl.position - lin.position) ** 2)) / abs(size))})
+                     "rms_difference_percent": _rms_difference(nl, lin, size)})
         runs.append(nl)
         refs.append(lin)
     title = "no-velocity-reversal border (Figs 34-35)" if border == "no_reversal" else \
         "three-real-root border (Figs 37-38)"
-    best = min(rows, key=lambda r: r["rms_difference_percent"])
+    best = min(rows, key=lambda r: math.inf if r["rms_difference_percent"] is None else r["rms_difference_percent"])
     eq = min(rows, key=lambda r: abs(r["A"] - 3.0) + abs(r["B"] - 3.0))
     findings = {"least_sensitive": {"A": best["A"], "B": best["B"], "rms_difference_percent": best["rms_difference_percent"]},
                 "equal_roots_rms_difference_percent": eq["rms_difference_percent"]}
+    pct = fixed(1)
     headline = (f"least sensitive to the non-linearities at A = {best['A']:.3f}, B = {best['B']:.3f} (RMS departure "
-                f"{best['rms_difference_percent']:.1f} % of the step); A = B = 3: {eq['rms_difference_percent']:.1f} %")
+                f"{pct(best['rms_difference_percent'])} % of the step); A = B = 3: {pct(eq['rms_difference_percent'])} %"
+                + ("" if all(r["rms_difference_percent"] is not None for r in rows) else
+                   " (- where a run diverged)"))
     columns = (("member", "member", str), ("A", "A", fixed(3)), ("B", "B", fixed(3)),
                ("lin settle [s]", "linear_settling_time_s", general(4)),
                ("lin overshoot [%]", "linear_overshoot_percent", general(3)),
@@ -280,7 +292,10 @@ def step_size_study(sizes=(50, 100, 200, 400, 800, 1600, 3200, 6400), *, actuato
         return simulate(act, ctrl, _steps(size, duration, ctrl.period))
 
     def overshoots(r):
-        return r.step_measures()["overshoot_percent"] > tolerance or r.velocity_reverses()
+        # A diverged run has no overshoot to measure: it counts as overshooting (the study is then
+        # "diverged" too, through the run's status).
+        o = r.step_measures()["overshoot_percent"]
+        return o is None or o > tolerance or r.velocity_reverses()
 
     rows, runs, first = [], [], None
     previous = None

@@ -12,6 +12,7 @@ import argparse
 import importlib
 import signal
 import sys
+import warnings
 
 from axislab import __version__
 from axislab.exceptions import InputError
@@ -84,7 +85,10 @@ def _run(args):
 
     _check_outputs(args)
     # Figures are rendered to files and dropped: none is kept by pyplot, even where pyplot is loaded.
-    with unmanaged():
+    # numpy's floating-point RuntimeWarnings (an overflow on the way to a refused value) are not for a
+    # person at a terminal: the library checks every result and says what is wrong, once.
+    with unmanaged(), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         result = args.func(args)
         output.emit(result, args)
     return result.exit_code

@@ -72,9 +72,9 @@ class ServoAxis:
             value = getattr(self, key)
             if key == "max_speed" and value == math.inf:
                 continue
-            object.__setattr__(self, key, v.positive(p + key, value))
+            object.__setattr__(self, key, v.physical(p + key, value))
         for key in ("encoder_resolution", "amplifier_time_constant"):
-            object.__setattr__(self, key, v.non_negative(p + key, getattr(self, key)))
+            object.__setattr__(self, key, v.physical(p + key, getattr(self, key), zero=True))
         if not isinstance(self.dac_quantize, bool):
             raise v.InputError(p + "dac_quantize", self.dac_quantize, "true or false")
 

@@ -14,6 +14,19 @@ from axislab import _validate as v
 from axislab.exceptions import InputError
 
 
+#: The most master samples a path may have: 10 million, 44 hours at the thesis's 16 ms. A feed, a
+#: frequency or a leg count that would need more is refused before anything is allocated.
+MAX_MASTER_SAMPLES = 10_000_000
+
+
+def _periods(key, value, n):
+    """``n`` (a number of master periods, not yet rounded) if it is within :data:`MAX_MASTER_SAMPLES`."""
+    if not math.isfinite(n) or n > MAX_MASTER_SAMPLES:
+        raise InputError(key, value, f"a path of at most {MAX_MASTER_SAMPLES:,} master samples (this one needs "
+                         f"{n:.3g})")
+    return n
+
+
 def _point(key, p):
     try:
         arr = np.asarray(p, dtype=float)
@@ -96,7 +109,7 @@ class LinePath:
     def master_samples(self, master_period):
         """Samples from start to end, ``(q, n_axes)``."""
         length = float(np.linalg.norm(self.end - self.start))
-        n = max(1, math.ceil(length / (self.feed * master_period) - 1e-9))
+        n = max(1, math.ceil(_periods("path.feed", self.feed, length / (self.feed * master_period)) - 1e-9))
         return self.start + np.linspace(0.0, 1.0, n + 1)[:, None] * (self.end - self.start)
 
     def nominal_speed(self, master_period):
@@ -155,7 +168,7 @@ class CirclePath:
         if steady < 0:
             raise InputError("path.ramp", self.ramp, f"at most turns/frequency = {self.turns / self.frequency} s")
         total = steady + 2 * self.ramp
-        n = max(1, math.ceil(total / master_period - 1e-9))
+        n = max(1, math.ceil(_periods("path.frequency", self.frequency, total / master_period) - 1e-9))
         t = np.minimum(np.arange(n + 1) * master_period, total)
         w = 2 * math.pi * self.frequency
         if self.ramp > 0:
@@ -202,6 +215,7 @@ class CornerPath:
             isinstance(n, bool) or not isinstance(n, int) or n < 1 for n in legs
         ):
             raise InputError("path.legs", legs, "a list of whole numbers of master periods, each >= 1")
+        _periods("path.legs", legs, sum(legs))
         object.__setattr__(self, "legs", tuple(legs))
         s = _point("path.start", self.start)
         if s.size != 2:

@@ -270,14 +270,20 @@ class DesignScenario:
 
 
 def read(path):
-    """Parse the scenario at ``path``; sections are checked when a subcommand asks for them."""
+    """Parse the scenario at ``path``, every section of it: a mistake in ``[card]`` is reported by
+    ``design loop`` too, not only by the subcommand that uses the section."""
     data = load(path)
     check_top_keys(data, TOP_KEYS)
     top = Table(data, "")
     title = top.string("title", str(path))
     plant = read_plant(top.table("plant"))
     loops = tuple(read_loops(data["loop"])) if "loop" in data else ()
-    return DesignScenario(title, plant, loops, data, str(path))
+    scen = DesignScenario(title, plant, loops, data, str(path))
+    if "discretize" in data:
+        read_discretize(scen)
+    if "card" in data:
+        read_card(scen)
+    return scen
 
 
 @dataclasses.dataclass(frozen=True)

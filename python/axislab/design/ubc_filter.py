@@ -157,9 +157,16 @@ def design_filter(axis, *, zeta, phase_lag, slave_period, method="forward_differ
         raise InputError("method", method, "one of " + ", ".join(METHODS))
     plant = axis.dac_gain * axis.amplifier_gain * axis.torque_constant * axis.encoder_gain / axis.inertia
     a = axis.tach_gain * axis.amplifier_gain * axis.torque_constant / axis.inertia      # eq 3.20
-    K = 4.0 / plant * (zeta / phase_lag) ** 2                                          # eq 3.25
-    b = 2.0 * zeta * math.sqrt(K * plant)                                              # eq 3.26
-    wn = b / (2.0 * zeta)                                                              # eq 3.27
+    try:
+        K = 4.0 / plant * (zeta / phase_lag) ** 2                                      # eq 3.25
+        b = 2.0 * zeta * math.sqrt(K * plant)                                          # eq 3.26
+        wn = b / (2.0 * zeta)                                                          # eq 3.27
+    except (OverflowError, ZeroDivisionError):
+        K = b = wn = math.nan
+    if not all(math.isfinite(x) and x > 0 for x in (plant, a, K, b, wn)):
+        # ζ/φss so large or small that the filter's gain is not a finite positive number.
+        raise InputError("phase_lag", phase_lag, f"a ramp lag that gives a finite filter with zeta = {zeta:g} "
+                         f"(eqs 3.25-3.27: K = 4 Je/(Kd Ka Kt Ke) (zeta/phase_lag)^2 = {K:.3g})")
     if method == "forward_difference":                                                 # eq 3.4
         Kp, A, B = K, 1.0 - a * T, b * T - 1.0
     else:                                                                              # param.m, Tustin

@@ -1,0 +1,66 @@
+"""Cases the bad-input campaign (tests/fuzz_cli.py) found, each fixed and held here."""
+
+import pathlib
+
+import pytest
+
+from axislab.cli import main
+from axislab.contour import ServoAxis, design_filter
+from axislab.contour.paths import MAX_MASTER_SAMPLES, CirclePath, CornerPath, LinePath
+from axislab.exceptions import InputError
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+AXIS = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049)
+
+
+@pytest.mark.parametrize("lag", [1e300, 1e-300])
+def test_a_ramp_lag_that_gives_no_finite_filter_is_refused(lag):
+    # Eq 3.25: K = 4 Je/(Kd Ka Kt Ke) (zeta/phase_lag)^2 underflows to 0 or overflows.
+    with pytest.raises(InputError, match="phase_lag"):
+        design_filter(AXIS, zeta=1.0, phase_lag=lag, slave_period=0.5e-3)
+
+
+@pytest.mark.parametrize("field", ["inertia", "torque_constant", "encoder_gain"])
+@pytest.mark.parametrize("value", [1e300, 1e-300])
+def test_axis_figures_beyond_any_machine_are_refused(field, value):
+    with pytest.raises(InputError, match=field):
+        ServoAxis(**{**AXIS.__dict__, field: value})
+
+
+@pytest.mark.parametrize("make", [lambda: LinePath([0, 0], [4000, 0], 1e-300).master_samples(0.016),
+                                  lambda: CirclePath([0, 0], 5000, 1e-300).master_samples(0.016),
+                                  lambda: CornerPath(533, [MAX_MASTER_SAMPLES, 1], [0, 0])])
+def test_paths_that_would_need_too_many_master_samples_are_refused(make):
+    with pytest.raises(InputError, match="master samples"):
+        make()
+
+
+def test_every_section_of_a_design_scenario_is_checked_by_every_subcommand(tmp_path, capsys):
+    f = tmp_path / "design.toml"
+    f.write_text((EXAMPLES / "bender-design.toml").read_text() + "\nno_such_key = 1\n")
+    for sub in ("loop", "discretize", "card"):
+        assert main(["design", sub, str(f)]) == 2
+        assert "no_such_key" in capsys.readouterr().err
+
+
+def test_numpy_warnings_do_not_reach_the_terminal(tmp_path, capsys):
+    # A gain of -1e300 overflows on the way to its refusal: one message, no RuntimeWarning lines.
+    text = (EXAMPLES / "bender-design.toml").read_text()
+    f = tmp_path / "design.toml"
+    assert "gain = " in text
+    import re
+
+    f.write_text(re.sub(r"(?m)^gain = .*$", "gain = -1e300", text, count=1))
+    code = main(["design", "loop", str(f)])
+    err = capsys.readouterr().err
+    assert code in (2, 3) and "RuntimeWarning" not in err and "overflow" not in err.lower().split("error:")[0]
+
+
+def test_an_actuator_whose_loop_diverges_is_a_status_not_a_crash(tmp_path, capsys):
+    # A 1 GHz velocity servo at a 2 ms sample period diverges: the studies report it, exit 3.
+    text = (EXAMPLES / "hybrid-actuator.toml").read_text()
+    assert 'natural_frequency = "3 Hz"' in text
+    f = tmp_path / "fast.toml"
+    f.write_text(text.replace('natural_frequency = "3 Hz"', "natural_frequency = 1000000000"))
+    assert main(["actuator", str(f)]) == 3
+    assert "internal error" not in capsys.readouterr().err
