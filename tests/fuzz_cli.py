@@ -75,7 +75,7 @@ FILE_CHANGES = [
 ]
 
 _ASSIGN = re.compile(rb"^(\s*[A-Za-z_][\w.\-]*\s*=\s*)([^#\n]+?)(\s*(#.*)?)$", re.M)
-_QUANTITY_LIKE = re.compile(rb'^("?)[+-]?(\d|\.\d)')
+_QUANTITY_LIKE = re.compile(rb'^"?[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(\s*[A-Za-z\xc2\xb0\xce\xbc*/^0-9_()\s]*)?"?$')
 
 
 def _refused(value, refuse, original):
@@ -120,10 +120,12 @@ def cases(seed, n):
                           (["contour", "@ubc-corner-500rpm.toml", "--parquet"], True)]:
         pool.append((" ".join(flags), None, flags, ("flags",), refuse))
     rng.shuffle(pool)
-    # Keep every flag case and every file change, then values up to n.
+    # Whole-file, folder, output and flag cases (a few hundred) come first up to 40 % of the budget, then
+    # changed values; a budget larger than the pool runs all of it.
     fixed = [c for c in pool if c[3][0] != "value"]
     values = [c for c in pool if c[3][0] == "value"]
-    return (fixed + values)[:n] if n >= len(fixed) else rng.sample(fixed, n)
+    k = min(len(fixed), max(n - len(values), int(0.4 * n)))
+    return fixed[:k] + values[: n - k]
 
 
 def _materialise(case, tmp):
