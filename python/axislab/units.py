@@ -35,27 +35,49 @@ axislab.exceptions.ScenarioError: machine.master_period = '9**9**9 ms': expected
 import math
 import re
 
-import pint
-
 from axislab._validate import NUMBER, too_big
 from axislab.exceptions import ScenarioError
 
-__all__ = ["ureg", "quantity", "to_si", "angular_frequency", "parse_quantity", "MAX_CHARS"]
+__all__ = ["ureg", "registry", "quantity", "to_si", "angular_frequency", "parse_quantity", "MAX_CHARS",
+           "INCH", "MM_PER_INCH", "LBF", "STANDARD_GRAVITY", "RPM"]
+
+#: Unit constants of the models, exact by definition: the inch [m], millimetres per inch, the
+#: pound-force [N], standard gravity [m/s²] and one revolution per minute [rad/s].
+INCH = 0.0254
+MM_PER_INCH = 25.4
+LBF = 4.4482216152605
+STANDARD_GRAVITY = 9.80665
+RPM = 2 * math.pi / 60
+
+_REGISTRY = None
 
 
-def _registry():
-    # Parsing pint's definitions takes about 0.2 s, as long as importing numpy and pint; pint's own
-    # cache (in the user's cache folder) makes it 0.02 s from the second run on. Without a writable
-    # cache folder the registry is built from the definitions every time.
-    try:
-        reg = pint.UnitRegistry(cache_folder=":auto:")
-    except Exception:  # noqa: BLE001 (any failure of the cache: build without it)
-        reg = pint.UnitRegistry()
-    reg.define("BLU = [encoder_count] = blu = count")
-    return reg
+def registry():
+    """pint's unit registry, with ``BLU`` (the encoder count) as a dimension of its own; made on first use.
+
+    Parsing pint's definitions takes about 0.2 s, as long as importing numpy and pint; pint's own cache
+    (in the user's cache folder) makes it 0.02 s from the second run on. Without a writable cache
+    folder the registry is built from the definitions every time.
+    """
+    global _REGISTRY
+    if _REGISTRY is None:
+        import pint
+
+        try:
+            reg = pint.UnitRegistry(cache_folder=":auto:")
+        except Exception:  # noqa: BLE001 (any failure of the cache: build without it)
+            reg = pint.UnitRegistry()
+        reg.define("BLU = [encoder_count] = blu = count")
+        _REGISTRY = reg
+    return _REGISTRY
 
 
-ureg = _registry()
+def __getattr__(name):
+    # ``axislab.units.ureg`` is the registry, made when first asked for (importing this module for
+    # its constants does not import pint).
+    if name == "ureg":
+        return registry()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 #: The longest quantity string read [characters]; the thesis's longest is 16 ("0.9636e-3 kg*m^2").
 MAX_CHARS = 100
@@ -191,7 +213,7 @@ def quantity(key, value):
     Examples
     --------
     >>> q = quantity("k", "0.2967 N*m/A")
-    >>> q.magnitude, q.units == ureg.parse_units("N*m/A")
+    >>> q.magnitude, q.units == registry().parse_units("N*m/A")
     (0.2967, True)
     >>> quantity("n", 10**400)
     Traceback (most recent call last):
@@ -207,7 +229,7 @@ def quantity(key, value):
             raise too_big(key, value, ScenarioError) from None
         if not math.isfinite(x):
             raise ScenarioError(key, value, "a finite number")
-        return ureg.Quantity(x, "")
+        return registry().Quantity(x, "")
     if not isinstance(value, str):
         raise ScenarioError(key, value, "a quantity such as '16 ms'")
     try:
@@ -215,12 +237,29 @@ def quantity(key, value):
     except ValueError as e:
         raise ScenarioError(key, value, str(e)) from None
     if not units:
-        return ureg.Quantity(x, "")
+        return registry().Quantity(x, "")
     try:
-        return ureg.Quantity(x, ureg.parse_units(units))
+        return registry().Quantity(x, registry().parse_units(units))
     except Exception:  # noqa: BLE001 (pint raises several kinds for a name it does not know)
         raise ScenarioError(key, value,
                             f"a quantity such as '16 ms' with units pint knows ({units!r} is not)") from None
+
+
+def _bare(key, value):
+    """A bare number (or a string of only a number) as a float, refused as :func:`quantity` refuses it."""
+    try:
+        x = float(value)
+    except OverflowError:
+        raise too_big(key, value, ScenarioError) from None
+    if not math.isfinite(x):
+        raise ScenarioError(key, value, "a finite number (|x| < 1.8e308)")
+    return x
+
+
+def _dimensionality_error():
+    import pint
+
+    return pint.DimensionalityError
 
 
 def _finite(key, value, x, unit):
@@ -245,13 +284,17 @@ def to_si(key, value, unit):
     ...
     axislab.exceptions.ScenarioError: t = '3 A': expected a quantity in s (dimension [time])
     """
+    if isinstance(value, (int, float)) and not isinstance(value, bool) or \
+            isinstance(value, str) and NUMBER.fullmatch(value.strip()):
+        # A bare number is in ``unit`` already: no need for pint (quantity() checks it the same way).
+        return _bare(key, value)
     q = quantity(key, value)
-    if q.units == ureg.dimensionless:  # no units written ("45 %" and "3 rad" have theirs, converted below)
+    if q.units == registry().dimensionless:  # no units written ("45 %" and "3 rad" have theirs, converted below)
         return _finite(key, value, float(q.magnitude), unit)
     try:
         return _finite(key, value, float(q.to(unit).magnitude), unit)
-    except pint.DimensionalityError:
-        dimension = ureg.Quantity(1, unit).dimensionality
+    except _dimensionality_error():
+        dimension = registry().Quantity(1, unit).dimensionality
         raise ScenarioError(key, value, f"a quantity in {unit} (dimension {dimension})") from None
 
 
@@ -270,6 +313,6 @@ def angular_frequency(key, value):
     if not q.dimensionless and "hertz" in str(q.units):
         try:
             return _finite(key, value, float(q.to("Hz").magnitude) * 2 * math.pi, "rad/s")
-        except pint.DimensionalityError:
+        except _dimensionality_error():
             pass
     return to_si(key, value, "rad/s")

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from axislab.exceptions import InputError
+from axislab.units import MM_PER_INCH
 
 SUPPORTED_G = (0, 1, 2, 3, 17, 18, 19, 20, 21, 90, 91)
 _G_LIST = " ".join(f"G{g}" for g in SUPPORTED_G)
@@ -33,7 +34,6 @@ _LETTER_LIST = " ".join(LETTERS)
 PLANES = {"G17": (0, 1, 2), "G18": (2, 0, 1), "G19": (1, 2, 0)}
 RADIUS_TOLERANCE_MM = 0.002     # start and end radii may differ by this much ...
 RADIUS_TOLERANCE_REL = 0.001    # ... or by this fraction of the radius, whichever is larger
-MM_PER_INCH = 25.4
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)")
 _SAME = 1e-9                    # mm: two points closer than this coincide (full circles, empty moves)
 

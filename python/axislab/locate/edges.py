@@ -25,12 +25,13 @@ from axislab.locate.optics import Scan, _check_line
 from axislab.motion import _checks as v
 from axislab.results import Result
 from axislab.tables import fixed, text_table
+from axislab.units import INCH
 
 __all__ = ["METHODS", "Edge", "HoleMeasurement", "Separation", "ScanMeasurement", "find_edges", "measure_holes"]
 
 METHODS = ("half_range", "local_swing")
 
-_IN = 0.0254
+_IN = INCH
 
 
 def _check_scan(scan):

@@ -18,10 +18,10 @@ import numpy as np
 
 from axislab.motion import _checks as v
 from axislab.exceptions import InputError
+from axislab.units import INCH
 
 __all__ = ["INCH", "Hole", "Casing", "disc_rectangle_overlap", "gaussian_rectangle_overlap"]
 
-INCH = 0.0254  # [m]
 #: Most holes a casing may have (every pair is checked for overlap, and every scan sums over them).
 MAX_HOLES = 1000
 #: Lengths (hole sizes, centres) are taken within this magnitude [m].

@@ -31,9 +31,8 @@ from scipy.optimize import brentq
 from axislab.exceptions import InputError
 from axislab.magnet.bh import MU0, BHCurve
 from axislab.motion._checks import finite, non_negative, positive, whole
+from axislab.units import INCH, LBF  # noqa: F401 (LBF re-exported: axislab.magnet.LBF)
 
-INCH = 0.0254
-LBF = 4.4482216152605
 
 #: The ranges the magnet's functions take: lengths of the core [m], the gap [m], the areas [m²], the turns
 #: and the current [A]. Outside them the model is not a clamp's magnet any more (and floats overflow).

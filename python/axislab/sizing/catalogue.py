@@ -52,11 +52,11 @@ import numpy as np
 
 from axislab.exceptions import InputError
 from axislab.sizing import _arrays as c
+from axislab.units import RPM
 
 __all__ = ["Motor", "Catalogue", "SkippedRow", "load_catalogue", "write_catalogue", "jittered_catalogue",
            "COLUMNS", "MAX_MOTORS"]
 
-RPM = 2 * math.pi / 60
 #: The most motors one catalogue holds: each motor is a Python object of about 1 kB and a ranking
 #: keeps a result of a few kB per motor, so this bounds a ranking at a few hundred MB. Makers'
 #: catalogues have hundreds to a few thousand motors.

@@ -32,12 +32,13 @@ from axislab.sizing.catalogue import Catalogue, Motor
 from axislab.sizing.checks import RAMP_FRACTIONS, Check, Context, evaluate
 from axislab.sizing.spec import G, MoveProfile, SizingSpec
 from axislab.sizing.transmission import MAX_OPTIONS, TransmissionOption
+from axislab.units import RPM
 
 __all__ = ["MotorResult", "rank_motors", "check_motor"]
 
 _UNITS = {"peak_torque": "N*m", "rms_torque": "N*m", "speed": "rad/s", "inertia_ratio": "",
           "dissipation": "W", "move_time": "s"}
-_RPM = 60 / (2 * math.pi)
+_RPM = 1 / RPM                # rpm per rad/s
 _SCAN = 33                    # log-spaced ratios of the continuous scan
 #: Motors are evaluated in chunks of at most this many grid points (motors × options × ramp fractions):
 #: a chunk's temporaries then take some tens of MB.

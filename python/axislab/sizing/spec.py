@@ -18,10 +18,11 @@ from dataclasses import dataclass
 
 from axislab.exceptions import InputError
 from axislab.sizing import _arrays as c
+from axislab.units import STANDARD_GRAVITY
 
 __all__ = ["Load", "Move", "Limits", "SizingSpec", "MoveProfile", "trapezoid"]
 
-G = 9.80665  # standard gravity [m/s²]
+G = STANDARD_GRAVITY  # [m/s²], axislab.units
 
 
 @dataclass(frozen=True)
