@@ -158,3 +158,11 @@ def test_no_two_public_classes_share_a_name():
             if isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
                 seen.setdefault(node.name, []).append(m)
     assert {k: v for k, v in seen.items() if len(v) > 1} == {}
+
+
+def test_docs_references_is_up_to_date():
+    # docs/references.md maps each seed's equations to the files that cite them; regenerate it with
+    # `python tools/references.py` after adding or moving a citation.
+    root = PACKAGE.parent.parent
+    p = subprocess.run([sys.executable, "tools/references.py", "--check"], cwd=root, capture_output=True, text=True)
+    assert p.returncode == 0, "docs/references.md is stale: run python tools/references.py"
