@@ -64,3 +64,24 @@ def test_an_actuator_whose_loop_diverges_is_a_status_not_a_crash(tmp_path, capsy
     f.write_text(text.replace('natural_frequency = "3 Hz"', "natural_frequency = 1000000000"))
     assert main(["actuator", str(f)]) == 3
     assert "internal error" not in capsys.readouterr().err
+
+
+def test_a_plant_gain_beyond_any_machine_is_refused(tmp_path, capsys):
+    import re
+
+    f = tmp_path / "design.toml"
+    f.write_text(re.sub(r"(?m)^gain = .*$", "gain = 1e-300", (EXAMPLES / "bender-design.toml").read_text(), count=1))
+    assert main(["design", "loop", str(f)]) == 2
+    assert "plant.gain" in capsys.readouterr().err
+
+
+def test_limits_ruckig_refuses_make_the_jerk_limited_plan_fail_not_crash(tmp_path, capsys):
+    # A torque constant of 1e9 N·m/A gives Ruckig a jerk/acceleration ratio it raises on.
+    import re
+
+    f = tmp_path / "compare.toml"
+    text = (EXAMPLES / "compare-thesis.toml").read_text()
+    f.write_text(re.sub(r'(?m)^torque_constant = "[^"]*"', "torque_constant = 1000000000", text, count=1))
+    assert main(["compare", str(f)]) == 3
+    out = capsys.readouterr()
+    assert "internal error" not in out.err and "plan_failed" in out.out

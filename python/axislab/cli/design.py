@@ -7,7 +7,6 @@ Each subcommand turns its arguments into one call of a library function and retu
 """
 
 import argparse
-import sys
 
 IDENTIFY_HELP = """Fit poles, zeros, integrators and a delay to measured (frequency, magnitude, phase) data by
 weighted least squares (Oei 1996, section 2.5.1). The structure is never guessed: give at least one of
@@ -75,7 +74,8 @@ def add_parser(sub, common):
     d = sub.add_parser("design", help="servo loop design: identify, loop, discretize, card, third-order",
                        description="Servo loop design (Oei 1996 ch. 2-4, Pasch 1984 ch. 5).")
     dsub = d.add_subparsers(dest="design_command", metavar="SUBCOMMAND", parser_class=type(d))
-    d.set_defaults(func=lambda a: (d.print_help(sys.stderr), 2)[1], debug=False)
+    d.set_defaults(func=lambda a: d.error("a subcommand is needed: identify, loop, discretize, card or third-order"),
+                   debug=False)
 
     p = dsub.add_parser("identify", help="fit a transfer function to frequency-response data (CSV)",
                         description=IDENTIFY_HELP)

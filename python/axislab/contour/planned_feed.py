@@ -146,7 +146,7 @@ def _toppra_piece(toppra, q, vmax, amax, grid):
 
 def _ruckig_piece(q, vmax, amax, jmax):
     try:
-        from ruckig import InputParameter, Result, Ruckig, Trajectory
+        from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
     except ImportError:
         raise InputError("jerk", "ruckig", "the ruckig package installed (pip install ruckig)",
                          message="a jerk-limited feed needs Ruckig: pip install 'ruckig>=0.9'") from None
@@ -161,7 +161,12 @@ def _ruckig_piece(q, vmax, amax, jmax):
     inp.current_position, inp.target_position = [0.0], [L]
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = [lim[0]], [lim[1]], [lim[2]]
     traj = Trajectory(1)
-    if Ruckig(1).calculate(inp, traj) not in (Result.Working, Result.Finished):
+    try:
+        # Ruckig refuses some limits (a ratio of jerk to acceleration far from any machine) by raising
+        # rather than by a result code: either way the piece has no plan.
+        if Ruckig(1).calculate(inp, traj) not in (Result.Working, Result.Finished):
+            return None
+    except RuckigError:
         return None
     T = float(traj.duration)
 

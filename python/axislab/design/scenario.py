@@ -105,8 +105,10 @@ def read_plant(t: Table):
     kind = t.string("kind", choices=PLANT_KINDS)
     if kind == "zpk":
         gain = _finite_number(t, "gain")
-        if gain == 0:
-            raise ScenarioError(t.key("gain"), t.raw("gain"), "a nonzero gain")
+        if not 1e-15 <= abs(gain) <= 1e15:
+            # A plant's gain in SI units lies far inside; beyond, the loop's coefficients under- or
+            # overflow (python-control's step response of a 1e-300 plant is empty).
+            raise ScenarioError(t.key("gain"), t.raw("gain"), "a gain with 1e-15 <= |gain| <= 1e15")
         zeros, poles = _roots(t, "zeros"), _roots(t, "poles")
         if len(zeros) > len(poles):
             raise ScenarioError(t.key("zeros"), t.raw("zeros"), f"at most as many zeros as poles ({len(poles)}): "
