@@ -38,7 +38,7 @@ import re
 from axislab._validate import NUMBER, too_big
 from axislab.exceptions import ScenarioError
 
-__all__ = ["ureg", "registry", "quantity", "to_si", "angular_frequency", "parse_quantity", "MAX_CHARS",
+__all__ = ["registry", "quantity", "to_si", "angular_frequency", "parse_quantity", "MAX_CHARS",
            "INCH", "MM_PER_INCH", "LBF", "STANDARD_GRAVITY", "RPM"]
 
 #: Unit constants of the models, exact by definition: the inch [m], millimetres per inch, the

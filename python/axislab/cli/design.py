@@ -74,8 +74,7 @@ def add_parser(sub, common):
     d = sub.add_parser("design", help="servo loop design: identify, loop, discretize, card, third-order",
                        description="Servo loop design (Oei 1996 ch. 2-4, Pasch 1984 ch. 5).")
     dsub = d.add_subparsers(dest="design_command", metavar="SUBCOMMAND", parser_class=type(d))
-    d.set_defaults(func=lambda a: d.error("a subcommand is needed: identify, loop, discretize, card or third-order"),
-                   debug=False)
+    d.set_defaults(func=_no_subcommand, debug=False)
 
     p = dsub.add_parser("identify", help="fit a transfer function to frequency-response data (CSV)",
                         description=IDENTIFY_HELP)
@@ -116,3 +115,9 @@ def add_parser(sub, common):
                    help="also run the step-response families (Figs 34, 37, 39; with --csv, their time series)")
     common(p, csv=True)
     p.set_defaults(func=run_third_order)
+
+
+def _no_subcommand(args):
+    from axislab.exceptions import InputError
+
+    raise InputError("axislab design", "no subcommand", "one of identify, loop, discretize, card, third-order")

@@ -16,7 +16,7 @@ crowds z = 1 and the coefficients nearly cancel (eq 3.9's denominator sums to ab
 roots carry rounding noise from the 5th digit on, and a stable plant can show a pole at |z| > 1. The
 poles are the exact images of the continuous poles (``e^{pT}`` for ZOH and matched, ``(K + p)/(K - p)``
 for Tustin, ``1/(1 - pT)`` backward, ``1 + pT`` forward); the ZOH zeros are the invariant zeros of the
-discretised state space, computed in the delta form ``δ = (z - 1)/T`` (:func:`zoh_zeros`).
+discretised state space, computed in the delta form ``δ = (z - 1)/T``.
 """
 
 import math
@@ -29,8 +29,7 @@ from axislab import _validate as v
 from axislab.exceptions import InputError
 from axislab.results import Result
 
-__all__ = ["METHODS", "Discretisation", "FrequencyComparison", "discretize", "discretisation_figure",
-           "zoh_zeros"]
+__all__ = ["METHODS", "Discretisation", "FrequencyComparison", "discretize", "discretisation_figure"]
 
 #: A discrete equivalent whose frequency error is reported (``max_magnitude_error_db``): up to this
 #: fraction of the Nyquist frequency, where every rule departs from the continuous response by construction.

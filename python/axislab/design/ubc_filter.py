@@ -94,7 +94,7 @@ class UbcFilter:
         alpha1, alpha2 = -(1 + e), e
         K1 = self.Kp * axis.dac_gain * axis.velocity_loop_gain * axis.encoder_gain
         A, B = self.A, self.B
-        b1, b2, b3 = K1 * beta1, K1 * (beta2 - A * beta1), -K1 * A * beta2          # A1.1 numerator
+        b1, b2 = K1 * beta1, K1 * (beta2 - A * beta1)   # A1.1 numerator (its b3 = -K1 A beta2 is not in A1.5)
         a1 = B + alpha1 + K1 * beta1                                                # A1.1 denominator
         a2 = B * alpha1 + alpha2 + K1 * beta2 - K1 * A * beta1
         a3 = B * alpha2 - K1 * A * beta2
