@@ -157,6 +157,25 @@ pub struct Run {
 }
 
 impl Run {
+    /// An empty run of `n_axes` axes with room for `rows` rows (no allocation while it runs).
+    fn with_capacity(n_axes: usize, rows: usize) -> Run {
+        Run {
+            n_axes,
+            time: Vec::with_capacity(rows),
+            reference_index: Vec::with_capacity(rows),
+            state_line: Vec::with_capacity(rows),
+            reference: Vec::with_capacity(rows * n_axes),
+            position: Vec::with_capacity(rows * n_axes),
+            error: Vec::with_capacity(rows * n_axes),
+            filter_output: Vec::with_capacity(rows * n_axes),
+            voltage: Vec::with_capacity(rows * n_axes),
+            current: Vec::with_capacity(rows * n_axes),
+            status: Status::Ok,
+            traverse_time: None,
+            hold_time: 0.0,
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.time.len()
@@ -273,18 +292,7 @@ pub fn simulate_coupled(
     let n_ref = validate(axes, refs, cfg)?;
     let na = axes.len();
     let dt = cfg.slave_period;
-    let mut plants = Vec::with_capacity(na);
-    let mut filters = Vec::with_capacity(na);
-    for (a, r) in axes.iter().zip(refs) {
-        plants.push(DcServo::new(a.plant, r.position[0], a.disturbance.clone(), a.clamp, &a.name)?);
-        filters.push(match a.pid {
-            Some(g) => Law::Pid(Pid::new(g, cfg.slave_period, a.dac.max_counts, &a.name)?),
-            None => {
-                let (kp, aa, bb) = a.filter;
-                Law::LeadLag(LeadLag::new(kp, aa, bb, &a.name)?)
-            }
-        });
-    }
+    let (mut plants, mut filters) = slaves(axes, refs, cfg)?;
     let mut ccc = match coupling {
         Some(c) => {
             validate_coupling(c, n_ref, na)?;
@@ -306,21 +314,7 @@ pub fn simulate_coupled(
     let timeout_steps = (cfg.hold_timeout / dt).ceil() as usize;
     let max_steps = (cfg.max_time / dt).ceil() as usize;
     let cap = (n_ref.saturating_add(settle_steps).saturating_add(1)).min(max_steps.saturating_add(1)).min(rows as usize);
-    let mut run = Run {
-        n_axes: na,
-        time: Vec::with_capacity(cap),
-        reference_index: Vec::with_capacity(cap),
-        state_line: Vec::with_capacity(cap),
-        reference: Vec::with_capacity(cap * na),
-        position: Vec::with_capacity(cap * na),
-        error: Vec::with_capacity(cap * na),
-        filter_output: Vec::with_capacity(cap * na),
-        voltage: Vec::with_capacity(cap * na),
-        current: Vec::with_capacity(cap * na),
-        status: Status::Ok,
-        traverse_time: None,
-        hold_time: 0.0,
-    };
+    let mut run = Run::with_capacity(na, cap);
     let mut sign_v = vec![0.0f64; na];
     let mut measured = vec![0.0f64; na];
     let last = n_ref - 1;
@@ -331,20 +325,10 @@ pub fn simulate_coupled(
     let mut k = 0usize;
     loop {
         let t = k as f64 * dt;
-        // Measure, and evaluate the state line on the sample currently issued (`errflag.m`).
-        let mut holder: Option<usize> = None;
         for i in 0..na {
             measured[i] = axes[i].encoder.measure(plants[i].theta());
-            // Once the last sample is issued the reference stands still: its velocity is zero.
-            let v = if finished_at.is_some() { 0.0 } else { refs[i].velocity[idx] };
-            if v != 0.0 {
-                sign_v[i] = v.signum();
-            }
-            let e = refs[i].position[idx] - measured[i] + axes[i].feedforward_lag * v;
-            if holder.is_none() && cfg.criterion.holds(e, v, sign_v[i], &axes[i].allowance) {
-                holder = Some(i);
-            }
         }
+        let holder = line_holder(axes, refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
         let line_high = holder.is_none();
         if finished_at.is_none() {
             if line_high {
@@ -384,6 +368,50 @@ pub fn simulate_coupled(
     }
     run.hold_time = held_total as f64 * dt;
     Ok(run)
+}
+
+/// Each slave's plant and control law (the lead-lag filter of eq 3.3, or a PID), at rest on its first
+/// reference sample.
+fn slaves(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<(Vec<DcServo>, Vec<Law>)> {
+    let mut plants = Vec::with_capacity(axes.len());
+    let mut filters = Vec::with_capacity(axes.len());
+    for (a, r) in axes.iter().zip(refs) {
+        plants.push(DcServo::new(a.plant, r.position[0], a.disturbance.clone(), a.clamp, &a.name)?);
+        filters.push(match a.pid {
+            Some(g) => Law::Pid(Pid::new(g, cfg.slave_period, a.dac.max_counts, &a.name)?),
+            None => {
+                let (kp, aa, bb) = a.filter;
+                Law::LeadLag(LeadLag::new(kp, aa, bb, &a.name)?)
+            }
+        });
+    }
+    Ok((plants, filters))
+}
+
+/// The first axis that holds the state line low on the sample `idx` currently issued (Seethaler 1993,
+/// eqs 3.12-3.15; `errflag.m`), or None when the line is high. `sign_v` keeps each axis's last sign of
+/// velocity; once the reference is traversed (`at_rest`) it stands still and its velocity is zero.
+fn line_holder(
+    axes: &[AxisConfig],
+    refs: &[SlaveReference],
+    cfg: &MachineConfig,
+    measured: &[f64],
+    sign_v: &mut [f64],
+    idx: usize,
+    at_rest: bool,
+) -> Option<usize> {
+    let mut holder = None;
+    for i in 0..axes.len() {
+        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
+        if v != 0.0 {
+            sign_v[i] = v.signum();
+        }
+        let e = refs[i].position[idx] - measured[i] + axes[i].feedforward_lag * v;
+        if holder.is_none() && cfg.criterion.holds(e, v, sign_v[i], &axes[i].allowance) {
+            holder = Some(i);
+        }
+    }
+    holder
 }
 
 /// One slave instant: the reference sample issued, the time, the state line, and whether the last
