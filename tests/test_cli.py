@@ -91,3 +91,53 @@ def test_speed_of_the_wrong_dimension(tmp_path, capsys):
     assert main(["contour", str(f)]) == 2
     err = capsys.readouterr().err
     assert "path[0].speed" in err and "'3 s'" in err and "rpm" in err
+
+
+@pytest.mark.parametrize("argv,build", [
+    (["contour", "ubc-corner-500rpm.toml"], lambda p: __import__("axislab.contour.report", fromlist=["x"]).contour_report(p)),
+    (["compare", "compare-thesis.toml"], lambda p: __import__("axislab.contour.compare", fromlist=["x"]).compare_report(p)),
+    (["examples"], lambda p: __import__("axislab.examples", fromlist=["x"]).copy_examples()),
+])
+def test_json_is_the_reports_to_dict(argv, build, capsys):
+    # The CLI formats, the library computes: `axislab X --json` prints exactly the report's to_dict().
+    path = str(EXAMPLES / argv[1]) if len(argv) > 1 else None
+    code = main([argv[0]] + ([path] if path else []) + ["--json"])
+    printed = json.loads(capsys.readouterr().out)
+    report = build(path)
+    assert code == report.exit_code
+    assert printed == json.loads(json.dumps(report.to_dict()))
+
+
+def test_a_killed_runs_temporary_folder_is_removed_by_the_next(tmp_path):
+    # A run killed while writing (SIGKILL: no clean-up) leaves .axislab-tmp-PID-*; the next run that
+    # writes beside it removes it once that process is gone, and leaves a living process's alone.
+    import os
+
+    from axislab.cli.output import write_files
+
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = tmp_path / f".axislab-tmp-{int(dead.stdout)}-abc"
+    alive = tmp_path / f".axislab-tmp-{os.getpid()}-def"
+    stale.mkdir()
+    alive.mkdir()
+    write_files(str(tmp_path / "plots"), {"a.png": b"x"})
+    assert not stale.exists() and alive.exists()
+    assert (tmp_path / "plots" / "a.png").read_bytes() == b"x"
+
+
+def test_a_closed_pipe_ends_quietly(monkeypatch, capsys):
+    # `axislab ... --json | head`: the reader goes away and the next write raises BrokenPipeError; the
+    # command ends without a word on stderr (pipes here may be too large for a real reader to cause it).
+    import io
+    import os
+
+    class ClosedPipe(io.TextIOBase):
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def fileno(self):
+            return os.open(os.devnull, os.O_WRONLY)
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    code = main(["contour", str(EXAMPLES / "ubc-corner-500rpm.toml"), "--json"])
+    assert code == 0 and capsys.readouterr().err == ""
