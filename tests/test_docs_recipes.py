@@ -80,3 +80,14 @@ def test_snippets_run_as_written(page, blocks, at_root):
                 exec(compile(code, f"{page}[python block {k + 1}]", "exec"), namespace)
         except Exception as e:  # the message names the page and the block
             raise AssertionError(f"{page}, python block {k + 1} fails: {type(e).__name__}: {e}") from e
+
+
+def test_the_functions_docs_cli_names_exist():
+    # docs/cli.md's table: each command's one public function.
+    import importlib
+
+    names = re.findall(r"`(axislab\.[\w.]+)\(", (ROOT / "docs" / "cli.md").read_text(encoding="utf-8"))
+    assert len(names) >= 14
+    for path in names:
+        module, _, function = path.rpartition(".")
+        assert callable(getattr(importlib.import_module(module), function)), path
