@@ -56,7 +56,8 @@ def build_machine():
     sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, name="x")
     sy = dataclasses.replace(sx, name="y")
     f = design_filter(sx, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)
-    m = Machine([MachineAxis(sx, f), MachineAxis(sy, f)], master_period=16e-3, slave_period=0.5e-3)
+    # The C loop and the python-control model stop at the traverse, as the thesis's program does.
+    m = Machine([MachineAxis(sx, f), MachineAxis(sy, f)], master_period=16e-3, slave_period=0.5e-3, settle_time=0.0)
     path = CornerPath(533, [4, 6, 4] * 40, [1066, 1066])  # legs repeated for a long run
     return m, path, preset("simple_servo")
 
