@@ -10,7 +10,7 @@ import re
 import tomllib
 
 from axislab._validate import too_big
-from axislab.exceptions import ScenarioError
+from axislab.exceptions import InputError, ScenarioError
 from axislab.textfile import read_text
 from axislab.units import to_si
 
@@ -88,6 +88,28 @@ def load(path):
     if not data:
         raise ScenarioError("scenario", shown, "a scenario with at least one key (this file has only comments)")
     return data
+
+
+def build(prefix, make, *args, rename=None, **kwargs):
+    """``make(*args, **kwargs)``, with a model object's :class:`~axislab.InputError` re-raised as a
+    :class:`~axislab.ScenarioError` whose key is the field's dotted key in the file (``prefix.field``;
+    ``rename`` maps a field to its scenario key where the two differ). A ScenarioError passes as it is.
+
+    Examples
+    --------
+    >>> from axislab import _validate
+    >>> build("axis[0]", _validate.physical, "inertia", -1.0)
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.ScenarioError: axis[0].inertia = -1.0: expected a number from 1e-15 to 1e+15 (SI units)
+    """
+    try:
+        return make(*args, **kwargs)
+    except ScenarioError:
+        raise
+    except InputError as e:
+        key = (rename or {}).get(e.key, e.key)
+        raise ScenarioError(f"{prefix}.{key}" if prefix else key, e.value, e.expected) from None
 
 
 def check_top_keys(data, allowed):

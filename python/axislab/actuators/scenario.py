@@ -11,8 +11,8 @@ import dataclasses
 from axislab.actuators import _checks as ck
 from axislab.actuators.controller import DigitalController
 from axislab.actuators.hybrid import HP, AirMotor, HybridActuator, ParticleBrake
-from axislab.exceptions import InputError, ScenarioError
-from axislab.scenario import Table, check_top_keys, load
+from axislab.exceptions import ScenarioError
+from axislab.scenario import Table, build, check_top_keys, load
 from axislab.units import angular_frequency
 
 TOP_KEYS = {"title", "actuator", "controller", "step", "studies"}
@@ -113,16 +113,6 @@ def _controller(t):
     return DigitalController(**kw)
 
 
-def _wrap(prefix, fn):
-    """Run ``fn``; an InputError of a model object becomes a ScenarioError keyed under ``prefix``."""
-    try:
-        return fn()
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(f"{prefix}.{e.key}" if prefix else e.key, e.value, e.expected) from None
-
-
 def refuse_huge_integers(data, where=""):
     """Raise ScenarioError for an integer in ``data`` too large to be a float (TOML integers have no
     bound in Python's reader; ``1e400`` as a float is already refused as infinite).
@@ -146,7 +136,7 @@ def refuse_huge_integers(data, where=""):
 
 
 def _step(t, i, controller, names):
-    size = _wrap(t.where, lambda: ck.number("size", t.number("size")))
+    size = build(t.where, lambda: ck.number("size", t.number("size")))
     if size == 0:
         raise ScenarioError(t.key("size"), size, "a step of non-zero size [counts]")
     model = t.string("model", "nonlinear", choices=("nonlinear", "linear"))
@@ -160,10 +150,10 @@ def _step(t, i, controller, names):
         while name in names:
             name, k = f"{default} #{k}", k + 1
     duration = t.quantity("duration", "s", 0.3, positive=True)
-    _wrap("", lambda: ck.plant_steps(t.key("duration"), max(2.0, duration / controller.period), STEP_SUBSTEPS,
+    build("", lambda: ck.plant_steps(t.key("duration"), max(2.0, duration / controller.period), STEP_SUBSTEPS,
                                      what=f"{duration:g} s at a {controller.period:g} s period"))
-    disturbance = _wrap(t.where, lambda: ck.number("disturbance", t.quantity("disturbance", "N*m", 0.0)))
-    offset = _wrap(t.where, lambda: ck.number("offset_error", t.number("offset_error", 0.0)))
+    disturbance = build(t.where, lambda: ck.number("disturbance", t.quantity("disturbance", "N*m", 0.0)))
+    offset = build(t.where, lambda: ck.number("offset_error", t.number("offset_error", 0.0)))
     if offset <= -1:
         raise ScenarioError(t.key("offset_error"), offset, "a relative error > -1 (the offset current stays > 0)")
     step = StepSpec(name=name, size=size, duration=duration, model=model, disturbance=disturbance,
@@ -187,8 +177,8 @@ def parse(data, path=None):
     refuse_huge_integers(data)
     top = Table(data, "")
     title = top.string("title", str(path) if path is not None else "hybrid actuator")
-    actuator = _wrap("actuator", lambda: _actuator(top.table("actuator", {})))
-    controller = _wrap("controller", lambda: _controller(top.table("controller", {})))
+    actuator = build("actuator", lambda: _actuator(top.table("actuator", {})))
+    controller = build("controller", lambda: _controller(top.table("controller", {})))
     steps, names = [], set()
     raw_steps = data.get("step", [{"size": 50}])
     if not isinstance(raw_steps, list):

@@ -16,7 +16,7 @@ from axislab.bending.cell import MAX_BENDS
 from axislab.bending.material import MATERIALS, MAX_SPREAD, Material
 from axislab.bending.measure import ContinuityGauge
 from axislab.exceptions import InputError, ScenarioError
-from axislab.scenario import Table, check_top_keys, load
+from axislab.scenario import Table, build, check_top_keys, load
 
 TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread"}
 ALGORITHM_NAMES = ("curvature", "proportional")
@@ -259,16 +259,6 @@ def gauge_from(t: Table):
     return ContinuityGauge(**kw)
 
 
-def _model(where, make, table):
-    """``make(table)``, a model object's bad field named by its dotted key in the file."""
-    try:
-        return make(table)
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(f"{where}.{'move' if e.key == 'move_kind' else e.key}", e.value, e.expected) from None
-
-
 def read(path):
     """Parse the bend scenario at ``path`` (keys in ``docs/bending.md``)."""
     if os.path.isdir(path):
@@ -277,9 +267,9 @@ def read(path):
     check_top_keys(data, TOP_KEYS)
     top = Table(data, "")
     title = top.string("title", str(path))
-    material = _model("material", material_from, top.table("material", {"name": "phosphor-bronze"}))
-    arm = _model("arm", arm_from, top.table("arm", {}))
-    gauge = _model("gauge", gauge_from, top.table("gauge", {}))
+    material = build("material", material_from, top.table("material", {"name": "phosphor-bronze"}))
+    arm = build("arm", arm_from, top.table("arm", {}), rename={"move_kind": "move"})
+    gauge = build("gauge", gauge_from, top.table("gauge", {}))
     a = top.table("algorithm", {})
     algorithm = a.string("kind", "curvature", choices=ALGORITHM_NAMES)
     options = {"tolerance": a.quantity("tolerance", "deg", 0.5), "max_iterations": a.integer("max_iterations", 10)}

@@ -14,7 +14,7 @@ import control
 import numpy as np
 
 from axislab.exceptions import InputError, ScenarioError
-from axislab.scenario import Table, check_top_keys, load
+from axislab.scenario import Table, build, check_top_keys, load
 from axislab.units import angular_frequency
 
 PLANT_KINDS = ("zpk", "tf", "dc_servo", "rigid_servo", "compliant_arm", "velocity_servo")
@@ -120,34 +120,24 @@ def read_plant(t: Table):
             raise ScenarioError(t.key("denominator"), den, "coefficients that are not all zero")
         sys = control.tf(num, den)
     elif kind == "dc_servo":
-        sys = _plant_object(t, plants.DcServo, t.quantity("inertia", "kg*m^2"),
+        sys = build(t.where, plants.DcServo, t.quantity("inertia", "kg*m^2"),
                             t.quantity("damping", "N*m*s/rad")).tf()
     elif kind == "rigid_servo":
-        sys = _plant_object(t, plants.RigidServo, t.quantity("inertia", "kg*m^2"), t.quantity("damping", "N*m*s/rad"),
+        sys = build(t.where, plants.RigidServo, t.quantity("inertia", "kg*m^2"), t.quantity("damping", "N*m*s/rad"),
                             t.quantity("stiffness", "N*m/rad", 0.0)).tf()
     elif kind == "compliant_arm":
         kw = {k: t.quantity(k, u, None) for k, u in _ARM_KEYS.items()}
-        arm = _plant_object(t, plants.CompliantArm, **{k: v for k, v in kw.items() if v is not None})
+        arm = build(t.where, plants.CompliantArm, **{k: v for k, v in kw.items() if v is not None})
         output = t.string("output", "position", choices=("position", "velocity", "tachometer"))
         sys = {"position": arm.tf, "velocity": arm.velocity_tf, "tachometer": arm.tachometer_tf}[output]()
     else:
         wn = angular_frequency(t.key("natural_frequency"), t.raw("natural_frequency", "3 Hz"))
-        servo = _plant_object(t, plants.VelocityServo, wn, _finite_number(t, "damping_ratio", 0.2),
+        servo = build(t.where, plants.VelocityServo, wn, _finite_number(t, "damping_ratio", 0.2),
                               _finite_number(t, "gain", 1.0))
         output = t.string("output", "position", choices=("position", "velocity"))
         sys = servo.position_tf() if output == "position" else servo.tf()
     t.done()
     return sys
-
-
-def _plant_object(t, cls, *args, **kwargs):
-    """``cls(*args, **kwargs)`` with its field errors named as keys of the ``[plant]`` table."""
-    try:
-        return cls(*args, **kwargs)
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(t.key(e.key), e.value, e.expected) from None
 
 
 @dataclasses.dataclass(frozen=True)

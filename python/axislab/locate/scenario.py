@@ -11,11 +11,11 @@ import math
 import os
 from dataclasses import dataclass
 
-from axislab.exceptions import InputError, ScenarioError
+from axislab.exceptions import ScenarioError
 from axislab.locate.geometry import Casing, Hole
 from axislab.locate.optics import Phototransistor, Sensor, _check_line, _intensity, samples
 from axislab.locate.study import STUDY_METHODS, TABLE_7_1_INTENSITIES, ScanLine, default_lines
-from axislab.scenario import Table, check_top_keys, load
+from axislab.scenario import Table, build, check_top_keys, load
 
 __all__ = ["LocateScenario", "read", "from_dict"]
 
@@ -44,16 +44,6 @@ class LocateScenario:
     autorange_target: float
 
 
-def _model(where, make, *args, **kw):
-    """Build a model object, naming a bad field by its dotted key in the file."""
-    try:
-        return make(*args, **kw)
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(f"{where}.{e.key}" if where else e.key, e.value, e.expected) from None
-
-
 def _pair(t, name, positive=False):
     value = t.raw(name)
     if not isinstance(value, list) or len(value) != 2:
@@ -77,9 +67,9 @@ def casing_from(t: Table):
         made = []
         for i, h in enumerate(holes):
             ht = Table(h, f"{t.key('holes')}[{i}]")
-            made.append(_model(ht.where, Hole, centre=_pair(ht, "centre"), size=_pair(ht, "size", positive=True)))
+            made.append(build(ht.where, Hole, centre=_pair(ht, "centre"), size=_pair(ht, "size", positive=True)))
             ht.done()
-        casing = _model(t.where, Casing, holes=made)
+        casing = build(t.where, Casing, holes=made)
     elif t.has("grid"):
         g = t.table("grid")
         kw = dict(rows=g.integer("rows"), columns=g.integer("columns"),
@@ -88,7 +78,7 @@ def casing_from(t: Table):
         if g.has("origin"):
             kw["origin"] = _pair(g, "origin")
         g.done()
-        casing = _model(g.where, Casing.grid, **kw)
+        casing = build(g.where, Casing.grid, **kw)
     else:
         casing = Casing.thesis()
     t.done()
@@ -107,7 +97,7 @@ def sensor_from(t: Table):
     if t.has("profile"):
         kw["profile"] = t.string("profile", choices=("disc", "gaussian"))
     t.done()
-    return _model(t.where, Sensor, **kw)
+    return build(t.where, Sensor, **kw)
 
 
 def circuit_from(t: Table):
@@ -125,7 +115,7 @@ def circuit_from(t: Table):
     if not 0 < target < 1:
         raise ScenarioError(t.key("autorange_target"), target, "a fraction of the output range, 0 < x < 1")
     t.done()
-    return _model(t.where, Phototransistor, **kw), target
+    return build(t.where, Phototransistor, **kw), target
 
 
 def lines_from(data, casing, sensor):
@@ -145,11 +135,11 @@ def lines_from(data, casing, sensor):
         step = t.quantity("step", "m", 0.0005 * 0.0254, positive=True)
         at = t.quantity("at", "m", None)
         t.done()
-        line = _model(t.where, ScanLine, axis=axis, start=start, stop=stop, step=step, at=at)
-        _model(t.where, samples, start=line.start, stop=line.stop, step=line.step)
+        line = build(t.where, ScanLine, axis=axis, start=start, stop=stop, step=step, at=at)
+        build(t.where, samples, start=line.start, stop=line.stop, step=line.step)
         i = 0 if axis == "x" else 1
         at = casing.holes[0].centre[1 - i] if line.at is None else line.at
-        _model(t.where, _check_line, casing=casing, sensor=sensor, axis=axis, start=line.start, stop=line.stop,
+        build(t.where, _check_line, casing=casing, sensor=sensor, axis=axis, start=line.start, stop=line.stop,
                at=at)
         lines.append(line)
     return tuple(lines)
@@ -171,7 +161,7 @@ def from_dict(data, where="scenario"):
     for i, x in enumerate(raw):
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             raise ScenarioError(f"intensities[{i}]", x, "a relative intensity > 0")
-        intensities.append(_model("", _intensity, x, f"intensities[{i}]"))
+        intensities.append(build("", _intensity, x, f"intensities[{i}]"))
     raw = top.raw("methods", ["half_range", "local_swing"])
     if not isinstance(raw, list) or not raw:
         raise ScenarioError("methods", raw, "a non-empty list of " + ", ".join(STUDY_METHODS))

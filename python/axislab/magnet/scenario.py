@@ -13,7 +13,7 @@ from axislab.magnet.bh import BHCurve, load_curves
 from axislab.magnet.circuit import GAP_RANGE, MAX_CURRENT, PotCore, _within
 from axislab.magnet.coil import Coil
 from axislab.motion._checks import non_negative, positive
-from axislab.scenario import Table, check_top_keys, load
+from axislab.scenario import Table, build, check_top_keys, load
 
 TOP_KEYS = {"title", "core", "material", "coil", "gap", "currents", "design"}
 CORE_KEYS = ("core_radius", "winding_width", "ring_width", "depth", "bottom_thickness", "top_thickness",
@@ -85,7 +85,7 @@ def read(path):
     top = Table(data, "")
     title = top.string("title", str(path))
     c = top.table("core", {})
-    core = _model("core", PotCore, **{k: c.quantity(k, "m", positive=True) for k in CORE_KEYS if c.has(k)})
+    core = build("core", PotCore, **{k: c.quantity(k, "m", positive=True) for k in CORE_KEYS if c.has(k)})
     c.done()
     m = top.table("material", {})
     source = m.string("file", "") if m.has("file") else None
@@ -96,7 +96,7 @@ def read(path):
                     choices=tuple(curves))
     m.done()
     k = top.table("coil", {})
-    coil = _model("coil", Coil, k.integer("turns", 200), k.integer("wire_gauge", 22), k.number("insulation", 1.08),
+    coil = build("coil", Coil, k.integer("turns", 200), k.integer("wire_gauge", 22), k.number("insulation", 1.08),
                   k.number("fill_factor", 0.85))
     k.done()
     gap = top.quantity("gap", "m", 0.010 * 0.0254)
@@ -122,14 +122,4 @@ def read(path):
                 design[key] = d.quantity(key, unit, positive=True)
         d.done()
     top.done()
-    return _model("", MagnetScenario, title, core, curves[name], coil, gap, currents, design)
-
-
-def _model(where, make, *args, **kw):
-    """``make(...)``, a bad field named by its dotted key in the file."""
-    try:
-        return make(*args, **kw)
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(f"{where}.{e.key}" if where else e.key, e.value, e.expected) from None
+    return build("", MagnetScenario, title, core, curves[name], coil, gap, currents, design)

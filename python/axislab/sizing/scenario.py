@@ -40,8 +40,8 @@ import os
 import re
 from dataclasses import dataclass
 
-from axislab.exceptions import InputError, ScenarioError
-from axislab.scenario import Table, check_top_keys, load
+from axislab.exceptions import ScenarioError
+from axislab.scenario import Table, build, check_top_keys, load
 from axislab.sizing import transmission as tr
 from axislab.sizing._arrays import LARGEST
 from axislab.sizing.catalogue import Catalogue, load_catalogue
@@ -96,17 +96,6 @@ def _acceleration(t, name):
     return to_si(t.key(name), value, "m/s^2")
 
 
-def _wrap(fn, prefix=""):
-    """Run ``fn``; re-raise an InputError from the model objects as a ScenarioError with its key
-    (under ``prefix``, the table's dotted name)."""
-    try:
-        return fn()
-    except ScenarioError:
-        raise
-    except InputError as e:
-        raise ScenarioError(f"{prefix}.{e.key}" if prefix else e.key, e.value, e.expected) from None
-
-
 def _options(t, kind):
     keys = {"ball_screw": ("leads", "m"), "belt": ("radii", "m"), "ratio": ("ratios", "m/rad")}
     if kind == "continuous":
@@ -124,7 +113,7 @@ def _options(t, kind):
             if x < 0:
                 raise ScenarioError(f"{t.key('inertias')}[{i}]", t.data["inertias"][i], "a quantity >= 0 kg*m^2")
     make = {"ball_screw": tr.ball_screw_options, "belt": tr.belt_options, "ratio": tr.ratio_options}[kind]
-    return _wrap(lambda: make(values, inertias), t.where)
+    return build(t.where, lambda: make(values, inertias))
 
 
 def refuse_huge_integers(data, where=""):
@@ -174,7 +163,7 @@ def parse(data, path=None):
                  lt.quantity("force", "N", 0.0, non_negative=True),
                  lt.quantity("damping", "N*s/m", 0.0, non_negative=True))
     lt.done()      # a misspelt key first: it is usually why a required one looks missing
-    load_ = _wrap(lambda: Load(*load_args))
+    load_ = build("", lambda: Load(*load_args))
     mt = top.table("move")
     distance = mt.quantity("distance", "m", positive=True)
     acc = _acceleration(mt, "acceleration")
@@ -185,7 +174,7 @@ def parse(data, path=None):
     dwell = mt.quantity("dwell", "s", 0.0, non_negative=True)
     duty = mt.number("duty_cycle") if mt.has("duty_cycle") else None
     mt.done()
-    move = _wrap(lambda: Move(distance, acc, speed, time, dwell, duty))
+    move = build("", lambda: Move(distance, acc, speed, time, dwell, duty))
     if top.has("transmission"):
         tt = top.table("transmission")
         kind = tt.string("kind", choices=KINDS)
@@ -195,7 +184,7 @@ def parse(data, path=None):
         kind, options = "continuous", None
     if top.has("limits"):
         lim = top.table("limits")
-        limits = _wrap(lambda: Limits(lim.number("inertia_ratio", 10.0),
+        limits = build("", lambda: Limits(lim.number("inertia_ratio", 10.0),
                                       lim.quantity("dissipation", "W", None, positive=True)))
         lim.done()
     else:
