@@ -21,8 +21,8 @@ def _missing(x):
     return x is None or (isinstance(x, float) and math.isnan(x))
 
 
-def fixed(digits=1):
-    """A formatter with ``digits`` decimals; ``None``/NaN as ``-``, infinity as ``inf``."""
+def _formatter(spec):
+    """A formatter of numbers by the format ``spec``; ``None``/NaN as ``-``, infinity as ``inf``, text as is."""
     def fmt(x):
         if _missing(x):
             return "-"
@@ -30,21 +30,18 @@ def fixed(digits=1):
             return x
         if math.isinf(x):
             return "inf" if x > 0 else "-inf"
-        return f"{x:.{digits}f}"
+        return format(x, spec)
     return fmt
+
+
+def fixed(digits=1):
+    """A formatter with ``digits`` decimals; ``None``/NaN as ``-``, infinity as ``inf``."""
+    return _formatter(f".{digits}f")
 
 
 def general(digits=4):
     """A formatter with ``digits`` significant figures; ``None``/NaN as ``-``, infinity as ``inf``."""
-    def fmt(x):
-        if _missing(x):
-            return "-"
-        if isinstance(x, str):
-            return x
-        if math.isinf(x):
-            return "inf" if x > 0 else "-inf"
-        return f"{x:.{digits}g}"
-    return fmt
+    return _formatter(f".{digits}g")
 
 
 def percent(x):
