@@ -1,6 +1,7 @@
 """Checks shared by the model objects and the readers: each raises :class:`~axislab.InputError` naming the field."""
 
 import math
+import numbers
 import re
 
 from axislab.exceptions import InputError
@@ -118,3 +119,44 @@ def whole_multiple(key, value, unit, unit_name):
     if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
         raise InputError(key, value, f"a whole multiple of {unit_name} = {unit!r}")
     return int(n)
+
+
+def shown(value):
+    """A value as a message can print it: a huge integer by its size (``10**400`` → ``'a 401-digit number'``).
+
+    Examples
+    --------
+    >>> shown(10**400), shown(12)
+    ('a 401-digit number', 12)
+    """
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool) and abs(int(value)) >= 10**30:
+        v = abs(int(value))
+        digits = len(str(v)) if v < 10**4000 else int(math.log10(v)) + 1
+        return f"a {digits}-digit number"
+    return value
+
+
+def whole(key, value, minimum=1, maximum=None):
+    """``value`` as an ``int`` if it is a whole number in ``[minimum, maximum]``.
+
+    Integral floats (``3.0``) are taken; ``True``, ``2.5``, NaN, infinity and strings are not.
+
+    Examples
+    --------
+    >>> whole("parts", 3.0)
+    3
+    >>> whole("parts", 0)
+    Traceback (most recent call last):
+    ...
+    axislab.exceptions.InputError: parts = 0: expected a whole number >= 1
+    """
+    expected = f"a whole number >= {minimum}" if maximum is None else f"a whole number in {minimum}..{maximum}"
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(key, value, expected)
+    if not isinstance(value, numbers.Integral):
+        if not math.isfinite(value) or not float(value).is_integer():
+            raise InputError(key, value, expected)
+    value = int(value)
+    if value < minimum or (maximum is not None and value > maximum):
+        raise InputError(key, shown(value), expected)
+    return value

@@ -6,7 +6,7 @@ import math
 import numbers
 
 from axislab.exceptions import InputError
-from axislab.motion._checks import finite, non_negative, positive, shown, whole
+from axislab._validate import finite, non_negative, positive, shown, whole
 
 __all__ = ["angle", "finite", "non_negative", "positive", "shown", "whole"]
 

@@ -22,7 +22,7 @@ import numpy as np
 from axislab.exceptions import InputError
 from axislab.locate.geometry import check_casing
 from axislab.locate.optics import Scan, _check_line
-from axislab.motion import _checks as v
+from axislab import _validate as v
 from axislab.results import Result
 from axislab.tables import fixed, text_table
 from axislab.units import INCH

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from axislab.motion import _checks as v
+from axislab import _validate as v
 from axislab.exceptions import InputError
 from axislab.units import INCH
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from axislab.motion import _checks as v
+from axislab import _validate as v
 from axislab.exceptions import InputError
 from axislab.locate.geometry import INCH, MAX_LENGTH, Casing, _axis_index, check_casing
 

@@ -27,7 +27,7 @@ from axislab.locate.edges import FLOORS, measure_holes
 from axislab.locate.geometry import INCH, MAX_LENGTH, _axis_index, check_casing
 from axislab.locate.optics import (MAX_SAMPLES, Phototransistor, Sensor, _intensity, autorange, check_circuit,
                                    check_seed, check_sensor, scan)
-from axislab.motion import _checks as v
+from axislab import _validate as v
 from axislab.results import Result
 from axislab.tables import fixed, text_table
 

@@ -30,7 +30,7 @@ from scipy.optimize import brentq
 
 from axislab.exceptions import InputError
 from axislab.magnet.bh import MU0, BHCurve
-from axislab.motion._checks import finite, non_negative, positive, whole
+from axislab._validate import finite, non_negative, positive, whole
 from axislab.units import INCH, LBF  # noqa: F401 (LBF re-exported: axislab.magnet.LBF)
 
 

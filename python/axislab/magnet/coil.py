@@ -13,7 +13,7 @@ import math
 
 from axislab.exceptions import InputError
 from axislab.magnet.circuit import MAX_CURRENT, MAX_TURNS, check_core
-from axislab.motion._checks import finite, non_negative, positive, whole
+from axislab._validate import finite, non_negative, positive, whole
 
 COPPER_RESISTIVITY = 1.72e-8     # Ω·m at 20 °C
 COPPER_TEMPERATURE_COEFFICIENT = 0.00393  # 1/K

@@ -19,7 +19,7 @@ from axislab.magnet.bh import MU0
 from axislab.magnet.circuit import (GAP_RANGE, INCH, LBF, MAX_CURRENT, MAX_TURNS, _mmf, _within, check_core,
                                     check_curve)
 from axislab.magnet.coil import Coil, continuous_duty
-from axislab.motion._checks import positive, whole
+from axislab._validate import positive, whole
 from axislab.results import Result
 from axislab.tables import fixed, text_table
 

@@ -12,7 +12,7 @@ from axislab.exceptions import InputError, ScenarioError
 from axislab.magnet.bh import BHCurve, load_curves
 from axislab.magnet.circuit import GAP_RANGE, MAX_CURRENT, PotCore, _within
 from axislab.magnet.coil import Coil
-from axislab.motion._checks import non_negative, positive
+from axislab._validate import non_negative, positive
 from axislab.scenario import Table, build, check_top_keys, load
 
 TOP_KEYS = {"title", "core", "material", "coil", "gap", "currents", "design"}

@@ -16,7 +16,7 @@ import numpy as np
 
 from axislab import _core, plot
 from axislab.exceptions import InputError
-from axislab.motion._checks import finite, non_negative, positive
+from axislab._validate import finite, non_negative, positive
 
 #: Most samples a profile (or a shaped profile) may have: 80 MB per array. Longer ones are refused
 #: before anything is computed, with the number they would need.

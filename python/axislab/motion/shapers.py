@@ -35,7 +35,7 @@ from scipy import optimize
 
 from axislab import plot
 from axislab.exceptions import InputError
-from axislab.motion._checks import finite, positive
+from axislab._validate import finite, positive
 from axislab.results import Result
 
 #: Largest deviation of the amplitude sum from 1 (the core's check, too).
