@@ -117,7 +117,7 @@ def whole_multiple(key, value, unit, unit_name):
     ratio = value / unit
     n = round(ratio)
     if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
-        raise InputError(key, value, f"a whole multiple of {unit_name} = {unit!r}")
+        raise InputError(key, value, f"a whole multiple of {unit_name}")
     return int(n)
 
 

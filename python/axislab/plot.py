@@ -10,6 +10,7 @@ import io
 import os
 import sys
 import tempfile
+import warnings
 
 _managed = True
 
@@ -29,7 +30,11 @@ def figure(width=7.0, height=4.5, **kw):
     """A matplotlib ``Figure``: registered with pyplot when pyplot is imported, else a bare one."""
     plt = sys.modules.get("matplotlib.pyplot") if _managed else None
     if plt is not None:
-        return plt.figure(figsize=(width, height), layout="constrained", **kw)
+        # A report's figures() may hold a hundred figures on purpose: matplotlib's advice to close
+        # them after twenty is not for this.
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", "More than 20 figures", RuntimeWarning)
+            return plt.figure(figsize=(width, height), layout="constrained", **kw)
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), layout="constrained", **kw)

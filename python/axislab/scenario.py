@@ -4,6 +4,7 @@ Every problem raises :class:`~axislab.ScenarioError` with the dotted key, the va
 expected; unknown keys are errors, never ignored.
 """
 
+import difflib
 import math
 import os
 import re
@@ -149,7 +150,10 @@ class Table:
         if name in self.data:
             return self.data[name]
         if required or default is ...:
-            raise ScenarioError(self.key(name), "missing", "this key to be set")
+            # A missing key is most often a misspelt one: name the key that looks like it.
+            near = difflib.get_close_matches(name, [k for k in self.data if k not in self.used], n=1, cutoff=0.75)
+            hint = f" (is {self.key(near[0])!r} a misspelling of it?)" if near else ""
+            raise ScenarioError(self.key(name), "missing", "this key to be set" + hint)
         return default
 
     def quantity(self, name, unit, default=..., *, positive=False, non_negative=False):

@@ -72,14 +72,16 @@ def roots(r, digits=4):
     return ", ".join(out) or "-"
 
 
-def text_table(rows, columns, *, left=2):
+def text_table(rows, columns, *, left=None):
     """A plain-text table: ``columns`` is a list of ``(header, key, formatter)``.
 
-    The first ``left`` columns are aligned left (names), the others right (numbers).
+    Text (a column whose formatter is ``str``) is aligned left and numbers right; ``left=N`` aligns
+    the first N columns left and the others right instead.
     """
     cells = [[h for h, _, _ in columns]] + [[f(r.get(k)) for _, k, f in columns] for r in rows]
     widths = [max(len(c[i]) for c in cells) for i in range(len(columns))]
-    lines = ["  ".join(c.ljust(w) if i < left else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths))).rstrip()
+    flush = [i < left if left is not None else f is str for i, (_, _, f) in enumerate(columns)]
+    lines = ["  ".join(c.ljust(w) if flush[i] else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths))).rstrip()
              for row in cells]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)

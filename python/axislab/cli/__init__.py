@@ -24,8 +24,18 @@ EXIT_CODES = """exit codes:
   0  every result ok
   1  internal error (a bug; run with --debug and report the traceback)
   2  bad input: one message names the key, the value and what was expected
-  3  some result not ok (diverged, feed held, time limit, out of tolerance, not converged)
+  3  some result not ok: a run diverged, held its feed, hit the time limit, left its tolerance or
+     did not settle; a design missed its spec; a bend did not converge (docs/cli.md)
 """
+
+
+class Formatter(argparse.HelpFormatter):
+    """Descriptions wrapped to the terminal, the exit-code table kept as written."""
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("exit codes:"):
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
 
 
 class Parser(argparse.ArgumentParser):
@@ -45,15 +55,16 @@ def common(p, *, csv=False):
         p.add_argument("--csv", metavar="DIR", help="write each run's time series as DIR/NAME.csv")
         p.add_argument("--parquet", action="store_true", help="with --csv: Parquet files instead (needs pyarrow)")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
-    p.formatter_class = argparse.RawDescriptionHelpFormatter
+    p.formatter_class = Formatter
     p.epilog = EXIT_CODES
+    p.set_defaults(_parser=p)
 
 
 
 def build_parser():
     """The argument parser of ``axislab``."""
     p = Parser(prog="axislab", description="Drive and control chain of high-performance machine axes.",
-               epilog=EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter)
+               epilog=EXIT_CODES, formatter_class=Formatter)
     p.add_argument("--version", action="version", version=f"axislab {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for name in SUBCOMMANDS:
@@ -97,7 +108,10 @@ def _run(args):
 def main(argv=None):
     """Entry point of the ``axislab`` command; returns the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        # Say it with the subcommand's own usage, which lists the options it does take.
+        getattr(args, "_parser", parser).error(f"unrecognized arguments: {' '.join(extra)}")
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2

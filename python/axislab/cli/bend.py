@@ -37,17 +37,30 @@ not ok and make the command exit 3. A batch is refused before it starts beyond 1
 """
 
 
+def _degrees(text):
+    """An angle flag: degrees as a bare number (``45``) or with units (``"45 deg"``, ``"0.5 deg"``).
+
+    Unknown text is kept as it is, for the library to refuse by name."""
+    from axislab.exceptions import InputError
+    from axislab.units import to_si
+
+    try:
+        return to_si("angle", text, "deg")
+    except InputError:
+        return text
+
+
 def add_parser(sub, common):
     """Register ``axislab bend``."""
     p = sub.add_parser("bend", help="bend parts to an angle (Oei 1996, ch. 5)", description=DESCRIPTION)
     p.add_argument("scenario", nargs="?", help="optional bend scenario TOML (see examples/bend-45.toml)")
-    p.add_argument("--angle", type=float, action="append", metavar="DEG",
+    p.add_argument("--angle", type=_degrees, action="append", metavar="DEG",
                    help="target angle in (0, 180) (repeatable)")
     p.add_argument("--material", metavar="NAME", help="a named material (see docs/bending.md)")
     p.add_argument("--algorithm", choices=("curvature", "proportional"))
     p.add_argument("--gain", type=float, metavar="B", help="b of eq 5.3 in (0, 2) (proportional)")
-    p.add_argument("--bound", type=float, metavar="DEG", help="largest error used in eq 5.3, > 0 (proportional)")
-    p.add_argument("--tolerance", type=float, metavar="DEG", help="tolerance band, > 0 (default 0.5°)")
+    p.add_argument("--bound", type=_degrees, metavar="DEG", help="largest error used in eq 5.3, > 0 (proportional)")
+    p.add_argument("--tolerance", type=_degrees, metavar="DEG", help="tolerance band, > 0 (default 0.5°)")
     p.add_argument("--hardening", type=float, metavar="H",
                    help="the material's hardening h in [0, 1): plastic slope over the elastic bending stiffness")
     p.add_argument("--max-iterations", type=int, metavar="N", help="most bends per part, >= 1 (default 10)")

@@ -26,7 +26,7 @@ def progress(i, n, label, stream=None):
         return
     width = 24
     done = int(width * i / n) if n else width
-    stream.write(f"\r[{'#' * done}{'.' * (width - done)}] {i}/{n} {label[:40]:<40}")
+    stream.write(f"\r[{'#' * done}{'.' * (width - done)}] {i}/{n} {label[:60]:<60}")
     if i == n:
         stream.write("\n")
     stream.flush()
@@ -125,14 +125,17 @@ def render_figures(figures, show_progress=True):
 
 
 def csv_bytes(columns):
-    """Columns ``{name: 1-D array}`` as CSV text with a header, 17 significant digits."""
+    """Columns ``{name: 1-D array}`` as CSV text with a header; each number written in the shortest
+    form that reads back to the same float (whole-number columns as integers)."""
     import numpy as np
 
     names = list(columns)
-    data = np.column_stack([np.asarray(columns[n], float) for n in names]) if names else np.zeros((0, 0))
-    buf = io.StringIO()
-    np.savetxt(buf, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
-    return buf.getvalue().encode()
+    cols = []
+    for n in names:
+        a = np.asarray(columns[n])
+        cols.append([str(int(x)) for x in a] if a.dtype.kind in "iub" else [repr(float(x)) for x in a])
+    lines = [",".join(names)] + [",".join(row) for row in zip(*cols)]
+    return ("\n".join(lines) + "\n").encode()
 
 
 def parquet_bytes(columns):

@@ -16,6 +16,28 @@ from axislab.design.ubc_filter import UbcFilter
 from axislab.exceptions import InputError
 
 
+#: The most slave periods in one master period (the thesis has 32).
+MAX_STEPS_PER_PERIOD = 100_000
+
+
+def slave_steps(master_period, slave_period):
+    """Slave periods per master period, if Δt is a whole multiple of ΔT (Seethaler 1993, section 3.3)
+    and both are periods a machine could have; else InputError naming the period at fault.
+
+    Examples
+    --------
+    >>> slave_steps(16e-3, 0.5e-3)
+    32
+    """
+    T = v.physical("slave_period", slave_period)
+    dt = v.physical("master_period", master_period)
+    steps = v.whole_multiple("master_period", dt, T, f"slave_period ({T:g} s)")
+    if steps > MAX_STEPS_PER_PERIOD:
+        raise InputError("master_period", dt, f"at most {MAX_STEPS_PER_PERIOD:,} slave periods of {T:g} s "
+                         f"(this is {steps:,})")
+    return steps
+
+
 @dataclass(frozen=True)
 class Disturbance:
     """Disturbance torque [N·m] tabulated against time [s] or position [BLU], linear between points.
@@ -111,13 +133,12 @@ class Machine:
         if len(set(names)) != len(names):
             raise InputError("axes names", names, "distinct names")
         object.__setattr__(self, "axes", axes)
-        dt = v.positive("master_period", self.master_period)
-        T = v.positive("slave_period", self.slave_period)
-        object.__setattr__(self, "steps_per_period", v.whole_multiple("master_period", dt, T, "slave_period"))
+        object.__setattr__(self, "steps_per_period", slave_steps(self.master_period, self.slave_period))
         if self.integration not in ("rk2", "rk4"):
             raise InputError("integration", self.integration, "'rk2' or 'rk4'")
-        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1:
-            raise InputError("substeps", self.substeps, "a whole number >= 1")
+        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or \
+                not 1 <= self.substeps <= _core.MAX_SUBSTEPS:
+            raise InputError("substeps", self.substeps, f"a whole number from 1 to {_core.MAX_SUBSTEPS:,}")
         v.positive("hold_timeout", self.hold_timeout)
         v.non_negative("settle_time", self.settle_time)
         if self.settle_band is None:

@@ -277,7 +277,7 @@ class Run(Result):
         (eq 4.9; ``None`` for a run without path error), ``path_speed_blu_s``, ``peak_current_a``,
         ``saturated_time_s``, ``steps``.
         """
-        return {
+        d = {
             "controller": self.controller.name,
             "path": self.path.name,
             "status": self.status,
@@ -299,6 +299,12 @@ class Run(Result):
             "saturated_time_s": self.saturated_time,
             "steps": int(len(self.time)),
         }
+        if not len(self.time):
+            # A run stopped before its first sample (diverged at once) has no measures, not zeros.
+            for k in ("max_path_error_blu", "stop_error_blu", "rms_path_error_blu", "max_path_error_master_blu",
+                      "rms_path_error_master_blu", "eta_per_s", "peak_current_a", "saturated_time_s"):
+                d[k] = None
+        return d
 
     def status_text(self):
         """The status with the axis and time where it applies: ``feed_hold_timeout (y at 0.512 s)``."""
@@ -341,17 +347,17 @@ RUN_COLUMNS = [
     ("status", "status_text", str),
     ("time [s]", "traverse_time_s", fixed(4)),
     ("max err [BLU]", "max_path_error_blu", fixed(1)),
-    ("rms err", "rms_path_error_blu", fixed(1)),
-    ("max err master", "max_path_error_master_blu", fixed(1)),
-    ("stop err", "stop_error_blu", fixed(1)),
+    ("rms [BLU]", "rms_path_error_blu", fixed(1)),
+    ("master [BLU]", "max_path_error_master_blu", fixed(1)),
+    ("stop [BLU]", "stop_error_blu", fixed(1)),
     ("settle [s]", "settle_time_s", fixed(4)),
     ("held [s]", "hold_time_s", fixed(4)),
     ("eta [1/s]", "eta_per_s", fixed(0)),
     ("peak I [A]", "peak_current_a", fixed(1)),
 ]
 
-RUN_NOTE = ("max err: distance to the slave reference path; master: to the master polyline; stop err: overshoot "
-            "past the end point (BLU). Runs go on until the axes settle (settle: time after the traverse).")
+RUN_NOTE = ("max err, rms: distance to the slave reference path; master: largest distance to the master polyline;\n"
+            "stop: overshoot past the end point; settle: after the traverse, until the axes are within the settle band.")
 
 
 def run_table(runs, columns=RUN_COLUMNS):

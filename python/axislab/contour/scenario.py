@@ -8,12 +8,12 @@ import os
 from dataclasses import dataclass, field
 
 from axislab.contour.axis import ServoAxis
-from axislab.contour.machine import Disturbance, Machine, MachineAxis
+from axislab.contour.machine import Disturbance, Machine, MachineAxis, slave_steps
 from axislab.contour.paths import CirclePath, CornerPath, ExplicitPath, LinePath
 from axislab.contour.controllers import PRESETS, preset
 from axislab.design.ubc_filter import METHODS, UbcFilter, design_filter
 from axislab.exceptions import InputError, ScenarioError
-from axislab.scenario import Table, load
+from axislab.scenario import Table, build, load
 from axislab.units import to_si
 
 AXIS_KEYS = {
@@ -271,10 +271,7 @@ def parse(data, where="scenario", base="."):
     m = doc.table("machine")
     master_period = m.quantity("master_period", "s", positive=True)
     slave_period = m.quantity("slave_period", "s", positive=True)
-    ratio = master_period / slave_period
-    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-        raise ScenarioError("machine.master_period", m.raw("master_period"),
-                            f"a whole multiple of machine.slave_period ({m.raw('slave_period')})")
+    build("machine", slave_steps, master_period, slave_period)   # checked before the filters use ΔT
     kw = {}
     if m.has("integration"):
         kw["integration"] = m.string("integration", choices=("rk2", "rk4"))
@@ -294,7 +291,7 @@ def parse(data, where="scenario", base="."):
         kw["divergence_limit"] = m.quantity("divergence_limit", "BLU", positive=True)
     m.done()
     axes = _axes(doc, slave_period)
-    machine = Machine(axes, master_period=master_period, slave_period=slave_period, **kw)
+    machine = build("machine", Machine, axes, master_period=master_period, slave_period=slave_period, **kw)
     default_tol = doc.quantity("path_tolerance", "BLU", None, positive=True)
     paths, tolerances = [], {}
     for t in _list_of_tables(doc, "path"):
