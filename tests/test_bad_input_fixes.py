@@ -85,3 +85,49 @@ def test_limits_ruckig_refuses_make_the_jerk_limited_plan_fail_not_crash(tmp_pat
     assert main(["compare", str(f)]) == 3
     out = capsys.readouterr()
     assert "internal error" not in out.err and "plan_failed" in out.out
+
+
+def test_a_missing_key_names_the_misspelt_one_beside_it(tmp_path, capsys):
+    f = tmp_path / "typo.toml"
+    f.write_text((EXAMPLES / "ubc-corner-500rpm.toml").read_text().replace("slave_period", "slave_peroid", 1))
+    assert main(["contour", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "machine.slave_period" in err and "'machine.slave_peroid' a misspelling" in err
+
+
+def test_an_unknown_option_shows_the_subcommands_usage(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["design", "loop", str(EXAMPLES / "bender-design.toml"), "--csv", "d"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: axislab design loop") and "unrecognized arguments: --csv d" in err
+
+
+def test_a_run_stopped_before_its_first_sample_has_no_measures(tmp_path, capsys):
+    import json
+
+    f = tmp_path / "huge.toml"
+    f.write_text((EXAMPLES / "ubc-corner-500rpm.toml").read_text().replace('increment = "533 BLU"',
+                                                                           'increment = "1e30 BLU"'))
+    assert main(["contour", str(f), "--json"]) == 3
+    run = json.loads(capsys.readouterr().out)["results"][0]
+    assert run["status"] == "diverged" and run["steps"] == 0
+    assert run["max_path_error_blu"] is None and run["eta_per_s"] is None
+
+
+def test_csv_numbers_read_back_exactly_in_their_shortest_form():
+    import numpy as np
+
+    from axislab.cli.output import csv_bytes
+
+    x = np.array([0.0005, 2.1021, 1 / 3])
+    text = csv_bytes({"time_s": x, "state_line": np.array([1, 0, 1], np.uint8)}).decode()
+    assert text.splitlines()[1] == "0.0005,1" and text.splitlines()[2] == "2.1021,0"
+    assert [float(r.split(",")[0]) for r in text.splitlines()[1:]] == list(x)
+
+
+def test_bend_angles_take_units_on_the_command_line(capsys):
+    assert main(["bend", "--angle", "45 deg", "--json"]) in (0, 3)
+    import json
+
+    assert json.loads(capsys.readouterr().out)["results"][0]["target_deg"] == 45.0
