@@ -89,7 +89,10 @@ def contour_report(scenario, *, controllers=None, progress=None):
     for i, (p, s) in enumerate(pairs):
         if progress:
             progress(i, len(pairs), f"{p.name}: {s.name}")
-        runs.append(scenario.machine.run(p, s, tolerance=scenario.tolerance(p)))
+        run = scenario.machine.run(p, s, tolerance=scenario.tolerance(p))
+        # Measure the path error now (it is cached), so that the progress shown is the work done.
+        run.path_error, run.path_error_master
+        runs.append(run)
     if progress:
         progress(len(pairs), len(pairs), "done")
     return ContourReport("contour", path, scenario.title, runs)
