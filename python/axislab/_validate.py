@@ -88,6 +88,38 @@ def non_negative(key, value):
 PHYSICAL = (1e-15, 1e15)
 
 
+def short(value):
+    """A short repr of a bad value for a message (a 400-digit integer is shown by its first digits)."""
+    text = repr(value)
+    return text if len(text) <= 40 else text[:4] + "..."
+
+
+def bounded(key, value, expected, *, largest=PHYSICAL[1], not_finite=None):
+    """``value`` (a real number, not a bool or a string) as a float of magnitude <= ``largest``.
+
+    ``expected`` is the message for a value out of range (or beyond the float range);
+    ``not_finite``, if given, the one for NaN and infinity.
+
+    Examples
+    --------
+    >>> bounded("mass", 2, "a number of magnitude <= 1e15")
+    2.0
+    """
+    if isinstance(value, bool) or type(value).__name__ == "bool_" or not isinstance(value, numbers.Real):
+        raise InputError(key, value, "a number")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise InputError(key, value, expected, message=f"{key} = {short(value)}: expected {expected}") from None
+    except (TypeError, ValueError):
+        raise InputError(key, value, "a number") from None
+    if not math.isfinite(x) and not_finite is not None:
+        raise InputError(key, x, not_finite)
+    if not math.isfinite(x) or abs(x) > largest:
+        raise InputError(key, x, expected)
+    return x
+
+
 def physical(key, value, *, zero=False):
     """Return ``value`` as a float if ``1e-15 <= value <= 1e15`` (or 0 with ``zero``).
 

@@ -22,21 +22,16 @@ axislab.exceptions.InputError: period = 1000...: expected a finite number of mag
 import math
 import numbers
 
+from axislab._validate import PHYSICAL, bounded, short
 from axislab.exceptions import InputError
 
-#: The largest magnitude of any constant the actuator models accept.
-LARGEST = 1e15
-#: The smallest constant accepted where a constant must be > 0.
-SMALLEST = 1e-15
+#: The largest magnitude of any constant the actuator models accept, and the smallest accepted where
+#: a constant must be > 0 (axislab._validate.PHYSICAL).
+SMALLEST, LARGEST = PHYSICAL
 #: The most plant steps one simulation records (about 96 MB of signals).
 MAX_PLANT_STEPS = 2_000_000
 #: Bytes recorded per plant step (six float64 signals).
 BYTES_PER_STEP = 48
-
-
-def _show(value):
-    text = repr(value)
-    return text if len(text) <= 40 else text[:4] + "..."
 
 
 def count_text(n):
@@ -46,16 +41,7 @@ def count_text(n):
 
 def number(key, value):
     """``value`` (a real number, not a bool or a string) as a float of magnitude <= LARGEST."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(key, value, "a number")
-    expected = f"a finite number of magnitude <= {LARGEST:g}"
-    try:
-        x = float(value)
-    except OverflowError:
-        raise InputError(key, value, expected, message=f"{key} = {_show(value)}: expected {expected}") from None
-    if not math.isfinite(x) or abs(x) > LARGEST:
-        raise InputError(key, x, expected)
-    return x
+    return bounded(key, value, f"a finite number of magnitude <= {LARGEST:g}", largest=LARGEST)
 
 
 def positive(key, value):
@@ -103,7 +89,7 @@ def plant_steps(key, samples, substeps, *, what=""):
         steps = math.inf
     if not steps <= MAX_PLANT_STEPS:
         need = f"{steps:.3g} plant steps ({steps * BYTES_PER_STEP / 1e9:.3g} GB of signals)"
-        raise InputError(key, what or _show(samples),
+        raise InputError(key, what or short(samples),
                          f"at most {MAX_PLANT_STEPS:,} plant steps (about {MAX_PLANT_STEPS * BYTES_PER_STEP / 1e6:.0f} MB);"
                          f" this run needs {need}")
     return int(steps)

@@ -19,41 +19,22 @@ Traceback (most recent call last):
 axislab.exceptions.InputError: mass = 1000...: expected a number of magnitude <= 1e+15 (the sizing functions' domain)
 """
 
-import math
 import numbers
 
 import numpy as np
 
+from axislab._validate import PHYSICAL, bounded, short
 from axislab.exceptions import InputError
 
-#: The largest magnitude of any figure the sizing functions accept (SI units).
-LARGEST = 1e15
-#: The smallest figure accepted where a figure must be > 0 (SI units).
-SMALLEST = 1e-15
-
-
-def _show(value):
-    """A short repr of a bad value (a 400-digit integer is shown by its first digits)."""
-    text = repr(value)
-    return text if len(text) <= 40 else text[:4] + "..."
+#: The largest magnitude of any figure the sizing functions accept, and the smallest accepted where a
+#: figure must be > 0 (SI units; axislab._validate.PHYSICAL).
+SMALLEST, LARGEST = PHYSICAL
 
 
 def _scalar(key, value):
     """``value`` (a real number, not a bool or a string) as a finite float within ±LARGEST, else InputError."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise InputError(key, value, "a number")
-    domain = f"a number of magnitude <= {LARGEST:g} (the sizing functions' domain)"
-    try:
-        x = float(value)
-    except OverflowError:
-        raise InputError(key, value, domain, message=f"{key} = {_show(value)}: expected {domain}") from None
-    except (TypeError, ValueError):
-        raise InputError(key, value, "a number") from None
-    if not math.isfinite(x):
-        raise InputError(key, x, "a finite number")
-    if abs(x) > LARGEST:
-        raise InputError(key, x, domain)
-    return x
+    return bounded(key, value, f"a number of magnitude <= {LARGEST:g} (the sizing functions' domain)",
+                   largest=LARGEST, not_finite="a finite number")
 
 
 def _check(key, value, low, expected):
@@ -66,7 +47,7 @@ def _check(key, value, low, expected):
     try:
         arr = np.asarray(value, dtype=float)
     except OverflowError:
-        raise InputError(key, _show(value), f"numbers of magnitude <= {LARGEST:g}") from None
+        raise InputError(key, short(value), f"numbers of magnitude <= {LARGEST:g}") from None
     except (TypeError, ValueError):
         raise InputError(key, value, "a number or an array of numbers") from None
     with np.errstate(invalid="ignore"):
@@ -123,7 +104,7 @@ def count(key, value, largest, what):
     if n < 1:
         raise InputError(key, n, f"a count >= 1 of {what}")
     if n > largest:
-        raise InputError(key, _show(n), f"at most {largest:,} {what}")
+        raise InputError(key, short(n), f"at most {largest:,} {what}")
     return n
 
 
