@@ -371,7 +371,9 @@ def run_rs274(path, tooltable=None, timeout=TIMEOUT_S):
 
 def _rs274_error(rc, err):
     """rs274's message from its stderr: the first line that is not its banner."""
-    lines = [ln.strip() for ln in err.splitlines() if ln.strip() and ln.strip() != "executing"]
+    # "executing" is its banner; "link (updating variable file)" a warning about the fresh .var file.
+    lines = [ln.strip() for ln in err.splitlines()
+             if ln.strip() and ln.strip() != "executing" and not ln.startswith("link (updating variable file)")]
     if rc == 0 and not lines:
         return None
     if rc == 0:
@@ -709,8 +711,9 @@ def _differs(a, b, tol):
         return f"end points {d:.3g} mm apart"
     if any(abs(p - q) > tol for p, q in zip(a.abc, b.abc)):
         return f"A B C {a.abc} against {b.abc}"
+    # Feeds [mm/min] to the same absolute tolerance (and the last bits of a double).
     if (a.feed is None) != (b.feed is None) or (a.feed is not None and
-                                                 not abs(a.feed - b.feed) <= tol * max(1.0, abs(a.feed))):
+                                                 not abs(a.feed - b.feed) <= tol + 1e-12 * abs(a.feed)):
         return f"feed {a.feed!r} against {b.feed!r} mm/min"
     if a.kind == "arc":
         if a.plane != b.plane:
