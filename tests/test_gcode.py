@@ -78,10 +78,12 @@ def test_full_circle_with_ijk_and_no_end_point():
 
 def test_g20_and_g21_give_the_same_samples():
     mm = S("G21 G1 X25.4 Y-12.7 F254\nG2 X50.8 Y-12.7 I12.7 J0\nG0 X0 Y0")
-    inch = S("G20 G1 X1 Y-0.5 F10\nG2 X2 Y-0.5 I0.5 J0\nG0 X0 Y0")
+    inch = S("G20\nG1 X1 Y-0.5 F10\nG2 X2 Y-0.5 I0.5 J0\nG0 X0 Y0")
     np.testing.assert_allclose(inch.positions, mm.positions, atol=1e-9)
     # The feed is kept in mm/min across a change of units: G21 after an F in inches does not rescale it.
-    assert parse("G20 F10\nG21 G1 X1").moves[0].feed == pytest.approx(254.0)
+    assert parse("G20\nF10\nG21 G1 X1").moves[0].feed == pytest.approx(254.0)
+    # LinuxCNC executes F before G20/G21 on the same line, so this F10 is still in mm.
+    assert parse("G20 F10\nG21 G1 X1").moves[0].feed == pytest.approx(10.0)
 
 
 def test_g90_and_g91_give_the_same_path():
@@ -312,19 +314,22 @@ def test_random_g1_programs_end_at_the_programmed_point(moves, steps):
 
 ERRORS = [
     # (program, line, column, word, what is expected)
-    ("G1 X1 F100\nG41 X2", 2, 1, "G41", "unsupported: expected one of G0 G1 G2 G3 G17 G18 G19 G20 G21 G90 G91"),
-    ("G1 X1 F100\n  g43 Z1", 2, 3, "G43", "unsupported: expected one of G0 G1"),
-    ("G91.1", 1, 1, "G91.1", "unsupported"),
-    ("G1 X1 F100 S1000", 1, 12, "S1000", "unknown word: expected one of the words N G M F X Y Z I J K R"),
-    ("T1 M6", 1, 1, "T1", "unknown word"),
-    ("M3", 1, 1, "M3", "unsupported: expected M2 or M30"),
+    # Words LinuxCNC has and axislab refuses say so; the old subset's refusals (G43, G91.1, S, T, M3) now run.
+    ("G1 X1 F100\nG41 X2", 2, 1, "G41", "cutter radius compensation: not supported by axislab (LinuxCNC supports"),
+    ("G1 X1 F100\n  g43 h2 Z1", 2, 7, "H2", "tool 2 is not in the tool table"),
+    ("G5 X1 I1 J1 P1 Q1", 1, 1, "G5", "not supported by axislab (LinuxCNC supports it: cubic spline G5)"),
+    ("G1 X1 F100 E1000", 1, 12, "E1000", "not supported by axislab (LinuxCNC supports it)"),
+    ("G1 X1 A90 F100", 1, 7, "A90", "the A axis: not supported by axislab (LinuxCNC supports it)"),
+    ("G12 X1", 1, 1, "G12", "not a G code (LinuxCNC does not support it either)"),
+    ("M3 M72", 1, 4, "M72", "not supported by axislab (LinuxCNC supports it: restoring the modal state M72)"),
+    ("M123", 1, 1, "M123", "user-defined M code"),
+    ("M1000", 1, 1, "M1000", "not an M code (LinuxCNC does not support it either)"),
     ("G1 X1.2.3 F100", 1, 4, "X1.2.3", "malformed number: expected a number such as 1"),
     ("G1 X- F100", 1, 4, "X-", "malformed number"),
     ("G1 X Y1 F100", 1, 4, "X", "missing number"),
-    ("G1 X#1 F100", 1, 4, "X", "missing number"),
-    ("G1 X[1+2] F100", 1, 4, "X", "missing number"),          # expressions are not in the subset
-    ("G1 X1 [1+2] F100", 1, 7, "[", "not a word: expected a word: one of the letters N G M F X Y Z I J K R"),
-    ("/G1 X1", 1, 1, "/", "not a word"),
+    ("G1 X#1 Y[1+2", 1, 9, "[1+2", "expression never closed"),
+    ("G1 X1 [1+2] F100", 1, 7, "[", "not a word: expected a word: a letter followed by a number"),
+    ("G1 X1 F100 /", 1, 12, "/", "not a word"),
     ("G1 X1 F100\nG1 X2 X3", 2, 7, "X3", "second X word on the line: expected one X word per line"),
     ("G1 G2 X1 F100", 1, 4, "G2", "second motion code on the line (after G1): expected at most one motion code"),
     ("G20 G21", 1, 5, "G21", "second units code"),
@@ -342,20 +347,21 @@ ERRORS = [
     ("G3 X1 Y1 I1", 1, 1, "G3", "G3 move at feed 0"),
     ("G1 F-5 X1", 1, 4, "F-5", "negative feed: expected a feed F >= 0"),
     ("X1 Y2", 1, 1, "X1", "coordinates without a motion mode: expected G0, G1, G2 or G3 on this line or before"),
-    ("G1 X1 I2 F100", 1, 7, "I2", "arc word without an arc: expected G2 or G3 in effect"),
+    ("G1 X1 I2 F100", 1, 7, "I2", "I word with no G2 G3 G10 or G87 to use it"),
     ("G0 X1\nG2 X1 Y2 F100", 2, 1, "G2", "arc without a centre: expected centre offsets I J or a radius R"),
     ("G2 X1 Y1 I1 K1 F100", 1, 13, "K1", "not an offset in the G17 plane: expected the centre offsets I J in G17"),
     ("G18 G2 X1 Z1 J1 F100", 1, 14, "J1", "expected the centre offsets I K in G18"),
     ("G2 X2 R1 I1 F100", 1, 7, "R1", "radius and centre offsets together: expected either R or I J"),
     ("G0 X5\nG2 X5 Y0 R5 F100", 2, 10, "R5", "R-form full circle (end point = start point): expected centre offsets"),
     ("G2 R5 F100", 1, 4, "R5", "R-form full circle"),
-    ("G2 X10 R2 F100", 1, 8, "R2", "radius smaller than half the chord (5 mm): expected |R| >= 5 mm"),
+    ("G2 X10 R2 F100", 1, 8, "R2", "radius smaller than half the chord (5 mm): expected |R| >= 5"),
     ("G2 X2 R0 F100", 1, 7, "R0", "zero radius"),
-    ("G2 X1 Y0 I0 J0 F100", 1, 1, "G2", "zero radius (centre at the start point)"),
-    ("G0 X1\nG3 X0 Y1.003 I-1 J0 F60", 2, 1, "G3",
-     "radius 1 mm at the start, 1.003 mm at the end: expected start and end radii within 0.002 mm or 0.1 %"),
-    ("G0 X10\nN7 G3 X0 Y10.02 I-10 J0 F60", 2, 4, "G3", "radius 10 mm at the start, 10.02 mm at the end"),
-    ("G1 X1 F100\nY1\nG3 X0 Y1 I-0.5 J0.5 F100\nX1 Y1 I1 J0.0001", 4, 1, "X1", "radius"),
+    ("G2 X1 Y0 I0 J0 F100", 1, 1, "G2", "zero radius (centre at the start or end point)"),
+    # LinuxCNC's tolerance (interp_arc.cc): 0.0283 mm outright, up to 2.83 mm within 0.1 % of the radius.
+    ("G0 X1\nG3 X0 Y1.03 I-1 J0 F60", 2, 1, "G3",
+     "radius 1 mm at the start, 1.03 mm at the end: expected start and end radii within 0.02828 mm or 0.1 %"),
+    ("G0 X10\nN7 G3 X0 Y10.03 I-10 J0 F60", 2, 4, "G3", "radius 10 mm at the start, 10.03 mm at the end"),
+    ("G1 X1 F100\nY1\nG3 X0 Y1 I-0.5 J0.5 F100\nX1 Y1 I1 J0.1", 4, 1, "X1", "radius"),
 ]
 
 
@@ -373,15 +379,15 @@ def test_errors_name_source_line_column_and_what_was_expected(text, line, col, w
 
 def test_a_bad_line_anywhere_means_nothing_is_returned():
     good = "G1 X1 F100\n" * 50
-    for bad in ("G41", "X1.2.3", "Q5"):
+    for bad in ("G41", "X1.2.3", "Q5", "G12"):
         with pytest.raises(GcodeError, match=r"^<program>:51:1: "):
             parse(good + bad + "\n" + good)
 
 
 def test_read_names_the_file_and_rejects_missing_files(tmp_path):
     f = tmp_path / "bad.ngc"
-    f.write_text("G1 X1 F100\n\nG1 X2 G43\n")
-    with pytest.raises(GcodeError, match=re.escape(f"{f}:3:7: G43 = unsupported")):
+    f.write_text("G1 X1 F100\n\nG1 X2 G42\n")
+    with pytest.raises(GcodeError, match=re.escape(f"{f}:3:7: G42 = cutter radius compensation: not supported")):
         read(f)
     with pytest.raises(InputError, match="existing G-code file"):
         read(tmp_path / "missing.ngc")

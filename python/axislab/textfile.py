@@ -71,7 +71,8 @@ def position(data, index):
     return before.count("\n") + 1, len(before) - line_start + 1
 
 
-def decode_text(data, source, what, *, key="path", error=InputError, allow_empty=False):
+def decode_text(data, source, what, *, key="path", error=InputError, allow_empty=False, fallback=None,
+                notes=None):
     """The text of the bytes ``data`` read from ``source``, checked as :func:`read_text` does.
 
     Parameters
@@ -80,7 +81,7 @@ def decode_text(data, source, what, *, key="path", error=InputError, allow_empty
         The file's content.
     source : str
         The file's name, for messages.
-    what, key, error, allow_empty
+    what, key, error, allow_empty, fallback, notes
         As for :func:`read_text`.
 
     Returns
@@ -114,14 +115,24 @@ def decode_text(data, source, what, *, key="path", error=InputError, allow_empty
         text = data.decode("utf-8")
     except UnicodeDecodeError as e:
         line, col = position(data, e.start)
+        if fallback is not None:
+            text = data.decode(fallback)
+            if notes is not None:
+                notes.append(f"read as {fallback}: line {line}, column {col} has the byte 0x{data[e.start]:02X}, "
+                             "which is not UTF-8")
+            return _finish(text, source, what, key, error, allow_empty)
         raise error(key, source, f"{_a(what)} in UTF-8 (line {line}, column {col}: the byte 0x{data[e.start]:02X} "
                                  "is not UTF-8; re-save the file as UTF-8)") from None
+    return _finish(text, source, what, key, error, allow_empty)
+
+
+def _finish(text, source, what, key, error, allow_empty):
     if not allow_empty and not text.strip():
         raise error(key, source, f"{_a(what)} with something in it (this file is empty)")
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
-def read_text(path, what, *, key="path", error=InputError, allow_empty=False):
+def read_text(path, what, *, key="path", error=InputError, allow_empty=False, fallback=None, notes=None):
     """The text of the UTF-8 file at ``path`` (with or without a byte-order mark), or one clear error.
 
     Parameters
@@ -138,6 +149,10 @@ def read_text(path, what, *, key="path", error=InputError, allow_empty=False):
     allow_empty : bool
         Return ``""`` (or the white space) for an empty file instead of refusing it, for a format
         that gives empty a meaning of its own.
+    fallback : str, optional
+        An encoding (e.g. ``"latin-1"``) to decode a file that is not UTF-8 with, instead of refusing it.
+    notes : list, optional
+        Where to append a note saying that ``fallback`` was used, and the first byte that needed it.
 
     Returns
     -------
@@ -184,4 +199,5 @@ def read_text(path, what, *, key="path", error=InputError, allow_empty=False):
         raise error(key, shown, f"a readable {what} ({e.strerror or e})") from None
     if len(data) > MAX_BYTES:  # grew since stat
         raise error(key, shown, f"{_a(what)} of at most {_size(MAX_BYTES)}")
-    return decode_text(data, shown, what, key=key, error=error, allow_empty=allow_empty)
+    return decode_text(data, shown, what, key=key, error=error, allow_empty=allow_empty, fallback=fallback,
+                       notes=notes)

@@ -1,41 +1,31 @@
-"""RS-274 (G-code) subset reader: a part program as straight and circular moves for the UBC master.
+"""RS-274/NGC (G-code) reader: a part program as straight, circular and dwell moves for the UBC master.
 
-The words mean what RS274/NGC says they mean: T. R. Kramer, F. M. Proctor and E. R. Messina, *The
-NIST RS274NGC Interpreter - Version 3*, NISTIR 6556, National Institute of Standards and Technology,
-2000 (LinuxCNC's G-code reference descends from it). The subset is what contouring needs: G0 G1 G2 G3
-in the planes G17 G18 G19, F (units per minute), G90/G91, G20/G21, comments, N line numbers, ``%``
-delimiters and M2/M30. Anything else is an error naming ``source:line:column`` and what was expected,
-and the whole program is read before anything is returned (docs/gcode.md).
+The dialect is LinuxCNC's, whose G-code reference is the specification (it descends from T. R. Kramer,
+F. M. Proctor and E. R. Messina, *The NIST RS274NGC Interpreter - Version 3*, NISTIR 6556, NIST, 2000):
+parameters and expressions, O-word subroutines and loops, coordinate systems, G92, tool length offsets,
+G28/G30, dwells and stops, feed modes, helices, canned cycles (docs/gcode.md lists what is read and
+what is refused, and why). The interpreter is :mod:`axislab.contour.ngc`; this module keeps the
+program's data types and the entry points :func:`parse` and :func:`read`. A program is executed in full
+before anything is returned; an error names ``source:line:column``, the word and what was expected.
 
-Coordinates are kept in mm and feeds in mm/min whatever the program's units; the machine starts at the
-origin in G17 G21 G90 with no feed and no motion mode. :func:`~axislab.contour.gcode_sample.sample`
-turns a :class:`Program` into master samples; :class:`~axislab.contour.gcode_sample.GcodePath` makes it
-a path for :class:`~axislab.contour.machine.Machine` (both importable from here).
+Moves are in machine coordinates [mm] with every offset applied, feeds in mm/min whatever the program's
+units and feed mode; the machine starts at the origin in G17 G21 G90 G94 G54 with no feed and no motion
+mode. :func:`~axislab.contour.gcode_sample.sample` turns a :class:`Program` into master samples;
+:class:`~axislab.contour.gcode_sample.GcodePath` makes it a path for
+:class:`~axislab.contour.machine.Machine`.
 """
 
 import math
 import os
-import re
 from dataclasses import dataclass
 
 import numpy as np
 
 from axislab.exceptions import InputError
-from axislab.units import MM_PER_INCH
 
-SUPPORTED_G = (0, 1, 2, 3, 17, 18, 19, 20, 21, 90, 91)
-_G_LIST = " ".join(f"G{g}" for g in SUPPORTED_G)
-_GROUP = {0: "motion", 1: "motion", 2: "motion", 3: "motion", 17: "plane", 18: "plane", 19: "plane",
-          20: "units", 21: "units", 90: "distance", 91: "distance"}
-LETTERS = "NGMFXYZIJKR"
-_LETTER_LIST = " ".join(LETTERS)
 #: Plane -> (first in-plane axis, second in-plane axis, normal axis), so that G3 turns from the first
 #: towards the second (counter-clockwise seen from the positive normal axis).
 PLANES = {"G17": (0, 1, 2), "G18": (2, 0, 1), "G19": (1, 2, 0)}
-RADIUS_TOLERANCE_MM = 0.002     # start and end radii may differ by this much ...
-RADIUS_TOLERANCE_REL = 0.001    # ... or by this fraction of the radius, whichever is larger
-_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)")
-_SAME = 1e-9                    # mm: two points closer than this coincide (full circles, empty moves)
 
 
 class GcodeError(InputError):
@@ -68,15 +58,17 @@ class GcodeError(InputError):
 
 @dataclass(frozen=True)
 class GcodeMove:
-    """One programmed segment, in mm.
+    """One programmed segment or stop, in machine coordinates [mm].
 
     Attributes
     ----------
-    kind : {"line", "arc"}
+    kind : {"line", "arc", "dwell"}
+        A dwell (G4, or a stop M0 M1 M60) stays at ``start == end`` for ``seconds``.
     start, end : tuple of 3 floats
-        X, Y, Z [mm].
+        X, Y, Z [mm], machine coordinates: every offset (G54-G59.3, G92, tool length) applied.
     feed : float or None
-        Programmed feed [mm/min]; None for a rapid (G0).
+        Programmed feed [mm/min], converted from G93 inverse time or G95 per revolution; None for a
+        rapid (G0, and the rapid moves of G28 G30 and canned cycles) and a dwell.
     rapid : bool
     line, column : int
         Where the move is programmed (the motion word, or the first coordinate of a modal move).
@@ -89,7 +81,13 @@ class GcodeMove:
         G2 or G3.
     sweep : float
         Signed angle turned [rad], positive counter-clockwise seen from the positive normal axis;
-        ``±2π`` for a full circle.
+        ``±2π`` for a full circle, ``±2π·P`` more with a P word (turns).
+    seconds : float
+        A dwell's duration [s] (0 for a stop, and for lines and arcs).
+    stop : {"G4", "M0", "M1", "M60"} or None
+        What made a dwell.
+    tolerance : float or None
+        The G64 P path tolerance [mm] in effect for a feed move (None: G61, G61.1, G64 without P).
 
     Examples
     --------
@@ -111,10 +109,15 @@ class GcodeMove:
     plane: str = "G17"
     direction: str | None = None
     sweep: float = 0.0
+    seconds: float = 0.0
+    stop: str | None = None
+    tolerance: float | None = None
 
     @property
     def code(self):
-        """The motion code: ``"G0"``, ``"G1"``, ``"G2"`` or ``"G3"``."""
+        """The motion code: ``"G0"``, ``"G1"``, ``"G2"``, ``"G3"``, or the dwell's ``stop``."""
+        if self.kind == "dwell":
+            return self.stop
         if self.kind == "line":
             return "G0" if self.rapid else "G1"
         return "G2" if self.direction == "cw" else "G3"
@@ -126,13 +129,13 @@ class GcodeMove:
 
     @property
     def radius(self):
-        """Radius at the start [mm] (None for a line)."""
-        return None if self.kind == "line" else self._radii()[0]
+        """Radius at the start [mm] (None for a line or dwell)."""
+        return None if self.kind != "arc" else self._radii()[0]
 
     @property
     def length(self):
-        """Path length [mm]; an arc (or helix) at its mean radius."""
-        if self.kind == "line":
+        """Path length [mm]; an arc (or helix) at its mean radius; 0 for a dwell."""
+        if self.kind != "arc":
             return math.dist(self.start, self.end)
         r0, r1 = self._radii()
         n = PLANES[self.plane][2]
@@ -151,7 +154,7 @@ class GcodeMove:
         """
         u = np.asarray(u, dtype=float).reshape(-1)
         s, e = np.asarray(self.start, float), np.asarray(self.end, float)
-        if self.kind == "line":
+        if self.kind != "arc":
             return s + u[:, None] * (e - s)
         a, b, n = PLANES[self.plane]
         c = self.centre
@@ -169,6 +172,23 @@ class GcodeMove:
 class Program:
     """A parsed part program: its moves in order, from ``start`` (the origin).
 
+    Attributes
+    ----------
+    moves : tuple of GcodeMove
+        In execution order (loops unrolled, subroutines expanded, cycles expanded); moves of zero length
+        are left out.
+    source : str
+    start : tuple of 3 floats
+    ignored : tuple of (str, int)
+        Words accepted that move no axis, with how often they were executed: ``("M3", 2), ("S", 1)``.
+    messages : tuple of (int, str, str)
+        ``(line, kind, text)`` for each ``(MSG,...)``, ``(DEBUG,...)``, ``(PRINT,...)`` executed; DEBUG
+        and PRINT with their parameters replaced by their values (``%f``, as LinuxCNC prints them).
+    blending : tuple of (int, str, float or None, float or None)
+        ``(line, mode, p_mm, q_mm)`` for each G61, G61.1 or G64 executed.
+    notes : tuple of str
+        Remarks on the reading, e.g. the encoding.
+
     Examples
     --------
     >>> p = parse("G1 X3 Y4 F600")
@@ -179,6 +199,10 @@ class Program:
     moves: tuple
     source: str = "<program>"
     start: tuple = (0.0, 0.0, 0.0)
+    ignored: tuple = ()
+    messages: tuple = ()
+    blending: tuple = ()
+    notes: tuple = ()
 
     @property
     def end(self):
@@ -193,197 +217,18 @@ class Program:
     @property
     def feeds(self):
         """The distinct programmed feeds of the G1/G2/G3 moves [mm/min], ascending."""
-        return tuple(sorted({m.feed for m in self.moves if not m.rapid}))
+        return tuple(sorted({m.feed for m in self.moves if m.feed is not None}))
+
+    @property
+    def path_tolerance(self):
+        """The largest G64 P path tolerance in effect during a feed move [mm], or None if there was none."""
+        t = [m.tolerance for m in self.moves if m.feed is not None and m.tolerance is not None]
+        return max(t) if t else None
 
 
-class _State:
-    def __init__(self):
-        self.pos = [0.0, 0.0, 0.0]
-        self.plane, self.inch, self.absolute = "G17", False, True
-        self.feed, self.motion = 0.0, None
 
-
-def _significant(text, src, ln):
-    """The characters outside comments, upper-cased, with their 1-based columns."""
-    out, i = [], 0
-    while i < len(text):
-        c = text[i]
-        if c == ";":
-            break
-        if c == "(":
-            close, inner = text.find(")", i + 1), text.find("(", i + 1)
-            if close < 0:
-                raise GcodeError(src, ln, i + 1, "(", "comment never closed", "a ) on the same line")
-            if 0 <= inner < close:
-                raise GcodeError(src, ln, inner + 1, "(", "comment inside a comment", "a ) before another (")
-            i = close + 1
-            continue
-        if c == ")":
-            raise GcodeError(src, ln, i + 1, ")", "no comment to close", "a ( before it")
-        if not c.isspace():
-            out.append((c.upper(), i + 1))
-        i += 1
-    return out
-
-
-def _words(chars, src, ln):
-    """Split significant characters into ``(letter, value, text, column)`` words."""
-    words, k = [], 0
-    while k < len(chars):
-        c, col = chars[k]
-        if not ("A" <= c <= "Z"):
-            raise GcodeError(src, ln, col, c, "not a word",
-                             f"a word: one of the letters {_LETTER_LIST} followed by a number")
-        k += 1
-        first = k
-        while k < len(chars) and chars[k][0] in "+-.0123456789":
-            k += 1
-        num = "".join(ch for ch, _ in chars[first:k])
-        text = c + num
-        if c not in LETTERS:
-            raise GcodeError(src, ln, col, text, "unknown word", f"one of the words {_LETTER_LIST} of the subset")
-        if not _NUMBER.fullmatch(num):
-            raise GcodeError(src, ln, col, text, "malformed number" if num else "missing number",
-                             "a number such as 1, -2.5 or .5 after the letter")
-        words.append((c, float(num), text, col))
-    return words
-
-
-def _arc(st, w, g, start, end, scale, src, ln, col, word):
-    a, b, n = PLANES[st.plane]
-    allowed = "IJK"[a] + "IJK"[b]
-    for letter in "IJK":
-        if letter in w and letter not in allowed:
-            raise GcodeError(src, ln, w[letter][2], w[letter][1], f"not an offset in the {st.plane} plane",
-                             f"the centre offsets {' '.join(sorted(allowed))} in {st.plane}")
-    offsets = [letter for letter in allowed if letter in w]
-    sa, sb, ea, eb = start[a], start[b], end[a], end[b]
-    chord = math.hypot(ea - sa, eb - sb)
-    ccw = g == 3
-    if "R" in w:
-        rv, rtext, rcol = w["R"]
-        if offsets:
-            raise GcodeError(src, ln, rcol, rtext, "radius and centre offsets together",
-                             f"either R or {' '.join(sorted(allowed))}, not both")
-        r = rv * scale
-        if chord <= _SAME:
-            raise GcodeError(src, ln, rcol, rtext, "R-form full circle (end point = start point)",
-                             f"centre offsets {' '.join(sorted(allowed))} for a full circle")
-        if r == 0:
-            raise GcodeError(src, ln, rcol, rtext, "zero radius", "a radius R != 0")
-        half = chord / 2
-        h2 = r * r - half * half
-        if h2 < 0:
-            if half - abs(r) > max(RADIUS_TOLERANCE_MM, RADIUS_TOLERANCE_REL * half):
-                raise GcodeError(src, ln, rcol, rtext, f"radius smaller than half the chord ({half:.6g} mm)",
-                                 f"|R| >= {half:.6g} mm")
-            h2 = 0.0
-        side = (1.0 if ccw else -1.0) * (1.0 if r > 0 else -1.0)
-        h = side * math.sqrt(h2) / chord
-        ca, cb = (sa + ea) / 2 - h * (eb - sb), (sb + eb) / 2 + h * (ea - sa)
-    else:
-        if not offsets:
-            raise GcodeError(src, ln, col, word, "arc without a centre",
-                             f"centre offsets {' '.join(sorted(allowed))} or a radius R")
-        ca = sa + w.get("IJK"[a], (0.0,))[0] * scale
-        cb = sb + w.get("IJK"[b], (0.0,))[0] * scale
-    r0, r1 = math.hypot(sa - ca, sb - cb), math.hypot(ea - ca, eb - cb)
-    if r0 <= _SAME:
-        raise GcodeError(src, ln, col, word, "zero radius (centre at the start point)",
-                         "a centre away from the start point")
-    if abs(r0 - r1) > max(RADIUS_TOLERANCE_MM, RADIUS_TOLERANCE_REL * r0):
-        raise GcodeError(src, ln, col, word, f"radius {r0:.6g} mm at the start, {r1:.6g} mm at the end",
-                         "start and end radii within 0.002 mm or 0.1 % of each other")
-    if chord <= _SAME:
-        sweep = 2 * math.pi
-    else:
-        t0, t1 = math.atan2(sb - cb, sa - ca), math.atan2(eb - cb, ea - ca)
-        sweep = ((t1 - t0) if ccw else (t0 - t1)) % (2 * math.pi) or 2 * math.pi
-    centre = list(start)
-    centre[a], centre[b] = ca, cb
-    return tuple(centre), sweep if ccw else -sweep
-
-
-def _block(st, words, src, ln):
-    """Execute one block's words on the state; return its GcodeMove (or None) and whether it ends the program."""
-    w, groups, gcodes, number, end_program = {}, {}, [], None, False
-    for i, (letter, value, text, col) in enumerate(words):
-        if letter == "N":
-            if i:
-                raise GcodeError(src, ln, col, text, "line number after other words", "N only as the first word")
-            if value != int(value) or value < 0:
-                raise GcodeError(src, ln, col, text, "not a whole number", "a line number such as N10")
-            number = int(value)
-        elif letter == "G":
-            code = int(value) if value == int(value) else None
-            if code not in _GROUP:
-                raise GcodeError(src, ln, col, text, "unsupported", f"one of {_G_LIST}")
-            grp = _GROUP[code]
-            if grp in groups:
-                raise GcodeError(src, ln, col, text, f"second {grp} code on the line (after {groups[grp]})",
-                                 f"at most one {grp} code per line")
-            groups[grp] = text
-            gcodes.append((code, text, col))
-        elif letter == "M":
-            if value not in (2, 30):
-                raise GcodeError(src, ln, col, text, "unsupported", "M2 or M30 (end of program)")
-            end_program = True
-        else:
-            if letter in w:
-                raise GcodeError(src, ln, col, text, f"second {letter} word on the line", f"one {letter} word per line")
-            w[letter] = (value, text, col)
-    motion_word = None
-    for code, text, col in gcodes:   # RS274/NGC order: plane, units, distance mode, then F and motion
-        if _GROUP[code] == "plane":
-            st.plane = f"G{code}"
-        elif _GROUP[code] == "units":
-            st.inch = code == 20
-        elif _GROUP[code] == "distance":
-            st.absolute = code == 90
-        else:
-            motion_word = (code, text, col)
-    scale = MM_PER_INCH if st.inch else 1.0
-    if "F" in w:
-        if w["F"][0] < 0:
-            raise GcodeError(src, ln, w["F"][2], w["F"][1], "negative feed", "a feed F >= 0 [units/min]")
-        st.feed = w["F"][0] * scale
-    if motion_word:
-        st.motion = motion_word[0]
-    axes = [x for x in "XYZ" if x in w]
-    arc_words = [x for x in "IJKR" if x in w]
-    if arc_words and st.motion not in (2, 3):
-        value, text, col = w[arc_words[0]]
-        raise GcodeError(src, ln, col, text, "arc word without an arc", "G2 or G3 in effect for I J K R")
-    if motion_word:
-        word, col = motion_word[1], motion_word[2]
-    elif axes or arc_words:
-        _, word, col = min((w[x] for x in axes + arc_words), key=lambda t: t[2])
-    move = None
-    if axes or (st.motion in (2, 3) and (arc_words or motion_word)):
-        if st.motion is None:
-            raise GcodeError(src, ln, col, word, "coordinates without a motion mode",
-                             "G0, G1, G2 or G3 on this line or before")
-        start = tuple(st.pos)
-        end = list(start)
-        for i, x in enumerate("XYZ"):
-            if x in w:
-                end[i] = w[x][0] * scale + (0.0 if st.absolute else start[i])
-        end = tuple(end)
-        g = st.motion
-        if g != 0 and st.feed <= 0:
-            raise GcodeError(src, ln, col, word, f"G{g} move at feed 0", "an F word > 0 on this line or before")
-        if g in (0, 1):
-            move = GcodeMove("line", start, end, None if g == 0 else st.feed, g == 0, ln, col, number)
-        else:
-            centre, sweep = _arc(st, w, g, start, end, scale, src, ln, col, word)
-            move = GcodeMove("arc", start, end, st.feed, False, ln, col, number, centre, st.plane,
-                        "ccw" if g == 3 else "cw", sweep)
-        st.pos = list(end)
-    return move, end_program
-
-
-def parse(text, *, source="<program>"):
-    """Read a part program in the RS-274 subset of docs/gcode.md.
+def parse(text, *, source="<program>", tools=None, block_delete=False, notes=()):
+    """Read and execute a part program in LinuxCNC's NGC dialect (docs/gcode.md).
 
     Parameters
     ----------
@@ -391,6 +236,13 @@ def parse(text, *, source="<program>"):
         The program.
     source : str
         Name used in error messages (the file name).
+    tools : mapping, optional
+        The tool table for G43/G43.2/G10 L10: tool number -> ``{"z": offset_mm, "x": ..., "y": ...}``
+        (missing axes 0), e.g. from :func:`read_tool_table`.
+    block_delete : bool
+        Skip the lines that start with ``/`` (LinuxCNC's block delete switch; off by default, as rs274's).
+    notes : sequence of str
+        Notes to keep in :attr:`Program.notes` (the reader's, e.g. the encoding).
 
     Returns
     -------
@@ -399,56 +251,108 @@ def parse(text, *, source="<program>"):
     Raises
     ------
     GcodeError
-        At the first bad word, naming ``source:line:column``, the word and what was expected. Nothing is
-        returned for a program with any bad line.
+        At the first word that cannot be read or executed, naming ``source:line:column``, the word and
+        what was expected; for a word LinuxCNC has and axislab refuses, the message says so. Nothing is
+        returned for a program with any bad line that is executed.
 
     Examples
     --------
     >>> p = parse("%\\nN10 G21 G90 (mm, absolute)\\nG1 X10 F600 ; feed\\nY10\\nG2 X20 Y0 I10 J0\\nM2\\n%")
     >>> [(m.code, m.end[:2], m.line) for m in p.moves]
     [('G1', (10.0, 0.0), 3), ('G1', (10.0, 10.0), 4), ('G2', (20.0, 0.0), 5)]
+    >>> [m.end[0] for m in parse("#1=2\\no100 repeat [3]\\nG91 G1 X#1 F100\\no100 endrepeat").moves]
+    [2.0, 4.0, 6.0]
     >>> parse("G1 X1 F100\\nG41 X2", source="part.ngc")
     Traceback (most recent call last):
     ...
-    axislab.contour.gcode.GcodeError: part.ngc:2:1: G41 = unsupported: expected one of G0 G1 G2 G3 ...
+    axislab.contour.gcode.GcodeError: part.ngc:2:1: G41 = cutter radius compensation: not supported by axislab (LinuxCNC supports it): expected G40 (compensation off) and a tool path computed by the CAM system
     """
+    from axislab.contour.ngc.interpreter import interpret
+
     if not isinstance(text, str):
         raise InputError("program", text, "G-code text (a str)")
-    st, moves, percent, last = _State(), [], None, 0
+    table = _tools(tools)
+    it = interpret(text, source, tools=table, block_delete=bool(block_delete))
+    return Program(tuple(it.moves), source, ignored=tuple(it.ignored.items()), messages=tuple(it.messages),
+                   blending=tuple(it.blending), notes=tuple(notes) + tuple(it.notes))
+
+
+def _tools(tools):
+    if tools is None:
+        return {}
+    if not hasattr(tools, "items"):
+        raise InputError("tools", tools, "a mapping of tool number to {\"z\": offset_mm, ...}")
+    table = {}
+    for t, entry in tools.items():
+        if isinstance(t, bool) or not isinstance(t, int) and not (isinstance(t, str) and t.isdigit()) or int(t) < 0:
+            raise InputError("tools", t, "tool numbers 0, 1, 2, ... as keys")
+        if not hasattr(entry, "items"):
+            raise InputError(f"tools.{t}", entry, "a mapping such as {\"z\": 12.5} (offsets in mm)")
+        clean = {}
+        for k, v in entry.items():
+            key = str(k).lower()
+            if key not in ("x", "y", "z", "diameter"):
+                raise InputError(f"tools.{t}.{k}", v, "the keys x, y, z (offsets, mm) and diameter (mm)")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InputError(f"tools.{t}.{k}", v, "a finite number of mm")
+            clean[key] = float(v)
+        table[int(t)] = clean
+    return table
+
+
+def read_tool_table(path, *, units="mm"):
+    """Read a LinuxCNC tool table (``.tbl``): tool number -> ``{"x": mm, "y": mm, "z": mm, "diameter": mm}``.
+
+    Each line is ``T<n> P<pocket> X.. Y.. Z.. D.. ;comment`` (other words are skipped); values are in
+    ``units`` (``"mm"`` or ``"in"``; LinuxCNC uses the machine's units), returned in mm.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "tool.tbl"
+    >>> _ = f.write_text("T1 P1 Z12.5 D6 ;end mill\\nT2 P2 Z-0.5 X0.1\\n")
+    >>> read_tool_table(f)
+    {1: {'z': 12.5, 'diameter': 6.0}, 2: {'z': -0.5, 'x': 0.1}}
+    """
+    from axislab.textfile import read_text
+
+    if units not in ("mm", "in"):
+        raise InputError("units", units, "\"mm\" or \"in\"")
+    scale = 25.4 if units == "in" else 1.0
+    name = os.fsdecode(os.fspath(path))
+    text = read_text(name, "tool table", key="tool table", allow_empty=True, fallback="latin-1")
+    table = {}
     for ln, raw in enumerate(text.splitlines(), start=1):
-        chars = _significant(raw, source, ln)
-        if not chars:
+        body = raw.split(";", 1)[0].split()
+        if not body:
             continue
-        if any(c == "%" for c, _ in chars):
-            col = next(col for c, col in chars if c == "%")
-            if len(chars) != 1:
-                raise GcodeError(source, ln, col, "%", "not alone on its line", "% alone on a line")
-            if percent is None and not moves and last == 0:
-                percent = ln
-                continue
-            if percent is not None:
-                break
-            raise GcodeError(source, ln, col, "%", "closing % without an opening one",
-                             "% only as the first line of the program and to close it")
-        last = ln
-        move, end_program = _block(st, _words(chars, source, ln), source, ln)
-        if move is not None and move.length > 0:
-            moves.append(move)
-        if end_program:
-            break
-    else:
-        if percent is not None:
-            raise GcodeError(source, percent, 1, "%", "program opened with % but never closed",
-                             "a closing % line (or M2/M30)")
-    return Program(tuple(moves), source)
+        entry, tool = {}, None
+        for word in body:
+            letter, value = word[:1].upper(), word[1:]
+            try:
+                number = float(value)
+            except ValueError:
+                raise GcodeError(name, ln, raw.find(word) + 1, word, "not a tool table word",
+                                 "a letter and a number such as T1 P1 Z12.5 D6") from None
+            if letter == "T":
+                tool = int(number)
+            elif letter in "XYZ":
+                entry[letter.lower()] = number * scale
+            elif letter == "D":
+                entry["diameter"] = number * scale
+        if tool is None:
+            raise GcodeError(name, ln, 1, body[0], "tool table line without a T word", "T<n> first")
+        table[tool] = entry
+    return table
 
 
-def read(path):
+def read(path, *, tools=None, block_delete=False):
     """Read the part program in file ``path``; errors name the file as given.
 
-    The file is UTF-8, with or without a byte-order mark, read by :func:`axislab.textfile.read_text`:
-    a folder, a binary file, bytes that are not UTF-8 (with their line and column) and an empty file
-    (nothing but white space) raise :class:`~axislab.InputError`.
+    The file is UTF-8, with or without a byte-order mark, with any line ends, read by
+    :func:`axislab.textfile.read_text`; a file that is not UTF-8 is read as latin-1 with a note in
+    :attr:`Program.notes`. A folder, a binary file and an empty file raise :class:`~axislab.InputError`.
+    ``tools`` and ``block_delete`` are as for :func:`parse`.
 
     Examples
     --------
@@ -461,4 +365,6 @@ def read(path):
     from axislab.textfile import read_text
 
     name = os.fsdecode(os.fspath(path))
-    return parse(read_text(name, "G-code file", key="program file"), source=name)
+    notes = []
+    text = read_text(name, "G-code file", key="program file", fallback="latin-1", notes=notes)
+    return parse(text, source=name, tools=tools, block_delete=block_delete, notes=notes)
