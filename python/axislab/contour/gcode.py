@@ -271,7 +271,7 @@ def parse(text, *, source="<program>", tools=None, block_delete=False, notes=())
 
     if not isinstance(text, str):
         raise InputError("program", text, "G-code text (a str)")
-    table = _tools(tools)
+    table = None if tools is None else _tools(tools)
     it = interpret(text, source, tools=table, block_delete=bool(block_delete))
     return Program(tuple(it.moves), source, ignored=tuple(it.ignored.items()), messages=tuple(it.messages),
                    blending=tuple(it.blending), notes=tuple(notes) + tuple(it.notes))

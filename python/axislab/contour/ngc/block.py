@@ -313,7 +313,12 @@ def _tool_length(it, g, w):
             raise _Refusal(index, text, "G43.2 without an H word", "G43.2 H<tool number>")
         entry = it.tools.get(h)
         if entry is None:
-            if h == 0:
+            if h == 0 or not it.tool_table_given:
+                # Without a tool table every tool has zero offsets, as in rs274 run without one.
+                if h and not it.tool_table_given:
+                    note = "no tool table: tool offsets taken as 0 (G43/G43.2 H or M6 T with tools=None)"
+                    if note not in it.notes:
+                        it.notes.append(note)
                 entry = {}
             else:
                 where = w["h"] if "h" in w else (None, index, text)

@@ -190,10 +190,7 @@ class Control:
         if not it.frames:
             raise _Refusal(index, word, f"o{_label(name)} {kw} outside a subroutine call",
                            f"o{_label(name)} {kw} only inside o{_label(name)} sub ... endsub, reached by a call")
-        frame = it.frames[-1]
-        if frame.name != name:
-            raise _Refusal(index, word, f"o{_label(name)} {kw} inside subroutine o{_label(frame.name)}",
-                           f"o{_label(frame.name)} {kw}")
+        frame = it.frames[-1]     # LinuxCNC returns from the current call whatever the label (retval.ngc)
         if len(args) > 1:
             raise _Refusal(index, word, f"{len(args)} return values", "at most one [value]")
         value = self._value(b, args[0]) if args else None

@@ -174,7 +174,7 @@ def read_expression(s, i):
     operands.append(f)
     while True:
         if i >= len(s):
-            raise SyntaxProblem(start, "expression never closed", "a ] to close the [")
+            raise SyntaxProblem(start, "expression never closed", "a ] to close the [", end=len(s))
         if s[i] == "]":
             i += 1
             break

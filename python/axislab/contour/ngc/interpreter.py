@@ -60,6 +60,7 @@ class Interpreter:
         self.lines, self.source, self.block_delete, self.budget = lines, source, block_delete, budget
         self.blocks = [None] * len(lines)
         self.tools = {int(k): dict(v) for k, v in (tools or {}).items()}
+        self.tool_table_given = tools is not None
         self.pos = [0.0, 0.0, 0.0]
         self.inch, self.absolute, self.ijk_absolute = False, True, False
         self.plane, self.feed_mode = "G17", "G94"
