@@ -316,7 +316,7 @@ ERRORS = [
     # (program, line, column, word, what is expected)
     # Words LinuxCNC has and axislab refuses say so; the old subset's refusals (G43, G91.1, S, T, M3) now run.
     ("G1 X1 F100\nG41 X2", 2, 1, "G41", "cutter radius compensation: not supported by axislab (LinuxCNC supports"),
-    ("G1 X1 F100\n  g43 h2 Z1", 2, 7, "H2", "tool 2 is not in the tool table"),
+    ("G1 X1 F100\n  g96 S100 Z1", 2, 3, "G96", "not supported by axislab (LinuxCNC supports it: constant surface"),
     ("G5 X1 I1 J1 P1 Q1", 1, 1, "G5", "not supported by axislab (LinuxCNC supports it: cubic spline G5)"),
     ("G1 X1 F100 E1000", 1, 12, "E1000", "not supported by axislab (LinuxCNC supports it)"),
     ("G1 X1 A90 F100", 1, 7, "A90", "the A axis: not supported by axislab (LinuxCNC supports it)"),

@@ -305,6 +305,8 @@ def _tool_length(it, g, w):
     elif code == 431:
         it.tool_offset = [w[x][0] * it.unit if x in w else 0.0 for x in _AXES]
     else:
+        if code == 432 and "h" in w and any(x in w for x in _AXES):
+            raise _Refusal(index, text, "G43.2 with both H and axis words", "G43.2 H<tool> on a line without X Y Z")
         if "h" in w:
             h = _whole(w["h"][0], w["h"][1], w["h"][2], "a tool number H0, H1, ...")
         elif code == 430:

@@ -148,7 +148,8 @@ def read_value(s, i):
     if i >= len(s):
         raise SyntaxProblem(i, "missing number", "a number, #parameter or [expression]")
     c = s[i]
-    if c in "+-" and i + 1 < len(s) and (s[i + 1] in "[#" or any(s.startswith(f + "[", i + 1) for f in FUNCTIONS)):
+    if c in "+-" and i + 1 < len(s) and (s[i + 1] in "[#" or (
+            s[i + 1].isalpha() and any(s.startswith(f + "[", i + 1) for f in FUNCTIONS))):
         f, j = read_value(s, i + 1)
         if c == "+":
             return f, j

@@ -2,7 +2,7 @@
 
 The state is the machine position in mm (all offsets applied, as the axes see it) and the modes of
 LinuxCNC's modal groups; a program coordinate is ``(machine - G5x origin - G92 offset - tool offset) / unit``.
-The start-up state is rs274's: at the origin, G17 G21 G40 G49 G54 G80 G90 G91.1 G94 G97 G98 G64,
+The start-up state is rs274's: at the origin, G17 G21 G40 G49 G54 G80 G90 G91.1 G94 G97 G99 G64,
 no feed, no tool. Each block is executed in LinuxCNC's "order of execution" (G-code reference,
 "G-code Order of Execution"): O-word, comments, feed mode, F, S, T, M6/M61, spindle, coolant,
 overrides, dwell, plane, units, cutter compensation, tool length offset, coordinate system, path
@@ -73,7 +73,7 @@ class Interpreter:
         self.g92 = [0.0, 0.0, 0.0]
         self.tool_offset = [0.0, 0.0, 0.0]
         self.tool, self.selected = 0, 0
-        self.retract_r = False   # G99
+        self.retract_r = True    # G99: rs274 leaves the retract mode uninitialised, which is R_PLANE
         self.path_mode, self.tolerance = "G64", None
         self.flood = self.mist = False
         self.cycle = cycles.CycleMemory()

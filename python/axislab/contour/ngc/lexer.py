@@ -58,7 +58,20 @@ class Block:
     def column(self, index):
         """The 1-based column in ``raw`` of significant character ``index`` (the end of line past the last)."""
         if self._cols is None:
-            self._cols = _scan(self.raw, None, self.line)[1]
+            if len(self.raw) == len(self.sig):
+                return index + 1           # no spaces, no comments: the columns are the indices
+            if "(" in self.raw or ";" in self.raw:
+                self._cols = _scan(self.raw, None, self.line)[1]
+            else:
+                # Only white space to skip: walk the chunks between it (a few per line), not the characters.
+                raw, pos, seen = self.raw, 0, 0
+                for chunk in raw.split():
+                    pos = raw.find(chunk, pos)
+                    if index < seen + len(chunk):
+                        return pos + index - seen + 1
+                    seen += len(chunk)
+                    pos += len(chunk)
+                return pos + 1
         cols = self._cols
         if index < len(cols):
             return cols[index]
