@@ -380,7 +380,11 @@ def test_gcode_bom_gives_the_same_run(tmp_path, capsys, monkeypatch):
     assert outs[0] == outs[1] == outs[2]
 
 
-@pytest.mark.parametrize("name,make,words", BAD_BYTES, ids=[b[0] for b in BAD_BYTES])
+# G-code in latin-1 is read, with a note (issue 12; tests/test_ngc_reader.py), so only the other bad bytes.
+GCODE_BAD_BYTES = [b for b in BAD_BYTES if not b[0].startswith("latin-1")]
+
+
+@pytest.mark.parametrize("name,make,words", GCODE_BAD_BYTES, ids=[b[0] for b in GCODE_BAD_BYTES])
 def test_gcode_refused_by_read_and_by_the_cli(tmp_path, capsys, name, make, words):
     p = tmp_path / "prog.ngc"
     p.write_bytes(make(PROGRAM))
