@@ -87,6 +87,9 @@ RS274 = "/usr/bin/rs274"
 SYSTEM_PYTHON = "/usr/bin/python3"
 GCODE_MODULE_DIR = "/usr/lib/python3/dist-packages"
 TOOLDATA_LIB = "/lib/libtooldata.so.0"
+#: The tool table both sides read (inches, as rs274's standalone canon takes it): without one, rs274 and
+#: the gcode module disagree on tool lengths and many programs stop at "tool not found".
+TOOL_TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "oracle-tools.tbl")
 MM_PER_INCH = 25.4
 #: Tolerance of the full-precision view [mm]: the issue's 1e-6 in program units, taken in mm.
 FULL_PRECISION_MM = 1e-6
@@ -619,7 +622,7 @@ def _consistent(full, printed):
     return None
 
 
-def oracle(path, tooltable=None):
+def oracle(path, tooltable=TOOL_TABLE):
     """LinuxCNC's canonical motions for the program in ``path``.
 
     Returns
@@ -696,6 +699,11 @@ def normalised(motions, start=(0.0, 0.0, 0.0)):
     return out
 
 
+def _apart(p, q):
+    """The largest coordinate difference between two points [mm]."""
+    return max(abs(x - y) for x, y in zip(p, q))
+
+
 def _differs(a, b, tol):
     """Why motion ``b`` is not motion ``a`` within ``tol`` mm (feeds: mm/min, dwells: s), or None."""
     if a.kind != b.kind:
@@ -706,7 +714,8 @@ def _differs(a, b, tol):
         if abs(a.seconds - b.seconds) > tol:
             return f"dwell {a.seconds!r} s against {b.seconds!r} s"
         return None
-    d = math.dist(a.end, b.end)
+    # Each coordinate to the tolerance: rs274 rounds each printed coordinate on its own.
+    d = _apart(a.end, b.end)
     if not d <= tol:
         return f"end points {d:.3g} mm apart"
     if any(abs(p - q) > tol for p, q in zip(a.abc, b.abc)):
@@ -718,7 +727,7 @@ def _differs(a, b, tol):
     if a.kind == "arc":
         if a.plane != b.plane:
             return f"plane {a.plane} against {b.plane}"
-        d = math.dist(a.centre, b.centre)
+        d = _apart(a.centre, b.centre)
         if not d <= tol:
             return f"centres {d:.3g} mm apart"
         if a.turns != b.turns:
@@ -796,16 +805,22 @@ def feature(error):
     return word[:1] or type(error).__name__
 
 
-def classify(path, run=None, read=None):
+def classify(path, run=None, read=None, tooltable=TOOL_TABLE):
     """The :class:`Verdict` for ``path``: LinuxCNC's run (``run``, else :func:`oracle`) against axislab's.
 
-    ``read`` reads a file into an ``axislab.contour.gcode.Program`` (default: ``axislab.contour.gcode.read``).
+    ``read`` reads a file into an ``axislab.contour.gcode.Program`` (default: ``axislab.contour.gcode.read``
+    with the tool table ``tooltable``, read as inches, the table LinuxCNC's side is given).
     """
     from axislab.exceptions import InputError
 
     if read is None:
-        from axislab.contour.gcode import read
-    run = run if run is not None else oracle(path)
+        from axislab.contour.gcode import read as read_program, read_tool_table
+
+        tools = read_tool_table(tooltable, units="in") if tooltable else None
+
+        def read(p):
+            return read_program(p, tools=tools)
+    run = run if run is not None else oracle(path, tooltable)
     if run.error:
         line = f" (line {run.error_line})" if run.error_line else ""
         return Verdict(str(path), "linuxcnc_error", run.error, f"{run.error}{line}", how=run.how)

@@ -39,7 +39,7 @@ SHIPPED = lo.shipped_programs() if MISSING is None else []
 _RUNS = {}
 
 
-def _run(path, tooltable=None):
+def _run(path, tooltable=lo.TOOL_TABLE):
     """LinuxCNC's run of ``path``, once per session."""
     key = (str(path), tooltable)
     if key not in _RUNS:
