@@ -41,6 +41,9 @@ class ServoAxis:
         Top motor speed ``ω_max`` [rad/s] (2000 RPM in Table 4.2), for the circle limits (eq 4.6).
     name : str, optional
         Axis name used in messages, tables and plots.
+    blu_per_mm : float or None, optional
+        BLU per mm of travel of the axis (``encoder counts per revolution / screw lead``), or None for a
+        machine described in BLU only. It gives lengths in mm their meaning and errors in µm.
 
     Examples
     --------
@@ -64,6 +67,7 @@ class ServoAxis:
     amplifier_time_constant: float = 0.0
     max_speed: float = math.inf
     name: str = field(default="axis")
+    blu_per_mm: float | None = None
 
     def __post_init__(self):
         p = f"{self.name}."
@@ -77,6 +81,8 @@ class ServoAxis:
             object.__setattr__(self, key, v.physical(p + key, getattr(self, key), zero=True))
         if not isinstance(self.dac_quantize, bool):
             raise v.InputError(p + "dac_quantize", self.dac_quantize, "true or false")
+        if self.blu_per_mm is not None:
+            object.__setattr__(self, "blu_per_mm", v.physical(p + "blu_per_mm", self.blu_per_mm))
 
     @property
     def velocity_loop_gain(self):
@@ -97,3 +103,26 @@ class ServoAxis:
     def max_velocity(self):
         """Top speed in BLU/s, ``ω_max Ke``."""
         return self.max_speed * self.encoder_gain
+
+    @property
+    def max_feed(self):
+        """Top speed of the axis's travel [mm/min], ``ω_max Ke / (BLU/mm) · 60``; None without ``blu_per_mm``.
+
+        Examples
+        --------
+        >>> ax = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 4000 / (2 * math.pi), 10.0, 0.0049,
+        ...                max_speed=2000 * 2 * math.pi / 60, blu_per_mm=800)   # 5 mm lead, 4000 counts
+        >>> round(ax.max_feed, 6)                                              # 2000 rpm × 5 mm
+        10000.0
+        """
+        if self.blu_per_mm is None:
+            return None
+        return self.max_velocity / self.blu_per_mm * 60.0
+
+    @property
+    def max_travel_acceleration(self):
+        """Current-limited acceleration of the axis's travel [mm/s²], ``Imax Kt Ke / Je / (BLU/mm)``;
+        None without ``blu_per_mm``."""
+        if self.blu_per_mm is None:
+            return None
+        return self.max_acceleration / self.blu_per_mm

@@ -74,14 +74,80 @@ def _axes(axes):
     return names
 
 
+def _ignored(ignore_axes, axes):
+    """``ignore_axes`` as lower-case names of program axes the machine does not have."""
+    if isinstance(ignore_axes, str):
+        ignore_axes = (ignore_axes,)
+    try:
+        names = tuple(str(a).lower() for a in ignore_axes)
+    except TypeError:
+        raise InputError("ignore_axes", ignore_axes, "a list of program axes from X Y Z, e.g. ['Z']") from None
+    if len(set(names)) != len(names) or not set(names) <= {"x", "y", "z"}:
+        raise InputError("ignore_axes", ignore_axes, "distinct program axes from X Y Z, e.g. ['Z']")
+    both = sorted(set(names) & set(axes))
+    if both:
+        raise InputError("ignore_axes", ignore_axes, f"axes the machine does not follow ({' '.join(both).upper()} "
+                         f"is one of its axes {' '.join(axes)})")
+    return names
+
+
+def _factors(key, blu_per_mm, axes):
+    """BLU per mm: one number for every axis, or a tuple of one per axis in ``axes`` order."""
+    if isinstance(blu_per_mm, (list, tuple, np.ndarray)):
+        if len(blu_per_mm) != len(axes):
+            raise InputError(key, blu_per_mm, f"one number, or {len(axes)} (one per axis {' '.join(axes)})")
+        return np.array([v.positive(f"{key}[{i}]", k) for i, k in enumerate(blu_per_mm)])
+    return v.positive(key, blu_per_mm)
+
+
+def _moved(m):
+    """The indices (0 1 2 for X Y Z) of the axes move ``m`` moves."""
+    moved = {i for i in range(3) if abs(m.end[i] - m.start[i]) > 1e-9}
+    if m.kind == "arc":
+        moved |= set(PLANES[m.plane][:2])
+    return moved
+
+
+def ignored_motion(moves, ignore_axes):
+    """``(length [mm], moves)``: how far ``moves`` travel in the ``ignore_axes`` (the length of their path
+    projected onto those axes) and how many of them move there at all.
+
+    Examples
+    --------
+    >>> from axislab.contour.gcode import parse
+    >>> ignored_motion(parse("G1 Z-2 F100\nX10\nG0 Z5").moves, ("z",))
+    (7.0, 2)
+    """
+    idx = ["xyz".index(a) for a in ignore_axes]
+    total, count = 0.0, 0
+    for m in moves:
+        if not idx or not _moved(m) & set(idx):
+            continue
+        if m.kind == "arc" and set(PLANES[m.plane][:2]) & set(idx):
+            # The projection of an arc is not an arc: measure it as a fine polyline (1024 chords a turn,
+            # relative error below 1e-5).
+            n = min(1_000_000, max(64, math.ceil(abs(m.sweep) / (2 * math.pi) * 1024)))
+            p = m.points(np.linspace(0.0, 1.0, n + 1))[:, idx]
+            d = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        else:
+            d = math.dist([m.start[i] for i in idx], [m.end[i] for i in idx])
+        if d > 1e-9:
+            total += d
+            count += 1
+    return total, count
+
+
 def _choice(key, value, choices):
     if value not in choices:
         raise InputError(key, value, "one of " + ", ".join(repr(c) for c in choices))
     return value
 
 
-def _plan(program, axes, rapid_feed, feed_override, leading_rapids):
-    """Start point, the moves to sample, and the rapid feed [mm/min]; checks what needs no period."""
+def _plan(program, axes, rapid_feed, feed_override, leading_rapids, ignore_axes=()):
+    """Start point, the moves to sample, and the rapid feed [mm/min]; checks what needs no period.
+
+    A move in an axis neither in ``axes`` nor in ``ignore_axes`` is an error; the ignored axes are
+    projected out when the sampled positions keep the columns of ``axes`` only."""
     if not isinstance(program, Program):
         raise InputError("program", program, "a Program from axislab.contour.gcode.parse")
     _choice("leading_rapids", leading_rapids, LEADING)
@@ -90,15 +156,14 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids):
     if leading_rapids == "position":
         while moves and moves[0].rapid:
             start = moves.pop(0).end
-    used = {"xyz".index(a) for a in axes}
+    used = {"xyz".index(a) for a in axes} | {"xyz".index(a) for a in ignore_axes}
     for m in moves:
-        moved = [i for i in range(3) if abs(m.end[i] - m.start[i]) > 1e-9]
-        if m.kind == "arc":
-            moved += PLANES[m.plane][:2]
-        off = sorted({"XYZ"[i] for i in moved if i not in used})
+        off = sorted({"XYZ"[i] for i in _moved(m) if i not in used})
         if off:
+            listed = ", ".join(f'"{a}"' for a in off)
             raise GcodeError(program.source, m.line, m.column, m.code, f"moves {' '.join(off)}",
-                             f"moves in the axes {' '.join(axes)} only (pass axes= with every axis it moves)")
+                             f"moves in the axes {' '.join(axes)} only (give axes with every axis it moves, or "
+                             f"ignore_axes = [{listed}] to run it with that motion projected out)")
     feeds = [m.feed * override for m in moves if not m.rapid]
     if rapid_feed is not None:
         rapid = v.positive("rapid_feed", rapid_feed)
@@ -127,7 +192,7 @@ def _fractions(q, steps):
 
 
 def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_feed=None, axes=("x", "y"),
-           feed_override=1.0, chord_policy="slow", steps="feed", leading_rapids="position"):
+           feed_override=1.0, chord_policy="slow", steps="feed", leading_rapids="position", ignore_axes=()):
     """Master samples of ``program``: positions in BLU every master period at the programmed feed.
 
     Parameters
@@ -135,14 +200,15 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     program : Program
     master_period : float
         Δt [s].
-    blu_per_mm : float
-        Encoder counts per mm of travel (the same on every axis).
+    blu_per_mm : float or sequence of float
+        BLU (encoder counts) per mm of travel: one number for every axis, or one per axis of ``axes``.
     chord_tolerance : float
         Largest sagitta of a master segment on an arc [mm].
     rapid_feed : float or None
         Feed of G0 moves [mm/min]; default the fastest feed of the program's G1/G2/G3 moves.
     axes : sequence of {"x", "y", "z"}
-        Program axes, in the machine's axis order. A move in any other axis is an error.
+        Program axes, in the machine's axis order. A move in any other axis is an error, unless the axis
+        is in ``ignore_axes``.
     feed_override : float
         Factor on every programmed F (not on an explicit ``rapid_feed``).
     chord_policy : {"slow", "keep", "raise"}
@@ -154,6 +220,9 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     leading_rapids : {"position", "sample"}
         G0 moves before the first feed move place the start point (the machine is there at rest, as
         a :class:`~axislab.contour.paths.CornerPath` starts at ``start``), or are sampled.
+    ignore_axes : sequence of {"x", "y", "z"}
+        Program axes the machine does not have: their motion is projected out (a plunge in Z on an XY
+        machine is a pause as long as the plunge), and :func:`ignored_motion` says how much.
 
     Returns
     -------
@@ -169,12 +238,13 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     ([0.0, 0.016, 0.032, 0.048, 0.064], [2, 2, 2, 2, 2])
     """
     dt = v.positive("master_period", master_period)
-    k = v.positive("blu_per_mm", blu_per_mm)
-    tol = v.positive("chord_tolerance", chord_tolerance)
     names = _axes(axes)
+    k = _factors("blu_per_mm", blu_per_mm, names)
+    tol = v.positive("chord_tolerance", chord_tolerance)
     _choice("chord_policy", chord_policy, CHORD_POLICIES)
     _choice("steps", steps, STEPS)
-    start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids)
+    start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids,
+                                          _ignored(ignore_axes, names))
     pts, lines = [np.asarray(start, float)[None, :]], [moves[0].line if moves else 0]
     slowed, sag_max = [], 0.0
     for m in moves:
@@ -222,12 +292,19 @@ class GcodePath:
     ----------
     program : Program or str
         A parsed program, or G-code text (parsed with source ``"<program>"``).
-    blu_per_mm : float
-        Encoder counts per mm.
-    axes, chord_tolerance, rapid_feed, feed_override, chord_policy, steps, leading_rapids
+    blu_per_mm : float or tuple of float
+        BLU per mm: one number for every axis, or one per axis of ``axes``.
+    axes, chord_tolerance, rapid_feed, feed_override, chord_policy, steps, leading_rapids, ignore_axes
         As in :func:`sample`.
     name : str
         Label in tables and plots.
+
+    Attributes
+    ----------
+    ignored_motion_mm : float
+        Length [mm] of the motion in ``ignore_axes`` that the path drops (0 without them).
+    ignored_moves : int
+        How many of the sampled moves move in ``ignore_axes``.
 
     Examples
     --------
@@ -246,19 +323,29 @@ class GcodePath:
     steps: str = "feed"
     leading_rapids: str = "position"
     name: str = "gcode"
+    ignore_axes: tuple = ()
+    ignored_motion_mm: float = field(default=0.0, init=False)
+    ignored_moves: int = field(default=0, init=False)
     _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if isinstance(self.program, str):
             object.__setattr__(self, "program", parse(self.program))
         object.__setattr__(self, "axes", _axes(self.axes))
-        object.__setattr__(self, "blu_per_mm", v.positive("path.blu_per_mm", self.blu_per_mm))
+        k = _factors("path.blu_per_mm", self.blu_per_mm, self.axes)
+        object.__setattr__(self, "blu_per_mm", tuple(float(x) for x in k) if np.ndim(k) else k)
+        object.__setattr__(self, "ignore_axes", _ignored(self.ignore_axes, self.axes))
         v.positive("path.chord_tolerance", self.chord_tolerance)
         _choice("path.chord_policy", self.chord_policy, CHORD_POLICIES)
         _choice("path.steps", self.steps, STEPS)
         # Everything that does not need the master period is checked now, before any run.
-        moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids)[1]
-        if not any(m.length > 0 for m in moves):
+        moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids,
+                      self.ignore_axes)[1]
+        dropped, affected = ignored_motion(moves, self.ignore_axes)
+        object.__setattr__(self, "ignored_motion_mm", dropped)
+        object.__setattr__(self, "ignored_moves", affected)
+        used = {"xyz".index(a) for a in self.axes}
+        if not any(m.length > 0 and _moved(m) & used for m in moves):
             # A program that moves no axis would run as an empty path and report "ok".
             raise InputError("program", self.program.source, f"a program that moves the {'/'.join(self.axes)} "
                              "axes (it has no move of non-zero length beyond its opening rapids)")
@@ -292,7 +379,7 @@ class GcodePath:
                                       chord_tolerance=self.chord_tolerance, rapid_feed=self.rapid_feed,
                                       axes=self.axes, feed_override=self.feed_override,
                                       chord_policy=self.chord_policy, steps=self.steps,
-                                      leading_rapids=self.leading_rapids)
+                                      leading_rapids=self.leading_rapids, ignore_axes=self.ignore_axes)
         return self._cache[key]
 
     def master_samples(self, master_period):

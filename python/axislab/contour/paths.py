@@ -233,3 +233,43 @@ class CornerPath:
     def nominal_speed(self, master_period):
         """Programmed path speed ``√2 · increment/Δt`` [BLU/s]."""
         return math.sqrt(2.0) * self.increment / master_period
+
+
+@dataclass(frozen=True)
+class ScaledPath:
+    """A path given in mm, on a machine whose axes differ in BLU per mm: the samples of ``path`` [mm]
+    times each axis's factor [BLU/mm].
+
+    A circle or a corner in mm is a circle or a corner on the part; in BLU it is an ellipse or a skewed
+    zig-zag when the axes' encoders or screws differ, which the BLU paths cannot express.
+
+    Examples
+    --------
+    >>> p = ScaledPath(CirclePath([0, 0], 10.0, 1.0), (1000.0, 800.0), name="circle")
+    >>> s = p.master_samples(0.016)
+    >>> float(s[:, 0].max()), float(s[0, 1])              # 10 mm on both axes
+    (10000.0, 8000.0)
+    """
+
+    path: object
+    blu_per_mm: tuple
+    name: str = "path"
+
+    def __post_init__(self):
+        k = tuple(v.positive("path.blu_per_mm", x) for x in self.blu_per_mm)
+        if len(k) != self.path.n_axes:
+            raise InputError("path.blu_per_mm", self.blu_per_mm, f"{self.path.n_axes} factors, one per axis")
+        object.__setattr__(self, "blu_per_mm", k)
+
+    @property
+    def n_axes(self):
+        """Number of axes the path moves."""
+        return self.path.n_axes
+
+    def master_samples(self, master_period):
+        """The samples of the path in mm, converted to BLU axis by axis, ``(q, n_axes)``."""
+        return np.asarray(self.path.master_samples(master_period), float) * np.asarray(self.blu_per_mm)
+
+    def nominal_speed(self, master_period):
+        """Mean programmed path speed [BLU/s] of the scaled samples."""
+        return ExplicitPath(self.master_samples(master_period)).nominal_speed(master_period)
