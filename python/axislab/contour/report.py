@@ -14,7 +14,7 @@ import dataclasses
 
 from axislab.exceptions import InputError
 from axislab.results import Report
-from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, run_table
+from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, run_table, warning_lines
 
 @dataclasses.dataclass(eq=False)
 class ContourReport(Report):
@@ -34,6 +34,7 @@ class ContourReport(Report):
         failed = [r for r in self.results if not hasattr(r, "path_error")]
         lines = [self.title, run_table(self.results, self.columns)]
         lines += [r.table() for r in failed]
+        lines += warning_lines([r for r in self.results if hasattr(r, "path_error")])
         lines.append(self.note)
         return "\n".join(lines)
 

@@ -55,6 +55,11 @@ class Run(Result):
         program does (Seethaler 1993, appendix 3), and is not judged on settling.
     tolerance : float or None
         The path tolerance [BLU] the run is held to, if any.
+    blu_per_mm : tuple of float
+        Each axis's BLU per mm when the machine defines them all (``()`` otherwise): the errors in µm.
+    feed_warnings : tuple of FeedWarning
+        Blocks of a G-code path whose feed asks an axis for more speed or acceleration than it has
+        (:mod:`axislab.contour.feed_check`).
     """
 
     time: np.ndarray
@@ -83,6 +88,8 @@ class Run(Result):
     settle_time: float | None = None
     tolerance: float | None = None
     waited_to_settle: bool = True
+    blu_per_mm: tuple = ()
+    feed_warnings: tuple = ()
 
     @classmethod
     def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time,
@@ -92,6 +99,8 @@ class Run(Result):
         axis = raw["status_axis"]
         series = {k: raw[k] for k in ("time", "reference_index", "state_line", "reference", "position", "error",
                                       "filter_output", "voltage", "current")}
+        from axislab.contour.feed_check import feed_warnings
+
         settle = None
         waited = machine.settle_time > 0
         if raw["status"] == "ok" and raw["traverse_time"] is not None and waited:
@@ -106,6 +115,7 @@ class Run(Result):
             programmed_time=programmed_time,
             current_limits=tuple(a.servo.current_limit for a in machine.axes),
             settle_time=settle, tolerance=tolerance, waited_to_settle=waited,
+            blu_per_mm=_machine_blu_per_mm(machine), feed_warnings=feed_warnings(path, machine),
         )
 
     @property
@@ -198,6 +208,41 @@ class Run(Result):
     def _on_path(self, e):
         return e[~self._beyond_end]
 
+    def _um(self, reference, blu_error):
+        """Distance [µm] of each actual position from ``reference``, or None without BLU per mm. With
+        one BLU/mm on every axis it is the BLU distance scaled; with several, distances in BLU are not
+        distances on the part (the nearest point differs), so positions and path are converted to µm
+        axis by axis and measured again."""
+        k = self.blu_per_mm
+        if not k:
+            return None
+        if all(x == k[0] for x in k):
+            return blu_error * (1000.0 / k[0])
+        scale = 1000.0 / np.asarray(k, float)
+        return _distance(self.position * scale, reference * scale)
+
+    @cached_property
+    def path_error_um(self):
+        """Distance [µm] of each actual position from the slave reference path (None without BLU/mm)."""
+        return self._um(self.slave_reference, self.path_error)
+
+    @cached_property
+    def path_error_master_um(self):
+        """Distance [µm] of each actual position from the master polyline (None without BLU/mm)."""
+        return self._um(self.master, self.path_error_master)
+
+    def _largest(self, e, on_path=True):
+        if e is None:
+            return None
+        e = self._on_path(e) if on_path else e[self._beyond_end]
+        return float(np.max(e)) if len(e) else 0.0
+
+    def _rms(self, e):
+        if e is None:
+            return None
+        e = self._on_path(e)
+        return float(np.sqrt(np.mean(e**2))) if len(e) else 0.0
+
     @property
     def max_path_error(self):
         """Largest distance from the slave reference path over the whole motion, the final stop's
@@ -275,8 +320,14 @@ class Run(Result):
         ``settle_time_s`` (None: not settled), ``tolerance_blu``, ``max_path_error_master_blu``,
         ``rms_path_error_master_blu`` (against the master polyline), ``hold_time_s``, ``eta_per_s``
         (eq 4.9; ``None`` for a run without path error), ``path_speed_blu_s``, ``peak_current_a``,
-        ``saturated_time_s``, ``steps``.
+        ``saturated_time_s``, ``steps``, ``warnings`` (text, :mod:`axislab.contour.feed_check`) and
+        ``warning_count``. When the machine's axes define their BLU per mm, also ``max_path_error_um``,
+        ``rms_path_error_um``, ``stop_error_um``, ``max_path_error_master_um``, ``rms_path_error_master_um``;
+        for a G-code path ``ignored_motion_mm`` and ``ignored_moves`` (what ``ignore_axes`` dropped) and,
+        where the program sets a G64 P tolerance, ``program_tolerance_um``.
         """
+        from axislab.contour.feed_check import listed
+
         d = {
             "controller": self.controller.name,
             "path": self.path.name,
@@ -299,11 +350,30 @@ class Run(Result):
             "saturated_time_s": self.saturated_time,
             "steps": int(len(self.time)),
         }
+        if self.blu_per_mm:
+            d["max_path_error_um"] = self._largest(self.path_error_um)
+            d["rms_path_error_um"] = self._rms(self.path_error_um)
+            d["stop_error_um"] = self._largest(self.path_error_um, on_path=False)
+            d["max_path_error_master_um"] = self._largest(self.path_error_master_um)
+            d["rms_path_error_master_um"] = self._rms(self.path_error_master_um)
+        program = getattr(self.path, "program", None)
+        if program is not None:
+            d["ignored_motion_mm"] = getattr(self.path, "ignored_motion_mm", 0.0)
+            d["ignored_moves"] = getattr(self.path, "ignored_moves", 0)
+            # The interpreter's G64 P (Program.path_tolerance, mm), beside the error achieved.
+            if hasattr(program, "path_tolerance"):
+                tol = program.path_tolerance
+                d["program_tolerance_um"] = None if tol is None else 1000.0 * tol
+        d["warnings"] = listed(self.feed_warnings)
+        d["warning_count"] = len(self.feed_warnings)
         if not len(self.time):
             # A run stopped before its first sample (diverged at once) has no measures, not zeros.
             for k in ("max_path_error_blu", "stop_error_blu", "rms_path_error_blu", "max_path_error_master_blu",
-                      "rms_path_error_master_blu", "eta_per_s", "peak_current_a", "saturated_time_s"):
-                d[k] = None
+                      "rms_path_error_master_blu", "eta_per_s", "peak_current_a", "saturated_time_s",
+                      "max_path_error_um", "rms_path_error_um", "stop_error_um", "max_path_error_master_um",
+                      "rms_path_error_master_um"):
+                if k in d:
+                    d[k] = None
         return d
 
     def status_text(self):
@@ -314,8 +384,8 @@ class Run(Result):
         return f"{self.status} ({' '.join(where)})" if where else self.status
 
     def table(self):
-        """The run as a one-row table (the columns of ``axislab contour``)."""
-        return run_table([self])
+        """The run as a one-row table (the columns of ``axislab contour``) and its feed warnings."""
+        return "\n".join([run_table([self]), *warning_lines([self])])
 
     def figures(self):
         """``{"xy": ..., "errors": ..., "currents": ...}``: the X-Y path with an enlargement of the
@@ -348,6 +418,8 @@ RUN_COLUMNS = [
     ("time [s]", "traverse_time_s", fixed(4)),
     ("max err [BLU]", "max_path_error_blu", fixed(1)),
     ("rms [BLU]", "rms_path_error_blu", fixed(1)),
+    ("max err [µm]", "max_path_error_um", fixed(2)),
+    ("rms [µm]", "rms_path_error_um", fixed(2)),
     ("master [BLU]", "max_path_error_master_blu", fixed(1)),
     ("stop [BLU]", "stop_error_blu", fixed(1)),
     ("settle [s]", "settle_time_s", fixed(4)),
@@ -367,7 +439,31 @@ def run_table(runs, columns=RUN_COLUMNS):
         d = r.to_dict()
         d["status_text"] = r.status_text()
         rows.append(d)
+    # The µm columns only where some run's machine defines BLU per mm.
+    columns = [c for c in columns if not c[1].endswith("_um") or any(c[1] in d for d in rows)]
     return text_table(rows, columns, left=3)
+
+
+def warning_lines(runs, most=5):
+    """Lines for a table: each path's feed warnings once (the same for every controller), at most
+    ``most`` per path, then how many more."""
+    lines, seen = [], set()
+    for r in runs:
+        w = getattr(r, "feed_warnings", ())
+        if not w or r.path.name in seen:
+            continue
+        seen.add(r.path.name)
+        lines.append(f"warning: {r.path.name}: {len(w)} block(s) ask more than the axes can give:")
+        lines += [f"  {x}" for x in w[:most]]
+        if len(w) > most:
+            lines.append(f"  ... and {len(w) - most} more (all in --json: warnings)")
+    return lines
+
+
+def _machine_blu_per_mm(machine):
+    """Each axis's BLU per mm if every axis of ``machine`` defines one, else ``()``."""
+    k = tuple(getattr(a.servo, "blu_per_mm", None) for a in machine.axes)
+    return k if k and None not in k else ()
 
 
 

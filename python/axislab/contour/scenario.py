@@ -14,7 +14,7 @@ from axislab.contour.controllers import PRESETS, preset
 from axislab.design.ubc_filter import METHODS, UbcFilter, design_filter
 from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, build, load
-from axislab.units import to_si
+from axislab.units import quantity, to_si
 
 AXIS_KEYS = {
     # key: (unit, required)
@@ -22,13 +22,17 @@ AXIS_KEYS = {
     "inertia": ("kg*m^2", True),
     "amplifier_gain": ("A/V", True),
     "tach_gain": ("V*s/rad", True),
-    "encoder_gain": ("BLU/rad", True),
+    "encoder_gain": ("BLU/rad", True),          # or encoder_counts (_encoder)
     "current_limit": ("A", True),
     "dac_gain": ("V", True),
     "encoder_resolution": ("BLU", False),
     "amplifier_time_constant": ("s", False),
     "max_speed": ("rad/s", False),
 }
+#: Two descriptions of one axis (encoder_gain and encoder_counts, blu_per_mm and screw_lead) must agree
+#: to this fraction: 636.6198 BLU/rad, the thesis's 4000 counts per revolution written to 7 digits, does.
+AGREE = 1e-4
+PROGRAM_AXES = ("x", "y", "z")
 
 
 @dataclass(frozen=True)
@@ -40,6 +44,7 @@ class ContourScenario:
     paths: tuple
     controllers: tuple
     tolerances: dict = field(default_factory=dict)
+    program_axes: tuple = ()
 
     def tolerance(self, path):
         """The path tolerance [BLU] of ``path`` (its own, else the scenario's), or None."""
@@ -60,9 +65,56 @@ def _merged(defaults, table, key):
     return Table(data, key)
 
 
+def _agree(a, b):
+    return abs(a - b) <= AGREE * max(abs(a), abs(b))
+
+
+def _encoder(t):
+    """``(encoder_gain [BLU/rad], blu_per_mm or None)`` of an [[axis]]: the gain as written or from the
+    encoder's counts per revolution, and BLU per mm as written or from the screw lead."""
+    gain = t.quantity("encoder_gain", "BLU/rad", positive=True) if t.has("encoder_gain") else None
+    if t.has("encoder_counts"):
+        counts = t.quantity("encoder_counts", "BLU", positive=True)
+        if gain is not None and not _agree(gain, counts / (2 * math.pi)):
+            raise ScenarioError(t.key("encoder_counts"), t.raw("encoder_counts"),
+                                f"counts per revolution that agree with {t.key('encoder_gain')} = "
+                                f"{t.raw('encoder_gain')!r} ({gain:.7g} BLU/rad = {gain * 2 * math.pi:.7g} "
+                                "counts per revolution) within 0.01 %: give one of encoder_gain and encoder_counts")
+        gain = counts / (2 * math.pi) if gain is None else gain
+    elif gain is None:
+        t.quantity("encoder_gain", "BLU/rad", positive=True)     # missing: the message names it
+    bpm = t.quantity("blu_per_mm", "BLU/mm", positive=True) if t.has("blu_per_mm") else None
+    if t.has("screw_lead"):
+        raw = t.raw("screw_lead")
+        # pint counts a turn as 2π (dimensionless): "5 mm/turn" converted to mm would read as 0.8 mm.
+        per_turn = "turn" in str(quantity(t.key("screw_lead"), raw).units)
+        lead = t.quantity("screw_lead", "mm/turn" if per_turn else "mm", positive=True)
+        from_lead = gain * 2 * math.pi / lead
+        if bpm is not None and not _agree(bpm, from_lead):
+            raise ScenarioError(t.key("screw_lead"), raw,
+                                f"a lead that agrees with {t.key('blu_per_mm')} = {t.raw('blu_per_mm')!r}: "
+                                f"{gain * 2 * math.pi:.7g} counts per revolution over {lead:.7g} mm is "
+                                f"{from_lead:.7g} BLU/mm; give one of blu_per_mm and screw_lead")
+        bpm = from_lead if bpm is None else bpm
+    return gain, bpm
+
+
+def _program_axis(t, name):
+    """The program axis (x, y or z) an [[axis]] follows: ``program_axis``, else its name if x/y/z."""
+    if t.has("program_axis"):
+        axis = t.string("program_axis").lower()
+        if axis not in PROGRAM_AXES:
+            raise ScenarioError(t.key("program_axis"), t.raw("program_axis"), "one of x, y, z")
+        return axis
+    return name.lower() if name.lower() in PROGRAM_AXES else None
+
+
 def _servo(t, name):
     kw = {}
+    kw["encoder_gain"], kw["blu_per_mm"] = _encoder(t)
     for key, (unit, required) in AXIS_KEYS.items():
+        if key == "encoder_gain":
+            continue
         if required:
             kw[key] = t.quantity(key, unit, positive=True)
         elif t.has(key):
@@ -127,46 +179,218 @@ def _axes(doc, slave_period):
     entries = doc.raw("axis", required=True)
     if not isinstance(entries, list) or not entries:
         raise ScenarioError("axis", entries, "one or more [[axis]] tables")
-    axes = []
+    axes, program = [], []
     for i, entry in enumerate(entries):
         if not isinstance(entry, dict):
             raise ScenarioError(f"axis[{i}]", entry, "a table")
         t = _merged(defaults, entry, f"axis[{i}]")
         name = t.string("name", f"axis{i}")
+        program.append(_program_axis(t, name))
+        if program[-1] is not None and program[-1] in program[:-1]:
+            raise ScenarioError(t.key("program_axis"), program[-1],
+                                "a program axis no other [[axis]] follows (set program_axis on each)")
         servo = _servo(t, name)
         f = _filter(t.table("filter"), servo, slave_period)
         d = _disturbance(t.table("disturbance")) if t.has("disturbance") else None
         clamp = t.quantity("clamp", "BLU") if t.has("clamp") else None
         t.done()
         axes.append(MachineAxis(servo, f, d, clamp))
-    return axes
+    return axes, tuple(program)
 
 
-def _speed_to_blu(t, key, axes):
-    """A speed in BLU/s, or an angular speed converted with the first axis's encoder gain."""
-    value = t.raw(key)
-    for unit, scale in (("BLU/s", 1.0), ("rad/s", axes[0].servo.encoder_gain)):
+class _Lengths:
+    """The lengths and speeds of one [[path]] table, in BLU on each machine axis or in mm.
+
+    A length is in BLU (a bare number, as before) or in any length unit ("20 mm", "0.5 in"), which the
+    axis's ``blu_per_mm`` converts; a speed is in BLU/s, an angular speed (the first axis's encoder
+    gain converts it) or a travel speed ("600 mm/min", "10 in/min", "5 mm/s"). A circle or a corner
+    whose size is in mm on two axes of different BLU/mm is built in mm (every length and speed then in
+    length units) and scaled axis by axis (:class:`~axislab.contour.paths.ScaledPath`).
+    """
+
+    def __init__(self, t, axes):
+        self.t, self.axes = t, axes
+        self.k = [a.servo.blu_per_mm for a in axes]
+        self.mm_space = False
+
+    def _no_factor(self, key, value, i):
+        return ScenarioError(key, value, f"a length in BLU: axis {self.axes[i].name} has no BLU definition (add "
+                             "blu_per_mm, or screw_lead with encoder_counts, to its [[axis]] to give lengths in mm)")
+
+    def _read(self, key, value):
+        """``("blu", x)`` or ``("mm", x)``."""
         try:
-            x = to_si(t.key(key), value, unit) * scale
+            return "blu", to_si(key, value, "BLU")
         except ScenarioError:
-            continue
-        if not x > 0:
-            raise ScenarioError(t.key(key), value, "a speed > 0")
+            pass
+        try:
+            return "mm", to_si(key, value, "mm")
+        except ScenarioError:
+            raise ScenarioError(key, value, "a length in BLU, mm or in (e.g. '5000 BLU' or '20 mm')") from None
+
+    def _speed(self, key, value):
+        """``("blu", BLU/s)`` or ``("mm", mm/s)``."""
+        try:
+            return "blu", to_si(key, value, "BLU/s")
+        except ScenarioError:
+            pass
+        try:
+            return "blu", to_si(key, value, "rad/s") * self.axes[0].servo.encoder_gain
+        except ScenarioError:
+            pass
+        try:
+            return "mm", to_si(key, value, "mm/s")
+        except ScenarioError:
+            raise ScenarioError(key, value, "a speed in BLU/s, mm/min, in/min, mm/s or an angular speed such as "
+                                "'500 rpm'") from None
+
+    def plan(self, scalars, n=2):
+        """Decide whether the path is built in mm: some of ``scalars`` (keys of one length or speed for
+        the first ``n`` axes together) are in mm and those axes differ in BLU/mm."""
+        k = self.k[:n]
+        if None in k or all(x == k[0] for x in k):
+            return
+        for key in scalars:
+            if self.t.has(key):
+                read = self._speed if key in ("feed", "speed") else self._read
+                if read(self.t.key(key), self.t.raw(key))[0] == "mm":
+                    self.mm_space = True
+
+    def _common(self, key, value, n=2):
+        """The one BLU/mm of the first ``n`` axes, for a length or speed given in mm."""
+        k = self.k[:n]
+        for i, x in enumerate(k):
+            if x is None:
+                raise self._no_factor(key, value, i)
+        return k[0]   # equal: plan() builds the path in mm otherwise
+
+    def _blu_in_mm(self, key, value):
+        names = ", ".join(a.name for a in self.axes[:2])
+        return ScenarioError(key, value, f"a length or speed in mm or in, as the path's size: the axes {names} differ "
+                             f"in blu_per_mm ({', '.join(f'{x:g}' for x in self.k[:2])}), so one value in BLU "
+                             "means two lengths")
+
+    def scalar(self, name, positive=True):
+        """A length that applies to the first two axes together (an increment, a radius)."""
+        key, value = self.t.key(name), self.t.raw(name)
+        kind, x = self._read(key, value)
+        if self.mm_space:
+            if kind == "blu":
+                raise self._blu_in_mm(key, value)
+        elif kind == "mm":
+            x *= self._common(key, value)
+        if positive and not x > 0:
+            raise ScenarioError(key, value, "a length > 0")
         return x
-    raise ScenarioError(t.key(key), value, "a speed in BLU/s or an angular speed such as '500 rpm'")
+
+    def speed(self, name, n=2):
+        """A path or axis speed [BLU/s, or mm/s when the path is built in mm]."""
+        key, value = self.t.key(name), self.t.raw(name)
+        kind, x = self._speed(key, value)
+        if not x > 0:
+            raise ScenarioError(key, value, "a speed > 0")
+        if self.mm_space:
+            if kind == "blu":
+                raise self._blu_in_mm(key, value)
+            return x
+        return x * self._common(key, value, n) if kind == "mm" else x
+
+    def travel_speed(self, name):
+        """``("blu", BLU/s)`` or ``("mm", mm/s)`` of a speed along a line, for :meth:`line_feed`."""
+        key, value = self.t.key(name), self.t.raw(name)
+        kind, x = self._speed(key, value)
+        if not x > 0:
+            raise ScenarioError(key, value, "a speed > 0")
+        return kind, x
+
+    def point(self, name, default=...):
+        """One coordinate per axis, each in BLU or in a length unit [BLU, or mm when built in mm]."""
+        value = self.t.raw(name, default)
+        key = self.t.key(name)
+        if not isinstance(value, list) or not value:
+            raise ScenarioError(key, value, "a non-empty list of lengths, one per axis (BLU, mm or in)")
+        out = []
+        for i, x in enumerate(value):
+            kind, q = self._read(f"{key}[{i}]", x)
+            if i < len(self.k) and kind != ("mm" if self.mm_space else "blu"):
+                if self.k[i] is None:
+                    raise self._no_factor(f"{key}[{i}]", x, i)
+                q = q / self.k[i] if self.mm_space else q * self.k[i]
+            out.append(q)
+        return out
+
+    def line_feed(self, name, start, end, fastest_axis=False):
+        """The path speed [BLU/s] of a line from ``start`` to ``end`` [BLU] whose feed (path speed, or the
+        speed of its fastest axis) is ``name``: a feed in mm/min sets the time of the move in mm, axis by
+        axis, so that axes of different BLU/mm keep the line straight."""
+        kind, x = self.travel_speed(name)
+        delta = [abs(b - a) for a, b in zip(start, end)]
+        length = math.hypot(*delta)
+        if kind == "blu":
+            return x * length / max(max(delta), 1e-300) if fastest_axis else x
+        key, value = self.t.key(name), self.t.raw(name)
+        mm = []
+        for i, d in enumerate(delta):
+            if i < len(self.k) and self.k[i] is None:
+                raise self._no_factor(key, value, i)
+            mm.append(d / self.k[i] if i < len(self.k) else d)
+        travel = max(mm) if fastest_axis else math.hypot(*mm)
+        # The time of the move is the travel over the speed; its BLU path speed is its BLU length over that.
+        return x * length / travel if travel > 0 else x * self._common(key, value, len(self.k))
+
+    def factors(self):
+        """Each axis's BLU/mm, for the :class:`~axislab.contour.paths.ScaledPath` of a path built in mm."""
+        return tuple(self.k)
 
 
-def _gcode_path(t, axes, name, base):
+def _ignore_axes(t, default):
+    """The [[path]]'s ``ignore_axes`` (else the machine's), checked: program axes from X Y Z."""
+    if not t.has("ignore_axes"):
+        return default
+    raw = t.raw("ignore_axes")
+    if not isinstance(raw, list) or not all(isinstance(a, str) for a in raw):
+        raise ScenarioError(t.key("ignore_axes"), raw, "a list of program axes from X Y Z, e.g. [\"Z\"]")
+    return tuple(raw)
+
+
+def _gcode_factors(t, axes, program_axes):
+    """BLU per mm of a G-code path: the path's own ``blu_per_mm`` (older scenarios), else each
+    [[axis]]'s; one number when the axes agree, a tuple of one per axis when they differ."""
+    k = [a.servo.blu_per_mm for a in axes]
+    if t.has("blu_per_mm"):
+        own = t.number("blu_per_mm")
+        for a, x in zip(axes, k):
+            if x is not None and not _agree(own, x):
+                raise ScenarioError(t.key("blu_per_mm"), own,
+                                    f"the axes' own BLU per mm ({a.name}: {x:.7g}), or no blu_per_mm on the path "
+                                    "(the [[axis]] tables define it)")
+        return own
+    missing = [a.name for a, x in zip(axes, k) if x is None]
+    if missing:
+        raise ScenarioError(t.key("blu_per_mm"), "missing",
+                            f"this key, or blu_per_mm (or screw_lead with encoder_counts) in the [[axis]] of "
+                            f"{', '.join(missing)}")
+    return k[0] if all(x == k[0] for x in k) else tuple(k)
+
+
+def _gcode_path(t, axes, name, base, program_axes=(), ignore_axes=()):
     """A ``kind = "gcode"`` path: an RS-274 program read relative to the scenario (docs/gcode.md)."""
-    from axislab.contour.gcode_sample import GcodePath
+    from axislab.contour.gcode_sample import GcodePath, _ignored
 
     file = t.string("file")
     path = file if os.path.isabs(file) else os.path.join(base, file)
     kw = {"feed_override": t.number("feed_override", 1.0)}
     if t.has("axes"):
         kw["axes"] = tuple(t.raw("axes"))
-    elif all(a.servo.name in ("x", "y", "z") for a in axes):
-        kw["axes"] = tuple(a.servo.name for a in axes)
+    elif program_axes and all(p is not None for p in program_axes):
+        kw["axes"] = tuple(program_axes)
+    ignore = _ignore_axes(t, ignore_axes)
+    if ignore:
+        try:
+            kw["ignore_axes"] = _ignored(ignore, tuple(str(a).lower() for a in kw.get("axes", ("x", "y"))))
+        except InputError as e:
+            raise ScenarioError(t.key("ignore_axes") if t.has("ignore_axes") else "machine.ignore_axes",
+                                list(ignore), e.expected) from None
     if t.has("chord_tolerance"):
         kw["chord_tolerance"] = t.quantity("chord_tolerance", "mm", positive=True)
     if t.has("rapid_feed"):
@@ -175,45 +399,64 @@ def _gcode_path(t, axes, name, base):
                          ("leading_rapids", ("position", "sample"))):
         if t.has(key):
             kw[key] = t.string(key, choices=choices)
+    k = _gcode_factors(t, axes, program_axes)
     # A program's own errors keep their file:line:column message.
-    return GcodePath.from_file(path, t.number("blu_per_mm"), name=name, **kw)
+    return GcodePath.from_file(path, k, name=name, **kw)
 
 
-def _path(t, axes, master_period, base="."):
+def _samples_scale(t, axes, n):
+    """Factor per column of ``samples`` from their ``unit`` (BLU, else a length unit with blu_per_mm)."""
+    unit = t.string("unit", "BLU")
+    if unit in ("BLU", "blu"):
+        return None
+    mm = to_si(t.key("unit"), f"1 {unit}", "mm")
+    scale = []
+    for a in axes[:n]:
+        if a.servo.blu_per_mm is None:
+            raise ScenarioError(t.key("unit"), unit, f"BLU: axis {a.name} has no BLU definition (add blu_per_mm, or "
+                                "screw_lead with encoder_counts, to its [[axis]] to give samples in mm)")
+        scale.append(mm * a.servo.blu_per_mm)
+    return scale
+
+
+def _path(t, axes, master_period, base=".", program_axes=(), ignore_axes=()):
+    from axislab.contour.paths import ScaledPath
+
     kind = t.string("kind", choices=("corner", "line", "circle", "samples", "gcode"))
     name = t.string("name", kind if kind != "gcode" else os.path.splitext(os.path.basename(str(t.raw("file", "gcode"))))[0])
     if kind == "gcode":
-        p = _gcode_path(t, axes, name, base)
+        p = _gcode_path(t, axes, name, base, program_axes, ignore_axes)
         t.done()
         if p.n_axes != len(axes):
             raise ScenarioError(t.key("axes"), p.n_axes, f"a program in {len(axes)} axes, as many as [[axis]] tables")
         return p
+    u = _Lengths(t, axes)
     try:
         if kind == "corner":
             if t.has("speed") == t.has("increment"):
                 raise ScenarioError(t.key("increment"), t.raw("increment", None), "either increment or speed")
-            inc = (t.quantity("increment", "BLU", positive=True) if t.has("increment")
-                   else _speed_to_blu(t, "speed", axes) * master_period)
+            u.plan(("increment", "speed"))
+            inc = u.scalar("increment") if t.has("increment") else u.speed("speed") * master_period
             legs = t.raw("legs")
-            start = t.quantities("start", "BLU", ["0 BLU", "0 BLU"])
+            start = u.point("start", ["0 BLU", "0 BLU"]) if t.has("start") else [0.0, 0.0]
             p = CornerPath(inc, legs, start, name=name)
         elif kind == "line":
-            start, end = t.quantities("start", "BLU"), t.quantities("end", "BLU")
+            start, end = u.point("start"), u.point("end")
             if t.has("feed") == t.has("axis_speed"):
                 raise ScenarioError(t.key("feed"), t.raw("feed", None), "either feed (path speed) or axis_speed")
             if t.has("feed"):
-                feed = _speed_to_blu(t, "feed", axes)
+                feed = u.line_feed("feed", start, end)
             else:
-                delta = [abs(b - a) for a, b in zip(start, end)]
-                feed = _speed_to_blu(t, "axis_speed", axes) * math.hypot(*delta) / max(max(delta), 1e-300)
+                feed = u.line_feed("axis_speed", start, end, fastest_axis=True)
             p = LinePath(start, end, feed, name=name)
         elif kind == "circle":
-            center = t.quantities("center", "BLU", ["0 BLU", "0 BLU"])
-            radius = t.quantity("radius", "BLU", positive=True)
+            u.plan(("radius", "feed"))
+            center = u.point("center") if t.has("center") else [0.0, 0.0]
+            radius = u.scalar("radius")
             if t.has("frequency") == t.has("feed"):
                 raise ScenarioError(t.key("frequency"), t.raw("frequency", None), "either frequency or feed")
             freq = (t.quantity("frequency", "Hz", positive=True) if t.has("frequency")
-                    else _speed_to_blu(t, "feed", axes) / (2 * math.pi * radius))
+                    else u.speed("feed") / (2 * math.pi * radius))
             ramp = t.quantity("ramp", "s", non_negative=True) if t.has("ramp") else 0.0
             p = CirclePath(center, radius, freq, t.number("turns", 1.0), name=name, ramp=ramp)
         else:
@@ -221,6 +464,11 @@ def _path(t, axes, master_period, base="."):
             if not isinstance(rows, list) or not rows:
                 raise ScenarioError(t.key("samples"), rows, "a list of rows, one number per axis, in BLU")
             p = ExplicitPath(rows, name=name)
+            scale = _samples_scale(t, axes, p.n_axes)
+            if scale is not None and p.n_axes == len(axes):
+                p = ExplicitPath(p.samples * scale, name=name)
+        if u.mm_space:
+            p = ScaledPath(p, u.factors(), name=name)
     except InputError as e:
         if isinstance(e, ScenarioError):
             raise
@@ -289,14 +537,15 @@ def parse(data, where="scenario", base="."):
         kw["max_time"] = m.quantity("max_time", "s", positive=True)
     if m.has("divergence_limit"):
         kw["divergence_limit"] = m.quantity("divergence_limit", "BLU", positive=True)
+    machine_ignore = _ignore_axes(m, ())
     m.done()
-    axes = _axes(doc, slave_period)
+    axes, program_axes = _axes(doc, slave_period)
     machine = build("machine", Machine, axes, master_period=master_period, slave_period=slave_period, **kw)
     default_tol = doc.quantity("path_tolerance", "BLU", None, positive=True)
     paths, tolerances = [], {}
     for t in _list_of_tables(doc, "path"):
         tol = t.quantity("tolerance", "BLU", None, positive=True)
-        p = _path(t, axes, master_period, base)
+        p = _path(t, axes, master_period, base, program_axes, machine_ignore)
         paths.append(p)
         if tol is not None or default_tol is not None:
             tolerances[p.name] = tol if tol is not None else default_tol
@@ -313,7 +562,7 @@ def parse(data, where="scenario", base="."):
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
     doc.done()
-    return ContourScenario(title, machine, paths, controllers, tolerances)
+    return ContourScenario(title, machine, paths, controllers, tolerances, program_axes)
 
 
 def read(path):
