@@ -73,7 +73,7 @@ class FeedWarning:
         if self.kind == "speed":
             return (f"line {self.line}: {self.code} F{self.feed:.6g} needs {self.asked / k * 60:.6g} mm/min of axis "
                     f"{self.axis}, beyond its top speed of {self.limit / k * 60:.6g} mm/min")
-        where = {"arc acceleration": "on the arc", "corner acceleration": "at its start (within one master period)",
+        where = {"arc acceleration": "on the arc", "corner acceleration": "where its velocity takes over from the last move's (within one master period)",
                  "stop acceleration": "to stop at its end (within one master period)"}[self.kind]
         return (f"line {self.line}: {self.code} F{self.feed:.6g} needs {self.asked / k:.6g} mm/s² of axis "
                 f"{self.axis} {where}, beyond the {self.limit / k:.6g} mm/s² its current limit gives")
