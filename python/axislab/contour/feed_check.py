@@ -145,9 +145,11 @@ def feed_warnings(path, machine):
 
     Examples
     --------
-    >>> from axislab.contour import Machine, MachineAxis, ServoAxis, design_filter
+    >>> from axislab.contour import ServoAxis, design_filter
+    >>> from axislab.contour.machine import Machine, MachineAxis
     >>> from axislab.contour.gcode_sample import GcodePath
-    >>> sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, max_speed=2000 * math.pi / 30)
+    >>> sx = ServoAxis(0.2967, 0.9636e-3, 13.6136, 0.047, 636.6198, 10.0, 0.0049, max_speed=2000 * math.pi / 30,
+    ...                name="x")
     >>> f = design_filter(sx, zeta=1.0, phase_lag=3e-3, slave_period=0.5e-3)   # the thesis's axis, 133 333 BLU/s
     >>> m = Machine([MachineAxis(sx, f)], master_period=16e-3, slave_period=0.5e-3)
     >>> p = GcodePath("G1 X100 F9000", blu_per_mm=1000, axes=["x"])

@@ -115,8 +115,8 @@ def ignored_motion(moves, ignore_axes):
     Examples
     --------
     >>> from axislab.contour.gcode import parse
-    >>> ignored_motion(parse("G1 Z-2 F100\nX10\nG0 Z5").moves, ("z",))
-    (7.0, 2)
+    >>> ignored_motion(parse("G1 Z-2 F100\\nX10\\nG0 Z5").moves, ("z",))          # down 2, then up 7
+    (9.0, 2)
     """
     idx = ["xyz".index(a) for a in ignore_axes]
     total, count = 0.0, 0

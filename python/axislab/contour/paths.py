@@ -247,8 +247,8 @@ class ScaledPath:
     --------
     >>> p = ScaledPath(CirclePath([0, 0], 10.0, 1.0), (1000.0, 800.0), name="circle")
     >>> s = p.master_samples(0.016)
-    >>> float(s[:, 0].max()), float(s[0, 1])              # 10 mm on both axes
-    (10000.0, 8000.0)
+    >>> float(s[0, 1]), float(np.hypot(s[:, 0] / 1000, s[:, 1] / 800).round(9).max())   # 10 mm on both axes
+    (8000.0, 10.0)
     """
 
     path: object
