@@ -217,32 +217,26 @@ class _Lengths:
         return ScenarioError(key, value, f"a length in BLU: axis {self.axes[i].name} has no BLU definition (add "
                              "blu_per_mm, or screw_lead with encoder_counts, to its [[axis]] to give lengths in mm)")
 
+    @staticmethod
+    def _first(key, value, units, expected):
+        """``(kind, x)`` in the first of ``units`` (``(kind, unit, scale)``) that ``value`` converts to."""
+        for kind, unit, scale in units:
+            try:
+                return kind, to_si(key, value, unit) * scale
+            except ScenarioError:
+                continue
+        raise ScenarioError(key, value, expected)
+
     def _read(self, key, value):
         """``("blu", x)`` or ``("mm", x)``."""
-        try:
-            return "blu", to_si(key, value, "BLU")
-        except ScenarioError:
-            pass
-        try:
-            return "mm", to_si(key, value, "mm")
-        except ScenarioError:
-            raise ScenarioError(key, value, "a length in BLU, mm or in (e.g. '5000 BLU' or '20 mm')") from None
+        return self._first(key, value, (("blu", "BLU", 1.0), ("mm", "mm", 1.0)),
+                           "a length in BLU, mm or in (e.g. '5000 BLU' or '20 mm')")
 
     def _speed(self, key, value):
         """``("blu", BLU/s)`` or ``("mm", mm/s)``."""
-        try:
-            return "blu", to_si(key, value, "BLU/s")
-        except ScenarioError:
-            pass
-        try:
-            return "blu", to_si(key, value, "rad/s") * self.axes[0].servo.encoder_gain
-        except ScenarioError:
-            pass
-        try:
-            return "mm", to_si(key, value, "mm/s")
-        except ScenarioError:
-            raise ScenarioError(key, value, "a speed in BLU/s, mm/min, in/min, mm/s or an angular speed such as "
-                                "'500 rpm'") from None
+        units = (("blu", "BLU/s", 1.0), ("blu", "rad/s", self.axes[0].servo.encoder_gain), ("mm", "mm/s", 1.0))
+        return self._first(key, value, units, "a speed in BLU/s, mm/min, in/min, mm/s or an angular speed such as "
+                           "'500 rpm'")
 
     def plan(self, scalars, n=2):
         """Decide whether the path is built in mm: some of ``scalars`` (keys of one length or speed for
