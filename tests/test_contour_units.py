@@ -353,3 +353,32 @@ def test_the_examples_run(name):
         assert d["max_path_error_um"] > 0
     if name == "gcode-ignore-z.toml":
         assert d["ignored_motion_mm"] == pytest.approx(24.0) and d["ignored_moves"] == 5
+
+
+def test_arc_peaks_against_a_dense_sampling_of_the_arc():
+    # The largest tangent and normal components over an arc (closed form in feed_check) against finite
+    # differences of 20 001 points of the arc itself; helices in every plane, both directions.
+    from axislab.contour.feed_check import _geometry
+
+    rng = np.random.default_rng(7)
+    lines = ["G1 X1 Y2 Z3 F600"]
+    for _ in range(40):
+        g, d = rng.choice(["G17", "G18", "G19"]), rng.choice([2, 3])
+        x, y, z = rng.uniform(-20, 20, 3)
+        lines.append(f"{g} G{d} X{x:.3f} Y{y:.3f} Z{z:.3f} R{rng.choice([-1, 1]) * 40}")
+    moves = [m for m in parse("\n".join(lines)).moves if m.kind == "arc"]
+    T0, T1, peak_speed, peak_normal, plane, radius = _geometry(moves)
+    for i, m in enumerate(moves):
+        p = m.points(np.linspace(0, 1, 20001))
+        d1 = np.diff(p, axis=0)
+        t = d1 / np.linalg.norm(d1, axis=1)[:, None]
+        np.testing.assert_allclose(T0[i], t[0], atol=1e-3)
+        np.testing.assert_allclose(T1[i], t[-1], atol=1e-3)
+        np.testing.assert_allclose(peak_speed[i], np.max(np.abs(t), axis=0), atol=1e-3)
+        a, b, n = {"G17": (0, 1, 2), "G18": (2, 0, 1), "G19": (1, 2, 0)}[m.plane]
+        c = np.asarray(m.centre)
+        radial = p[:, [a, b]] - c[[a, b]]
+        u = radial / np.linalg.norm(radial, axis=1)[:, None]
+        assert peak_normal[i][a] == pytest.approx(np.max(np.abs(u[:, 0])), abs=1e-6)
+        assert peak_normal[i][b] == pytest.approx(np.max(np.abs(u[:, 1])), abs=1e-6)
+        assert radius[i] == pytest.approx(m.radius, rel=1e-9)

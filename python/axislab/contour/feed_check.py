@@ -86,49 +86,56 @@ class FeedWarning:
 
 
 def _peak_abs_cos(lo, hi):
-    """``max |cos θ|`` for θ in ``[lo, hi]``."""
-    if math.floor(hi / math.pi) >= math.ceil(lo / math.pi):
-        return 1.0
-    return max(abs(math.cos(lo)), abs(math.cos(hi)))
+    """``max |cos θ|`` for θ in ``[lo, hi]``, element by element."""
+    ends = np.maximum(np.abs(np.cos(lo)), np.abs(np.cos(hi)))
+    return np.where(np.floor(hi / np.pi) >= np.ceil(lo / np.pi), 1.0, ends)
 
 
-def _tangents(m):
-    """Unit tangents [3] at the start and the end of move ``m`` (zeros for a move that stands still)."""
-    s, e = np.asarray(m.start, float), np.asarray(m.end, float)
-    if m.kind == "dwell" or m.length <= _SAME:
-        return np.zeros(3), np.zeros(3)
-    if m.kind == "line":
-        t = (e - s) / m.length
-        return t, t
-    a, b, n = PLANES[m.plane]
-    c = m.centre
-    r0, r1 = m._radii()
-    sign = math.copysign(1.0, m.sweep)
-    out = []
-    for p, r in ((s, r0), (e, r1)):
-        th = math.atan2(p[b] - c[b], p[a] - c[a])
-        t = np.zeros(3)
-        t[a], t[b] = -math.sin(th) * sign * r * abs(m.sweep), math.cos(th) * sign * r * abs(m.sweep)
-        t[n] = e[n] - s[n]
-        out.append(t / np.linalg.norm(t) if np.linalg.norm(t) > 0 else t)
-    return out[0], out[1]
-
-
-def _arc_peaks(m):
-    """``(|t_i| max, |normal_i| max)`` per program axis over the sweep of arc ``m``, and ``(v_plane/F, r)``."""
-    a, b, n = PLANES[m.plane]
-    c, s = m.centre, m.start
-    th0 = math.atan2(s[b] - c[b], s[a] - c[a])
-    lo, hi = sorted((th0, th0 + m.sweep))
-    r = max(m._radii())
-    plane = r * abs(m.sweep) / m.length if m.length > 0 else 0.0     # in-plane share of the feed
-    # Position (cos θ, sin θ) in (a, b): the tangent's a part goes as sin θ, its b part as cos θ; the
-    # normal (towards the centre) the other way round.
-    cos_peak, sin_peak = _peak_abs_cos(lo, hi), _peak_abs_cos(lo - math.pi / 2, hi - math.pi / 2)
-    speed, normal = np.zeros(3), np.zeros(3)
-    speed[a], speed[b], speed[n] = plane * sin_peak, plane * cos_peak, abs(m.end[n] - s[n]) / max(m.length, 1e-300)
-    normal[a], normal[b] = cos_peak, sin_peak
-    return speed, normal, plane, r
+def _geometry(moves):
+    """Per move: unit tangents at the start and the end ``(N, 3)``, and for arcs the largest share of the
+    feed on each program axis over the sweep, the largest share of ``v²/r`` on each, the in-plane share
+    of the feed and the radius (zeros for lines)."""
+    n = len(moves)
+    S = np.array([m.start for m in moves], float).reshape(n, 3)
+    E = np.array([m.end for m in moves], float).reshape(n, 3)
+    L = np.array([m.length if m.kind != "dwell" else 0.0 for m in moves])
+    still = L <= _SAME
+    with np.errstate(invalid="ignore", divide="ignore"):
+        T0 = np.where(still[:, None], 0.0, (E - S) / np.where(still, 1.0, L)[:, None])
+    T1 = T0.copy()
+    peak_speed, peak_normal = np.abs(T0), np.zeros((n, 3))
+    plane, radius = np.zeros(n), np.ones(n)
+    arcs = np.array([i for i, m in enumerate(moves) if m.kind == "arc" and not still[i]], int)
+    if len(arcs):
+        ax = np.array([PLANES[moves[i].plane] for i in arcs])            # (first, second, normal) per arc
+        C = np.array([moves[i].centre for i in arcs], float)
+        sweep = np.array([moves[i].sweep for i in arcs])
+        rows = np.arange(len(arcs))
+        a, b, nn = ax[:, 0], ax[:, 1], ax[:, 2]
+        s, e = S[arcs], E[arcs]
+        th0 = np.arctan2(s[rows, b] - C[rows, b], s[rows, a] - C[rows, a])
+        th1 = np.arctan2(e[rows, b] - C[rows, b], e[rows, a] - C[rows, a])
+        r0 = np.hypot(s[rows, b] - C[rows, b], s[rows, a] - C[rows, a])
+        r1 = np.hypot(e[rows, b] - C[rows, b], e[rows, a] - C[rows, a])
+        rise = e[rows, nn] - s[rows, nn]
+        arc_len = 0.5 * (r0 + r1) * np.abs(sweep)
+        for th, T in ((th0, T0), (th1, T1)):
+            t = np.zeros((len(arcs), 3))
+            t[rows, a] = -np.sin(th) * np.sign(sweep) * arc_len
+            t[rows, b] = np.cos(th) * np.sign(sweep) * arc_len
+            t[rows, nn] = rise
+            T[arcs] = t / np.linalg.norm(t, axis=1)[:, None]
+        share = arc_len / L[arcs]                                       # in-plane share of the feed
+        lo, hi = np.minimum(th0, th0 + sweep), np.maximum(th0, th0 + sweep)
+        # Position (cos θ, sin θ) in (a, b): the tangent's a part goes as sin θ, its b part as cos θ; the
+        # normal (towards the centre) the other way round.
+        cos_peak, sin_peak = _peak_abs_cos(lo, hi), _peak_abs_cos(lo - np.pi / 2, hi - np.pi / 2)
+        ps, pn = np.zeros((len(arcs), 3)), np.zeros((len(arcs), 3))
+        ps[rows, a], ps[rows, b], ps[rows, nn] = share * sin_peak, share * cos_peak, np.abs(rise) / L[arcs]
+        pn[rows, a], pn[rows, b] = cos_peak, sin_peak
+        peak_speed[arcs], peak_normal[arcs] = ps, pn
+        plane[arcs], radius[arcs] = share, np.maximum(r0, r1)
+    return T0, T1, peak_speed, peak_normal, plane, radius
 
 
 def feed_warnings(path, machine):
@@ -174,35 +181,34 @@ def feed_warnings(path, machine):
     cache = getattr(path, "_cache", {})
     if float(dt) in cache:          # arcs the sampler slowed for the chord tolerance run at the slower feed
         slowed = {line: used for line, _, used in cache[float(dt)].slowed}
+    if not moves:
+        return ()
+    feed = np.array([0.0 if m.kind == "dwell" else (rapid if m.rapid else m.feed * override) for m in moves])
+    if slowed:
+        feed = np.array([min(f, slowed.get(m.line, f)) if m.kind == "arc" else f for f, m in zip(feed, moves)])
+    T0, T1, peak_speed, peak_normal, plane, radius = _geometry(moves)
+    v = feed[:, None] / 60.0 * k                                   # BLU/s per unit of tangent, (N, n)
+    start, end = T0[:, cols] * v, T1[:, cols] * v
+    before = np.vstack([np.zeros((1, n)), end[:-1]])             # from rest, then the last move's end
+    checks = [  # (rank within a move, kind, asked (N, n), limit (n,))
+        (0, "corner acceleration", np.abs(start - before) / dt, amax),
+        (1, "speed", peak_speed[:, cols] * v, vmax),
+        (2, "arc acceleration", (feed / 60.0 * plane)[:, None] ** 2 / radius[:, None] * peak_normal[:, cols] * k,
+         amax),
+    ]
+    found = []
+    for rank, kind, asked, limit in checks:
+        for i, j in zip(*np.nonzero(asked > limit * (1 + 1e-9))):
+            found.append((int(i), rank, int(j), kind, float(asked[i, j]), float(limit[j])))
+    stop = np.abs(end[-1]) / dt                                    # the program's final stop
+    for j in np.flatnonzero(stop > amax * (1 + 1e-9)):
+        found.append((len(moves) - 1, 3, int(j), "stop acceleration", float(stop[j]), float(amax[j])))
+    found.sort(key=lambda x: x[:3])
     out = []
-
-    def check(m, kind, feed, asked, limit):
-        for i in np.flatnonzero(asked > limit * (1 + 1e-9)):
-            code = (getattr(m, "stop", None) or "G4") if m.kind == "dwell" else m.code
-            out.append(FeedWarning(m.line, code, names[i], kind, feed, float(asked[i]), float(limit[i]),
-                                   float(k[i])))
-
-    previous = np.zeros(n)          # axis velocities [BLU/s] at the end of the last move: from rest
-    for m in moves:
-        if m.kind == "dwell":
-            feed = 0.0
-        else:
-            feed = rapid if m.rapid else m.feed * override
-            if m.kind == "arc" and m.line in slowed:
-                feed = min(feed, slowed[m.line])
-        v = feed / 60.0 * k                                 # BLU/s per mm/s of each axis
-        t0, t1 = _tangents(m)
-        start, end = t0[cols] * v, t1[cols] * v
-        check(m, "corner acceleration", feed, np.abs(start - previous) / dt, amax)
-        if m.kind == "arc" and m.length > _SAME:
-            speed, normal, plane, r = _arc_peaks(m)
-            check(m, "speed", feed, speed[cols] * v, vmax)
-            check(m, "arc acceleration", feed, (feed / 60.0 * plane) ** 2 / r * normal[cols] * k, amax)
-        else:
-            check(m, "speed", feed, np.abs(start), vmax)
-        previous = end
-    if moves:
-        check(moves[-1], "stop acceleration", feed, np.abs(previous) / dt, amax)
+    for i, _, j, kind, asked, limit in found:
+        m = moves[i]
+        code = (getattr(m, "stop", None) or "G4") if m.kind == "dwell" else m.code
+        out.append(FeedWarning(m.line, code, names[j], kind, float(feed[i]), asked, limit, float(k[j])))
     return tuple(out)
 
 
