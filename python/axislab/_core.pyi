@@ -72,9 +72,15 @@ def simulate(
     values (``min(max_time / slave_period + 1, what the reference can take)`` rows of
     ``6 * axes + 3`` columns) is refused."""
 
-def distance_to_polyline(points: npt.NDArray[np.float64], path: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def distance_to_polyline(
+    points: npt.NDArray[np.float64], path: npt.NDArray[np.float64], *, exhaustive: bool = False
+) -> npt.NDArray[np.float64]:
     """Distance from each row of ``points`` to the polyline through the rows of ``path`` (both
-    ``(rows, dimensions)``, the path with at least one row)."""
+    ``(rows, dimensions)``, the path with at least one row).
+
+    The search starts at the previous point's nearest segment and a bounding-box hierarchy proves the
+    minimum, so a run and its reference cost ``points · log segments``; ``exhaustive=True`` measures every
+    point against every segment instead (quadratic, for tests) and gives the same numbers exactly."""
 
 def sampled_loop(
     a: npt.NDArray[np.float64],

@@ -2,36 +2,16 @@
 //! (Seethaler 1993, section 4.1.5 and the performance factor of eq 4.9).
 //!
 //! The path is a polyline through points in N dimensions: the master samples, or the slave reference
-//! samples (the splined path the slaves are given). Segments are grouped in blocks with bounding boxes so
-//! that a query skips every block that cannot hold a nearer point; the result is the exact minimum.
+//! samples (the splined path the slaves are given). [`distance_to_polyline`] searches a
+//! [`SegmentTree`] (a bounding-box hierarchy over the segments, in path order) starting from the previous
+//! point's nearest segment, so a run costs `O(points · log segments)`; the result is the exact minimum,
+//! the same number as the exhaustive search [`distance_to_polyline_exhaustive`] gives.
 
 use crate::error::{all_finite_rows, invalid, Result};
+use crate::segment_tree::{segment_distance2, SegmentTree};
 
-/// Segments per bounding-box block.
-const BLOCK: usize = 32;
-
-#[inline(always)]
-fn segment_distance2(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
-    let (mut ds, mut ss) = (0.0, 0.0);
-    for k in 0..p.len() {
-        let s = b[k] - a[k];
-        ds += (p[k] - a[k]) * s;
-        ss += s * s;
-    }
-    let t = if ss > 0.0 { (ds / ss).clamp(0.0, 1.0) } else { 0.0 };
-    let mut d2 = 0.0;
-    for k in 0..p.len() {
-        let d = p[k] - (a[k] + t * (b[k] - a[k]));
-        d2 += d * d;
-    }
-    d2
-}
-
-/// Distance from each of the points (rows of length `n`, row-major) to the polyline `path` (rows of
-/// length `n`). A path of one point is that point; no points give no distances.
-///
-/// Every coordinate must be finite (the error names `points[row, column]` or `path[row, column]`).
-pub fn distance_to_polyline(points: &[f64], path: &[f64], n: usize) -> Result<Vec<f64>> {
+/// Check the shapes and values shared by both searches; returns the number of path vertices.
+fn check(points: &[f64], path: &[f64], n: usize) -> Result<usize> {
     if n == 0 || points.len() % n != 0 || path.len() % n != 0 {
         return Err(invalid(
             "path error input",
@@ -44,76 +24,48 @@ pub fn distance_to_polyline(points: &[f64], path: &[f64], n: usize) -> Result<Ve
     }
     all_finite_rows("points", points, n)?;
     all_finite_rows("path", path, n)?;
-    let m = path.len() / n;
-    let segs = m.saturating_sub(1).max(1);
-    let vertex = |i: usize| &path[i.min(m - 1) * n..i.min(m - 1) * n + n];
-    // Bounding box of each block of segments (vertices start..=end).
-    let nblocks = segs.div_ceil(BLOCK);
-    let mut lo = vec![f64::INFINITY; nblocks * n];
-    let mut hi = vec![f64::NEG_INFINITY; nblocks * n];
-    for b in 0..nblocks {
-        let (s0, s1) = (b * BLOCK, ((b + 1) * BLOCK).min(segs));
-        for v in s0..=s1.min(m - 1) {
-            for k in 0..n {
-                lo[b * n + k] = lo[b * n + k].min(vertex(v)[k]);
-                hi[b * n + k] = hi[b * n + k].max(vertex(v)[k]);
-            }
-        }
-    }
-    let block_min = |b: usize, best: &mut f64, p: &[f64]| {
-        let (s0, s1) = (b * BLOCK, ((b + 1) * BLOCK).min(segs));
-        for s in s0..s1 {
-            let d = segment_distance2(p, vertex(s), vertex(s + 1));
-            if d < *best {
-                *best = d;
-            }
-        }
-    };
+    Ok(path.len() / n)
+}
+
+/// Distance from each of the points (rows of length `n`, row-major) to the polyline `path` (rows of
+/// length `n`). A path of one point is that point; no points give no distances.
+///
+/// Each point's search starts at the segment nearest to the point before it, and a bounding-box
+/// hierarchy proves the minimum (see [`crate::segment_tree`]): the distances equal those of
+/// [`distance_to_polyline_exhaustive`] exactly, at a cost that grows as `points · log segments` when
+/// successive points lie near successive parts of the path (a run and its reference).
+///
+/// Every coordinate must be finite (the error names `points[row, column]` or `path[row, column]`).
+pub fn distance_to_polyline(points: &[f64], path: &[f64], n: usize) -> Result<Vec<f64>> {
+    check(points, path, n)?;
+    let scale = points.iter().chain(path).fold(0.0f64, |m, v| m.max(v.abs()));
+    let tree = SegmentTree::new(path, n, scale);
     let mut out = Vec::with_capacity(points.len() / n);
-    let mut hint = 0usize;
+    let (mut hint, mut stack) = (0usize, tree.stack());
     for p in points.chunks_exact(n) {
-        let mut best = f64::INFINITY;
-        block_min(hint, &mut best, p);
-        let mut best_block = hint;
-        for b in 0..nblocks {
-            if b == hint {
-                continue;
-            }
-            let mut lb = 0.0;
-            for k in 0..n {
-                let d = (lo[b * n + k] - p[k]).max(p[k] - hi[b * n + k]).max(0.0);
-                lb += d * d;
-            }
-            if lb < best {
-                let before = best;
-                block_min(b, &mut best, p);
-                if best < before {
-                    best_block = b;
-                }
-            }
-        }
-        hint = best_block;
-        out.push(best.sqrt());
+        let (d2, at) = tree.nearest(p, hint, &mut stack);
+        hint = at;
+        out.push(d2.sqrt());
     }
     Ok(out)
+}
+
+/// The distances of [`distance_to_polyline`] by measuring every point against every segment: the
+/// reference the indexed search is tested against (`O(points · segments)`; for small inputs only).
+pub fn distance_to_polyline_exhaustive(points: &[f64], path: &[f64], n: usize) -> Result<Vec<f64>> {
+    let m = check(points, path, n)?;
+    let vertex = |i: usize| &path[i.min(m - 1) * n..i.min(m - 1) * n + n];
+    let segs = m.saturating_sub(1).max(1);
+    Ok(points
+        .chunks_exact(n)
+        .map(|p| (0..segs).map(|s| segment_distance2(p, vertex(s), vertex(s + 1))).fold(f64::INFINITY, f64::min).sqrt())
+        .collect())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn brute(points: &[f64], path: &[f64], n: usize) -> Vec<f64> {
-        let m = path.len() / n;
-        points
-            .chunks_exact(n)
-            .map(|p| {
-                (0..m.saturating_sub(1).max(1))
-                    .map(|s| segment_distance2(p, &path[s * n..s * n + n], &path[(s + 1).min(m - 1) * n..(s + 1).min(m - 1) * n + n]))
-                    .fold(f64::INFINITY, f64::min)
-                    .sqrt()
-            })
-            .collect()
-    }
+    use proptest::prelude::*;
 
     #[test]
     fn distance_to_a_corner() {
@@ -124,19 +76,122 @@ mod tests {
         assert!((d[2] - 5.0).abs() < 1e-12);
     }
 
-    proptest::proptest! {
+    #[test]
+    fn a_single_point_path_is_that_point() {
+        let d = distance_to_polyline(&[3.0, 4.0, 0.0, 0.0], &[0.0, 0.0], 2).unwrap();
+        assert_eq!(d, vec![5.0, 0.0]);
+        assert_eq!(d, distance_to_polyline_exhaustive(&[3.0, 4.0, 0.0, 0.0], &[0.0, 0.0], 2).unwrap());
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        assert!(distance_to_polyline(&[0.0], &[], 1).is_err());
+        assert!(distance_to_polyline(&[0.0, 1.0, 2.0], &[0.0, 0.0], 2).is_err());
+        let e = distance_to_polyline(&[0.0, f64::NAN], &[0.0, 0.0], 2).unwrap_err();
+        assert!(e.to_string().contains("points[0, 1]"), "{e}");
+    }
+
+    fn same(points: &[f64], path: &[f64], n: usize) -> std::result::Result<(), TestCaseError> {
+        let fast = distance_to_polyline(points, path, n).unwrap();
+        let slow = distance_to_polyline_exhaustive(points, path, n).unwrap();
+        prop_assert_eq!(fast.len(), slow.len());
+        for (i, (a, b)) in fast.iter().zip(&slow).enumerate() {
+            // The same formula over a superset of the nearest segments: the same number, not merely close.
+            prop_assert!(a.to_bits() == b.to_bits(), "point {}: indexed {} exhaustive {}", i, a, b);
+        }
+        Ok(())
+    }
+
+    /// A deterministic stream of uniform numbers in [-0.5, 0.5).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        move || {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        }
+    }
+
+    /// Points that follow the path (a run and its reference), then a few far away and some at random.
+    fn follow(path: &[f64], n: usize, rnd: &mut impl FnMut() -> f64, noise: f64, far: f64) -> Vec<f64> {
+        let mut points = Vec::new();
+        for row in path.chunks_exact(n) {
+            points.extend(row.iter().map(|c| c + noise * rnd()));
+        }
+        for _ in 0..10 {
+            points.extend((0..n).map(|_| far * rnd()));
+        }
+        points
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
         #[test]
-        fn blocks_find_the_exact_minimum(seed in 0u64..1000) {
-            // A wiggly 3-D path of 200 vertices and 50 points, checked against a brute-force search.
-            let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let mut rnd = || { x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5 };
+        fn random_walks_in_1_to_4_dimensions(seed in 0u64..u64::MAX, n in 1usize..=4, m in 1usize..300,
+                                             noise in 0.0f64..3.0) {
+            let mut rnd = uniform(seed);
+            let mut path = Vec::new();
+            let mut c = vec![0.0f64; n];
+            for _ in 0..m { for k in 0..n { c[k] += rnd(); path.push(c[k]); } }
+            let points = follow(&path, n, &mut rnd, noise, 40.0);
+            same(&points, &path, n)?;
+        }
+
+        #[test]
+        fn repeated_points_and_stops(seed in 0u64..u64::MAX, m in 1usize..200, repeat in 1usize..20) {
+            // Runs of equal vertices (a dwell: segments of no length) between moves.
+            let mut rnd = uniform(seed);
             let mut path = Vec::new();
             let mut c = [0.0f64; 3];
-            for _ in 0..200 { for k in 0..3 { c[k] += rnd(); path.push(c[k]); } }
-            let points: Vec<f64> = (0..150).map(|_| 8.0 * rnd()).collect();
-            let fast = distance_to_polyline(&points, &path, 3).unwrap();
-            let slow = brute(&points, &path, 3);
-            for (a, b) in fast.iter().zip(&slow) { proptest::prop_assert!((a - b).abs() < 1e-12); }
+            for i in 0..m {
+                for k in 0..3 { c[k] += 5.0 * rnd(); }
+                for _ in 0..if i % 3 == 0 { repeat } else { 1 } { path.extend_from_slice(&c); }
+            }
+            let points = follow(&path, 3, &mut rnd, 0.5, 100.0);
+            same(&points, &path, 3)?;
+        }
+
+        #[test]
+        fn a_circle_run_many_times(seed in 0u64..u64::MAX, turns in 1usize..30, per_turn in 3usize..60,
+                                   noise in 0.0f64..20.0) {
+            // Every pass comes back to the same place; the points run along it in order or jump about.
+            let mut rnd = uniform(seed);
+            let r = 1000.0 * (1.0 + rnd());
+            let mut path = Vec::new();
+            for i in 0..turns * per_turn {
+                let th = std::f64::consts::TAU * i as f64 / per_turn as f64;
+                path.extend_from_slice(&[r * th.cos() + 1e5, r * th.sin() - 2e5, 0.01 * i as f64]);
+            }
+            let points = follow(&path, 3, &mut rnd, noise, 3000.0);
+            same(&points, &path, 3)?;
+            let mut shuffled = Vec::new();
+            for _ in 0..200 { shuffled.extend_from_slice(&[1e5 + 2.5 * r * rnd(), -2e5 + 2.5 * r * rnd(), rnd()]); }
+            same(&shuffled, &path, 3)?;
+        }
+
+        #[test]
+        fn a_zig_zag(seed in 0u64..u64::MAX, legs in 1usize..200, width in 0.001f64..1e4) {
+            // Long parallel legs close together: a window of neighbouring segments is no proof here.
+            let mut rnd = uniform(seed);
+            let mut path = Vec::new();
+            for i in 0..legs {
+                let x = if i % 2 == 0 { 0.0 } else { width };
+                path.extend_from_slice(&[x, i as f64 * 0.1]);
+            }
+            let points = follow(&path, 2, &mut rnd, 0.3, 2.0 * width);
+            same(&points, &path, 2)?;
+        }
+
+        #[test]
+        fn points_at_large_coordinates(seed in 0u64..u64::MAX, offset in -1e9f64..1e9, m in 2usize..100) {
+            // BLU of a long axis: rounding of large coordinates must not hide the nearest segment.
+            let mut rnd = uniform(seed);
+            let mut path = Vec::new();
+            let mut c = [offset, -offset];
+            for _ in 0..m { for k in 0..2 { c[k] += 1e-3 * rnd(); path.push(c[k]); } }
+            let points = follow(&path, 2, &mut rnd, 1e-4, 1e-2);
+            let points: Vec<f64> = points.iter().enumerate().map(|(i, v)| if i >= 2 * m { v + [offset, -offset][i % 2] } else { *v }).collect();
+            same(&points, &path, 2)?;
         }
     }
 }

@@ -410,13 +410,15 @@ fn simulate<'py>(
 }
 
 /// Distance from each row of `points` to the polyline through the rows of `path` (the contour error of
-/// Seethaler 1993, section 4.1.5; see `axislab_core::metrics::distance_to_polyline`).
+/// Seethaler 1993, section 4.1.5; see `axislab_core::metrics::distance_to_polyline`). `exhaustive`
+/// measures every point against every segment instead (the same numbers, for tests; quadratic).
 #[pyfunction]
-#[pyo3(signature = (points, path))]
+#[pyo3(signature = (points, path, *, exhaustive = false))]
 fn distance_to_polyline<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     path: PyReadonlyArray2<'py, f64>,
+    exhaustive: bool,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let n = points.shape()[1];
     if n == 0 {
@@ -424,7 +426,8 @@ fn distance_to_polyline<'py>(
     }
     check_shape("path", path.shape(), None, n, &format!("an array of shape (points >= 1, {n}), as the points"))?;
     let (p, q) = (values2(&points), values2(&path));
-    let d = py.allow_threads(|| metrics::distance_to_polyline(&p, &q, n)).map_err(to_py)?;
+    let search = if exhaustive { metrics::distance_to_polyline_exhaustive } else { metrics::distance_to_polyline };
+    let d = py.allow_threads(|| search(&p, &q, n)).map_err(to_py)?;
     Ok(d.into_pyarray(py))
 }
 

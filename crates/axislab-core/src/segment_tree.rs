@@ -1,0 +1,248 @@
+//! A bounding-box hierarchy over the segments of a polyline, in path order, for the nearest segment of a
+//! point (the path error of [`crate::metrics`]).
+//!
+//! Leaves are runs of [`LEAF`] consecutive segments; each level above joins two neighbours, so a node's
+//! box bounds a contiguous stretch of the path. A query first measures a window of segments around a hint
+//! (the previous point's nearest segment: successive samples of a run lie near successive samples of its
+//! reference), then walks the tree from the root, skipping every node whose box is farther than the best
+//! distance found so far. The skip is conservative by a rounding margin (see [`SegmentTree::new`]), so the
+//! minimum is taken over every segment whose computed distance could be the smallest: the result is the
+//! same number the exhaustive search gives, bit for bit. A point near the path visits about two nodes a
+//! level, so a run costs `O(points · log segments)` instead of `O(points · segments)`; a path that comes
+//! back to the same place (a circle run many times) adds one descent per visit, as it must.
+
+/// Segments per leaf.
+pub const LEAF: usize = 8;
+
+/// Segments on either side of the hint measured before the walk.
+const WINDOW: usize = 1;
+
+/// Squared distance from `p` to the segment `a`–`b` (to `a` if the segment has no length). This one
+/// formula is used by every search, so that they agree exactly.
+#[inline(always)]
+pub fn segment_distance2(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    distance2::<0>(p, a, b)
+}
+
+/// The length of a row: `N`, known at compile time for the common dimensions, or `n` when `N` is 0.
+#[inline(always)]
+fn dim<const N: usize>(n: usize) -> usize {
+    if N == 0 {
+        n
+    } else {
+        N
+    }
+}
+
+/// [`segment_distance2`] with the row length `N` fixed (0: the slices' length); the operations and their
+/// order do not depend on `N`, so neither does the result.
+#[inline(always)]
+fn distance2<const N: usize>(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    let n = dim::<N>(p.len());
+    let (p, a, b) = (&p[..n], &a[..n], &b[..n]);
+    let (mut ds, mut ss) = (0.0, 0.0);
+    for k in 0..n {
+        let s = b[k] - a[k];
+        ds += (p[k] - a[k]) * s;
+        ss += s * s;
+    }
+    let t = if ss > 0.0 { (ds / ss).clamp(0.0, 1.0) } else { 0.0 };
+    let mut d2 = 0.0;
+    for k in 0..n {
+        let d = p[k] - (a[k] + t * (b[k] - a[k]));
+        d2 += d * d;
+    }
+    d2
+}
+
+/// One entry of a search's stack: a node's box distance², its level and its index in the level.
+pub type Pending = (f64, u32, usize);
+
+/// The hierarchy over the segments of one polyline (`path`: rows of `n` values, at least one row; a
+/// single point is one segment of no length).
+pub struct SegmentTree<'a> {
+    path: &'a [f64],
+    n: usize,
+    vertices: usize,
+    segments: usize,
+    /// Per node, `n` lower then `n` upper bounds; level 0 (the leaves) first.
+    boxes: Vec<f64>,
+    /// First node of each level in `boxes` (in nodes), and one past the last level.
+    level_start: Vec<usize>,
+    /// Absolute rounding margin [path units] added to the best distance before a node is skipped.
+    slack: f64,
+}
+
+impl<'a> SegmentTree<'a> {
+    /// Build the boxes. `scale` is the largest coordinate magnitude of the path and of the points that
+    /// will be queried: the computed distance of a point to a segment can fall below the true distance to
+    /// the segment's box by a few roundings of numbers that large, so a node is skipped only when its box is
+    /// farther than the best distance plus `64 n ε scale` (and a relative `64 n ε`), far above those
+    /// roundings and far below any distance that matters.
+    pub fn new(path: &'a [f64], n: usize, scale: f64) -> Self {
+        let vertices = path.len() / n;
+        let segments = vertices.saturating_sub(1).max(1);
+        let vertex = |i: usize| &path[i.min(vertices - 1) * n..i.min(vertices - 1) * n + n];
+        let leaves = segments.div_ceil(LEAF);
+        let mut level_start = vec![0, leaves];
+        let mut count = leaves;
+        while count > 1 {
+            count = count.div_ceil(2);
+            level_start.push(level_start[level_start.len() - 1] + count);
+        }
+        let total = *level_start.last().unwrap_or(&0);
+        let mut boxes = vec![0.0; total * 2 * n];
+        for leaf in 0..leaves {
+            let b = &mut boxes[leaf * 2 * n..(leaf + 1) * 2 * n];
+            b[..n].fill(f64::INFINITY);
+            b[n..].fill(f64::NEG_INFINITY);
+            let (s0, s1) = (leaf * LEAF, ((leaf + 1) * LEAF).min(segments));
+            for v in s0..=s1 {
+                let x = vertex(v);
+                for k in 0..n {
+                    b[k] = b[k].min(x[k]);
+                    b[n + k] = b[n + k].max(x[k]);
+                }
+            }
+        }
+        for l in 1..level_start.len() - 1 {
+            let (below, here, end) = (level_start[l - 1], level_start[l], level_start[l + 1]);
+            for i in 0..end - here {
+                let (c0, c1) = (below + 2 * i, (below + 2 * i + 1).min(here - 1));
+                for k in 0..n {
+                    let lo = boxes[c0 * 2 * n + k].min(boxes[c1 * 2 * n + k]);
+                    let hi = boxes[c0 * 2 * n + n + k].max(boxes[c1 * 2 * n + n + k]);
+                    boxes[(here + i) * 2 * n + k] = lo;
+                    boxes[(here + i) * 2 * n + n + k] = hi;
+                }
+            }
+        }
+        let slack = 64.0 * n as f64 * f64::EPSILON * scale;
+        Self { path, n, vertices, segments, boxes, level_start, slack }
+    }
+
+    /// Number of segments (a single-point path has one, of no length).
+    pub fn segments(&self) -> usize {
+        self.segments
+    }
+
+    #[inline(always)]
+    fn vertex(&self, i: usize) -> &[f64] {
+        let i = i.min(self.vertices - 1);
+        &self.path[i * self.n..i * self.n + self.n]
+    }
+
+    #[inline(always)]
+    fn box_distance2<const N: usize>(&self, node: usize, p: &[f64]) -> f64 {
+        let n = dim::<N>(self.n);
+        let b = &self.boxes[node * 2 * n..(node + 1) * 2 * n];
+        let (lo, hi, p) = (&b[..n], &b[n..2 * n], &p[..n]);
+        let mut lb = 0.0;
+        for k in 0..n {
+            let d = (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
+            lb += d * d;
+        }
+        lb
+    }
+
+    /// The squared distance a box must exceed to be skipped, given the best squared distance so far.
+    #[inline(always)]
+    fn bound(&self, best: f64) -> f64 {
+        let r = best.sqrt() * (1.0 + 64.0 * self.n as f64 * f64::EPSILON) + self.slack;
+        r * r
+    }
+
+    #[inline(always)]
+    fn scan<const N: usize>(&self, p: &[f64], s0: usize, s1: usize, best: &mut f64, at: &mut usize) {
+        for s in s0..s1 {
+            let d = distance2::<N>(p, self.vertex(s), self.vertex(s + 1));
+            if d < *best {
+                *best = d;
+                *at = s;
+            }
+        }
+    }
+
+    /// A stack for [`SegmentTree::nearest`], allocated once for every query of this tree.
+    pub fn stack(&self) -> Vec<Pending> {
+        Vec::with_capacity(self.level_start.len() + 1)
+    }
+
+    /// `(squared distance, segment)` of the nearest segment to `p`; `hint` is a segment to measure first
+    /// (any index: it only speeds the search). `stack` comes from [`SegmentTree::stack`]; a search never
+    /// grows it beyond the capacity given there (one entry a level and the root), so it allocates nothing.
+    pub fn nearest(&self, p: &[f64], hint: usize, stack: &mut Vec<Pending>) -> (f64, usize) {
+        match self.n {
+            1 => self.search::<1>(p, hint, stack),
+            2 => self.search::<2>(p, hint, stack),
+            3 => self.search::<3>(p, hint, stack),
+            _ => self.search::<0>(p, hint, stack),
+        }
+    }
+
+    fn search<const N: usize>(&self, p: &[f64], hint: usize, stack: &mut Vec<Pending>) -> (f64, usize) {
+        let hint = hint.min(self.segments - 1);
+        let (mut best, mut at) = (f64::INFINITY, hint);
+        self.scan::<N>(p, hint.saturating_sub(WINDOW), (hint + WINDOW + 1).min(self.segments), &mut best, &mut at);
+        let mut bound = self.bound(best);
+        // Depth-first, nearer child first. Each pop pushes at most two children of the next level down, so
+        // the stack holds at most one entry per level plus one.
+        stack.clear();
+        stack.push((0.0, (self.level_start.len() - 2) as u32, 0));
+        while let Some((lb, level, i)) = stack.pop() {
+            if lb > bound {
+                continue;
+            }
+            if level == 0 {
+                let before = best;
+                self.scan::<N>(p, i * LEAF, ((i + 1) * LEAF).min(self.segments), &mut best, &mut at);
+                if best < before {
+                    bound = self.bound(best);
+                }
+                continue;
+            }
+            let below = self.level_start[level as usize - 1];
+            let width = self.level_start[level as usize] - below;
+            let (c0, c1) = (2 * i, 2 * i + 1);
+            let d0 = self.box_distance2::<N>(below + c0, p);
+            if c1 < width {
+                let d1 = self.box_distance2::<N>(below + c1, p);
+                let (near, far) = if d0 <= d1 { ((d0, c0), (d1, c1)) } else { ((d1, c1), (d0, c0)) };
+                if far.0 <= bound {
+                    stack.push((far.0, level - 1, far.1));
+                }
+                if near.0 <= bound {
+                    stack.push((near.0, level - 1, near.1));
+                }
+            } else if d0 <= bound {
+                stack.push((d0, level - 1, c0));
+            }
+        }
+        (best, at)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levels_join_their_children() {
+        // 21 segments in leaves of 8: 3 leaves, then 2 nodes, then the root, which bounds every vertex.
+        let path: Vec<f64> = (0..22).flat_map(|i| [i as f64, (i * i) as f64]).collect();
+        let t = SegmentTree::new(&path, 2, 500.0);
+        assert_eq!(t.level_start, vec![0, 3, 5, 6]);
+        assert_eq!(&t.boxes[5 * 4..6 * 4], &[0.0, 0.0, 21.0, 441.0]);
+        // The last leaf holds segments 16..21, vertices 16..=21.
+        assert_eq!(&t.boxes[2 * 4..3 * 4], &[16.0, 256.0, 21.0, 441.0]);
+    }
+
+    #[test]
+    fn a_wrong_hint_still_finds_the_nearest() {
+        let path: Vec<f64> = (0..1000).flat_map(|i| [i as f64, 0.0]).collect();
+        let t = SegmentTree::new(&path, 2, 1000.0);
+        let (d2, s) = t.nearest(&[700.5, 3.0], 0, &mut t.stack());
+        assert_eq!(d2, 9.0);
+        assert_eq!(s, 700);
+    }
+}
