@@ -19,7 +19,7 @@ import numpy as np
 
 from axislab import _validate as v
 from axislab.contour.gcode import PLANES, GcodeError, Program, parse, read
-from axislab.contour.paths import ExplicitPath
+from axislab.contour.paths import MAX_MASTER_SAMPLES, ExplicitPath
 from axislab.exceptions import InputError
 
 CHORD_POLICIES = ("slow", "keep", "raise")
@@ -99,7 +99,7 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids):
         if off:
             raise GcodeError(program.source, m.line, m.column, m.code, f"moves {' '.join(off)}",
                              f"moves in the axes {' '.join(axes)} only (pass axes= with every axis it moves)")
-    feeds = [m.feed * override for m in moves if not m.rapid]
+    feeds = [m.feed * override for m in moves if not m.rapid and m.kind != "dwell"]
     if rapid_feed is not None:
         rapid = v.positive("rapid_feed", rapid_feed)
     elif feeds:
@@ -113,17 +113,87 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids):
     return start, moves, override, rapid
 
 
-def _fractions(q, steps):
-    """Fractions of a move at each sample after its start, for ``q`` feed steps per move."""
-    if steps == "even":
-        n = max(1, math.ceil(q - 1e-9))
-        return np.arange(1, n + 1) / n
-    n = round(q)
-    if n < 1 or abs(q - n) > _SNAP:
-        n = math.ceil(q)
-    u = np.arange(1, n + 1) / q
-    u[-1] = 1.0
-    return u
+_KINDS = {"line": 0, "arc": 1, "dwell": 2}
+_LINE, _ARC, _DWELL = 0, 1, 2
+
+
+def _dwell_code(m):
+    return getattr(m, "stop", None) or "G4"
+
+
+def _table(moves, rapid, override):
+    """The moves as columns: kind, start, end, feed [mm/min], arc centre/plane/sweep, dwell seconds."""
+    n = len(moves)
+    kind = np.array([_KINDS[m.kind] for m in moves], dtype=np.int8).reshape(n)
+    start = np.array([m.start for m in moves], float).reshape(n, 3)
+    end = np.array([m.end for m in moves], float).reshape(n, 3)
+    feed = np.array([rapid if m.rapid else (m.feed * override if m.kind != "dwell" else 0.0) for m in moves],
+                    float).reshape(n)
+    arcs = np.flatnonzero(kind == _ARC)
+    centre = np.zeros((n, 3))
+    plane = np.zeros((n, 3), dtype=np.intp)
+    sweep = np.zeros(n)
+    for i in arcs:
+        m = moves[i]
+        centre[i], plane[i], sweep[i] = m.centre, PLANES[m.plane], m.sweep
+    seconds = np.array([float(getattr(m, "seconds", 0.0) or 0.0) if m.kind == "dwell" else 0.0 for m in moves],
+                       float).reshape(n)
+    return kind, start, end, feed, arcs, centre, plane, sweep, seconds
+
+
+def _lengths(kind, start, end, arcs, centre, plane, sweep):
+    """Path length of each move [mm] (an arc at its mean radius, as :attr:`GcodeMove.length`), and the
+    start and end radii of the arcs."""
+    length = np.sqrt(np.sum((end - start) ** 2, axis=1))
+    length[kind == _DWELL] = 0.0
+    r0 = r1 = np.zeros(0)
+    if len(arcs):
+        a, b, n = plane[arcs, 0], plane[arcs, 1], plane[arcs, 2]
+        ca, cb = centre[arcs, a], centre[arcs, b]
+        r0 = np.hypot(start[arcs, a] - ca, start[arcs, b] - cb)
+        r1 = np.hypot(end[arcs, a] - ca, end[arcs, b] - cb)
+        length[arcs] = np.hypot(0.5 * (r0 + r1) * np.abs(sweep[arcs]), end[arcs, n] - start[arcs, n])
+    return length, r0, r1
+
+
+def _counts(q, kind, seconds, dt, steps):
+    """Samples after the start of each move (float, not yet checked against the budget): ``q`` feed steps
+    rounded to whole samples (``steps="even"``: ``ceil(q)``, equal steps; ``"feed"``: ``q`` rounded when it is
+    within ``_SNAP`` of a whole number, else ``ceil(q)``, the last step short), and for a dwell its rest periods plus the two repeated samples the
+    slave splines need on either side (see :func:`sample`)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        if steps == "even":
+            n = np.maximum(1.0, np.ceil(q - 1e-9))
+        else:
+            n = np.rint(q)
+            far = (n < 1) | (np.abs(q - n) > _SNAP)
+            n[far] = np.ceil(q[far])
+        dwell = kind == _DWELL
+        n[dwell] = np.maximum(1.0, np.ceil(seconds[dwell] / dt - 1e-9)) + DWELL_SIDE_SAMPLES
+    return n
+
+
+def _check_budget(program, moves, n):
+    """Refuse, before anything is allocated, a program whose sampling needs more than
+    :data:`~axislab.contour.paths.MAX_MASTER_SAMPLES`, naming its largest block."""
+    total = float(np.sum(n)) + 1
+    if np.all(np.isfinite(n)) and total <= MAX_MASTER_SAMPLES:
+        return
+    bad = np.where(np.isfinite(n), n, np.inf)
+    i = int(np.argmax(bad))
+    m = moves[i]
+    code = _dwell_code(m) if m.kind == "dwell" else m.code
+    raise GcodeError(program.source, m.line, m.column, code,
+                     f"{bad[i]:.4g} master samples for this block ({total:.4g} for the program)",
+                     f"a program of at most {MAX_MASTER_SAMPLES:,} master samples "
+                     "(axislab.contour.paths.MAX_MASTER_SAMPLES): a higher feed, a shorter dwell, a longer "
+                     "master_period or a shorter program")
+
+
+#: Samples a dwell or a stop adds beyond its rest periods: the slave's position splines (eq 3.9 and
+#: appendix 2) span four master samples, so the reference is at rest over a period only when the samples
+#: on both sides of it are the stop point as well.
+DWELL_SIDE_SAMPLES = 2
 
 
 def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_feed=None, axes=("x", "y"),
@@ -159,6 +229,27 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     -------
     GcodeSamples
 
+    Raises
+    ------
+    GcodeError
+        A block whose sampling would exceed :data:`~axislab.contour.paths.MAX_MASTER_SAMPLES` (a feed
+        too low for its length, a dwell too long) or a program that does in all, named with the samples
+        they need, before anything is allocated; an arc beyond the chord tolerance with
+        ``chord_policy="raise"``.
+
+    Notes
+    -----
+    A dwell (``G4 P``) or a stop (``M0``, ``M1``, ``M60``, a dwell of 0 s) holds the point. The master
+    reaches it, stays there for ``max(1, ceil(seconds / Δt))`` master periods of rest, and leaves; the
+    slave splines through the samples (eq 3.9, appendix 2) take their shape from four neighbouring
+    samples, so the point is repeated :data:`DWELL_SIDE_SAMPLES` more times for the slave reference to be
+    at rest (position constant, velocity zero) over every rest period: a dwell of ``s`` seconds adds
+    ``max(1, ceil(s / Δt)) + 2`` samples, and a stop comes to rest for one master period.
+
+    The moves are sampled all at once (the fractions of every move from one ``repeat``/``cumsum``), so
+    a program of 100 000 blocks samples in a fraction of a second; the samples are those of sampling
+    each move on its own.
+
     Examples
     --------
     >>> from axislab.contour.gcode import parse
@@ -175,43 +266,83 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     _choice("chord_policy", chord_policy, CHORD_POLICIES)
     _choice("steps", steps, STEPS)
     start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids)
-    pts, lines = [np.asarray(start, float)[None, :]], [moves[0].line if moves else 0]
+    kind, s0, e0, feed, arcs, centre, plane, sweep, seconds = _table(moves, rapid, override)
+    length, r0, r1 = _lengths(kind, s0, e0, arcs, centre, plane, sweep)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        q = length / (feed / 60.0 * dt)          # feed steps in each move
+    q[kind == _DWELL] = 0.0
     slowed, sag_max = [], 0.0
-    for m in moves:
-        feed = rapid if m.rapid else m.feed * override
-        q = m.length / (feed / 60.0 * dt)          # feed steps in the move
-        if m.kind == "arc":
-            r = max(m._radii())
-            limit = 2 * math.acos(1 - tol / r) if tol < r else math.pi   # angle per chord
-            if abs(m.sweep) / q > limit * (1 + 1e-12):
-                sag = r * (1 - math.cos(abs(m.sweep) / q / 2))
-                if chord_policy == "raise":
-                    most = feed * q * limit / abs(m.sweep)
-                    raise GcodeError(program.source, m.line, m.column, m.code,
-                                     f"sagitta {sag:.3g} mm per master period at F{feed:.6g}",
-                                     f"a sagitta <= chord_tolerance = {tol:g} mm: F <= {most:.6g} mm/min "
-                                     f"at this radius, or chord_policy='slow' or 'keep'")
-                if chord_policy == "slow":
-                    used = feed * q * limit / abs(m.sweep)
-                    q = abs(m.sweep) / limit
-                    slowed.append((m.line, feed, used))
-                    warnings.warn(GcodeWarning(
-                        f"{program.source}:{m.line}:{m.column}: {m.code} slowed from F{feed:.6g} to "
-                        f"F{used:.6g} mm/min to keep its chords within {tol:g} mm (sagitta {sag:.3g} mm)"),
-                        stacklevel=2)
-        u = _fractions(q, steps)
-        p = m.points(u)
-        p[-1] = m.end
-        if m.kind == "arc":
-            du = np.diff(u, prepend=0.0)
-            sag_max = max(sag_max, float(np.max(max(m._radii()) * (1 - np.cos(du * abs(m.sweep) / 2)))))
-        pts.append(p)
-        lines.append(np.full(len(u), m.line))
+    if len(arcs):
+        r = np.maximum(r0, r1)
+        with np.errstate(invalid="ignore"):
+            limit = np.where(tol < r, 2 * np.arccos(1 - tol / np.where(tol < r, r, 1.0)), math.pi)
+        turn = np.abs(sweep[arcs])
+        over = np.flatnonzero(turn / q[arcs] > limit * (1 + 1e-12))
+        for j in over:                            # only the arcs beyond the tolerance, in program order
+            i, m = arcs[j], moves[arcs[j]]
+            f, qi, lim = feed[i], q[i], limit[j]
+            sag = r[j] * (1 - math.cos(turn[j] / qi / 2))
+            if chord_policy == "raise":
+                most = f * qi * lim / turn[j]
+                raise GcodeError(program.source, m.line, m.column, m.code,
+                                 f"sagitta {sag:.3g} mm per master period at F{f:.6g}",
+                                 f"a sagitta <= chord_tolerance = {tol:g} mm: F <= {most:.6g} mm/min "
+                                 f"at this radius, or chord_policy='slow' or 'keep'")
+            if chord_policy == "slow":
+                used = f * qi * lim / turn[j]
+                q[i] = turn[j] / lim
+                slowed.append((m.line, f, used))
+                warnings.warn(GcodeWarning(
+                    f"{program.source}:{m.line}:{m.column}: {m.code} slowed from F{f:.6g} to "
+                    f"F{used:.6g} mm/min to keep its chords within {tol:g} mm (sagitta {sag:.3g} mm)"),
+                    stacklevel=2)
+    n = _counts(q, kind, seconds, dt, steps)
+    _check_budget(program, moves, n)
+    n = n.astype(np.int64)
+    total = int(n.sum())
+    move = np.repeat(np.arange(len(moves)), n)     # the move of each sample after the start
+    first = np.cumsum(n) - n                      # each move's first sample
+    has = n > 0                                   # a move of no length (and no dwell) adds no sample
+    last = (first + n - 1)[has]
+    j = np.arange(1, total + 1, dtype=float) - np.repeat(first, n)
+    u = j / (n if steps == "even" else np.where(kind == _DWELL, 1.0, q))[move]
+    u[last] = 1.0
+    p = np.empty((total, 3))
+    lines_ = np.flatnonzero(kind[move] == _LINE)
+    mi = move[lines_]
+    p[lines_] = s0[mi] + u[lines_, None] * (e0 - s0)[mi]
+    on_arc = np.flatnonzero(kind[move] == _ARC)
+    if len(on_arc):
+        which = np.full(len(moves), -1)
+        which[arcs] = np.arange(len(arcs))
+        mi, ai, ui = move[on_arc], which[move[on_arc]], u[on_arc]
+        a, b, nn = plane[mi, 0], plane[mi, 1], plane[mi, 2]
+        ca, cb = centre[mi, a], centre[mi, b]
+        theta0 = np.arctan2(s0[arcs, plane[arcs, 1]] - centre[arcs, plane[arcs, 1]],
+                            s0[arcs, plane[arcs, 0]] - centre[arcs, plane[arcs, 0]])
+        theta = theta0[ai] + ui * sweep[mi]
+        rr = r0[ai] + ui * (r1 - r0)[ai]
+        p[on_arc, a] = ca + rr * np.cos(theta)
+        p[on_arc, b] = cb + rr * np.sin(theta)
+        p[on_arc, nn] = s0[mi, nn] + ui * (e0[mi, nn] - s0[mi, nn])
+        du = u.copy()
+        du[1:] -= u[:-1]
+        du[first[has]] = u[first[has]]
+        sag = np.maximum(r0, r1)[ai] * (1 - np.cos(du[on_arc] * np.abs(sweep[mi]) / 2))
+        sag_max = float(np.max(sag))
+    held = np.flatnonzero(kind[move] == _DWELL)
+    p[held] = e0[move[held]]
+    p[last] = e0[has]
     cols = ["xyz".index(a) for a in names]
-    positions = np.vstack(pts)[:, cols] * k
-    n = len(positions)
-    return GcodeSamples(positions, np.arange(n) * dt, np.concatenate([np.atleast_1d(x) for x in lines]).astype(int),
-                        names, sag_max, tuple(slowed), float(sum(m.length for m in moves)))
+    positions = np.empty((total + 1, len(cols)))
+    positions[0] = np.asarray(start, float)[cols]
+    positions[1:] = p[:, cols]
+    positions *= k
+    lines = np.empty(total + 1, dtype=int)
+    lines[0] = moves[0].line if moves else 0
+    lines[1:] = np.array([m.line for m in moves], dtype=int)[move] if moves else []
+    return GcodeSamples(positions, np.arange(total + 1) * dt, lines, names, sag_max, tuple(slowed),
+                        float(sum(length.tolist())))
 
 
 @dataclass(frozen=True)
@@ -258,7 +389,7 @@ class GcodePath:
         _choice("path.steps", self.steps, STEPS)
         # Everything that does not need the master period is checked now, before any run.
         moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids)[1]
-        if not any(m.length > 0 for m in moves):
+        if not any(m.kind != "dwell" and m.length > 0 for m in moves):
             # A program that moves no axis would run as an empty path and report "ok".
             raise InputError("program", self.program.source, f"a program that moves the {'/'.join(self.axes)} "
                              "axes (it has no move of non-zero length beyond its opening rapids)")
