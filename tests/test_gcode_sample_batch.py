@@ -284,3 +284,14 @@ def test_a_dwell_too_long_is_refused():
     prog = Program((GcodeMove("line", (0, 0, 0), b, 600.0, False, 1), _dwell(b, 2, 1e9, "G4")), "d.ngc")
     with pytest.raises(GcodeError, match=r"d.ngc:2:1: G4 = 6.25e\+10 master samples for this block"):
         gs.sample(prog, master_period=0.016, blu_per_mm=1000.0)
+
+
+def test_many_slowed_arcs_warn_ten_times_and_once_for_the_rest():
+    prog = Program(tuple(GcodeMove("arc", (10, 0, 0), (10, 0, 0), 6000.0, False, i + 1, centre=(0, 0, 0),
+                                   direction="ccw", sweep=2 * math.pi) for i in range(15)))
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        s = same(prog, chord_tolerance=1e-4)
+    assert len(s.slowed) == 15
+    assert len(w) == gs.WARNED_ARCS + 1
+    assert "5 more arcs slowed" in str(w[-1].message) and "lines 11 to 15" in str(w[-1].message)

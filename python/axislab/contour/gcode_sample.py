@@ -88,16 +88,24 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids):
     override = v.positive("feed_override", feed_override)
     moves, start = list(program.moves), program.start
     if leading_rapids == "position":
-        while moves and moves[0].rapid:
-            start = moves.pop(0).end
-    used = {"xyz".index(a) for a in axes}
-    for m in moves:
-        moved = [i for i in range(3) if abs(m.end[i] - m.start[i]) > 1e-9]
-        if m.kind == "arc":
-            moved += PLANES[m.plane][:2]
-        off = sorted({"XYZ"[i] for i in moved if i not in used})
-        if off:
-            raise GcodeError(program.source, m.line, m.column, m.code, f"moves {' '.join(off)}",
+        lead = 0
+        while lead < len(moves) and moves[lead].rapid:
+            lead += 1
+        if lead:
+            start, moves = moves[lead - 1].end, moves[lead:]
+    used = [i for i in range(3) if "xyz"[i] in axes]
+    if len(used) < 3 and moves:
+        # Which moves leave the machine's axes, all at once (an arc turns in both axes of its plane).
+        delta = np.abs(np.array([m.end for m in moves], float) - np.array([m.start for m in moves], float))
+        moved = delta > 1e-9
+        for i in [i for i, m in enumerate(moves) if m.kind == "arc"]:
+            moved[i, list(PLANES[moves[i].plane][:2])] = True
+        moved[:, used] = False
+        bad = np.flatnonzero(moved.any(axis=1))
+        if len(bad):
+            m = moves[bad[0]]
+            off = " ".join("XYZ"[i] for i in np.flatnonzero(moved[bad[0]]))
+            raise GcodeError(program.source, m.line, m.column, m.code, f"moves {off}",
                              f"moves in the axes {' '.join(axes)} only (pass axes= with every axis it moves)")
     feeds = [m.feed * override for m in moves if not m.rapid and m.kind != "dwell"]
     if rapid_feed is not None:
@@ -190,6 +198,9 @@ def _check_budget(program, moves, n):
                      "master_period or a shorter program")
 
 
+#: Slowed arcs that warn one by one; the rest of a program's slowed arcs warn once, together.
+WARNED_ARCS = 10
+
 #: Samples a dwell or a stop adds beyond its rest periods: the slave's position splines (eq 3.9 and
 #: appendix 2) span four master samples, so the reference is at rest over a period only when the samples
 #: on both sides of it are the stop point as well.
@@ -217,7 +228,8 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
         Factor on every programmed F (not on an explicit ``rapid_feed``).
     chord_policy : {"slow", "keep", "raise"}
         When one feed step on an arc would exceed the tolerance: lower the feed on that arc until it
-        does not, with a :class:`GcodeWarning` (``"slow"``); keep the feed and report the sagitta in
+        does not, with a :class:`GcodeWarning` (``"slow"``; one for each of the first
+        :data:`WARNED_ARCS` such arcs, then one for all the others); keep the feed and report the sagitta in
         ``max_sagitta`` (``"keep"``); or raise a :class:`~axislab.contour.gcode.GcodeError` (``"raise"``).
     steps : {"feed", "even"}
         Feed steps with a short last step per move, or equal steps no longer than a feed step.
@@ -278,24 +290,30 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
             limit = np.where(tol < r, 2 * np.arccos(1 - tol / np.where(tol < r, r, 1.0)), math.pi)
         turn = np.abs(sweep[arcs])
         over = np.flatnonzero(turn / q[arcs] > limit * (1 + 1e-12))
-        for j in over:                            # only the arcs beyond the tolerance, in program order
-            i, m = arcs[j], moves[arcs[j]]
-            f, qi, lim = feed[i], q[i], limit[j]
-            sag = r[j] * (1 - math.cos(turn[j] / qi / 2))
+        if len(over) and chord_policy != "keep":
+            i = arcs[over]
+            f, qi, lim, tu = feed[i], q[i], limit[over], turn[over]
+            sag = r[over] * (1 - np.cos(tu / qi / 2))
+            used = f * qi * lim / tu           # the feed at which one step is the tolerance's chord
             if chord_policy == "raise":
-                most = f * qi * lim / turn[j]
+                m = moves[i[0]]
                 raise GcodeError(program.source, m.line, m.column, m.code,
-                                 f"sagitta {sag:.3g} mm per master period at F{f:.6g}",
-                                 f"a sagitta <= chord_tolerance = {tol:g} mm: F <= {most:.6g} mm/min "
+                                 f"sagitta {sag[0]:.3g} mm per master period at F{f[0]:.6g}",
+                                 f"a sagitta <= chord_tolerance = {tol:g} mm: F <= {used[0]:.6g} mm/min "
                                  f"at this radius, or chord_policy='slow' or 'keep'")
-            if chord_policy == "slow":
-                used = f * qi * lim / turn[j]
-                q[i] = turn[j] / lim
-                slowed.append((m.line, f, used))
+            q[i] = tu / lim
+            slowed = [(moves[j].line, fj, uj) for j, fj, uj in zip(i.tolist(), f.tolist(), used.tolist())]
+            for j, k_ in enumerate(i[:WARNED_ARCS].tolist()):
+                m = moves[k_]
                 warnings.warn(GcodeWarning(
-                    f"{program.source}:{m.line}:{m.column}: {m.code} slowed from F{f:.6g} to "
-                    f"F{used:.6g} mm/min to keep its chords within {tol:g} mm (sagitta {sag:.3g} mm)"),
+                    f"{program.source}:{m.line}:{m.column}: {m.code} slowed from F{f[j]:.6g} to "
+                    f"F{used[j]:.6g} mm/min to keep its chords within {tol:g} mm (sagitta {sag[j]:.3g} mm)"),
                     stacklevel=2)
+            if len(i) > WARNED_ARCS:
+                rest = [moves[k_].line for k_ in i[WARNED_ARCS:].tolist()]
+                warnings.warn(GcodeWarning(
+                    f"{program.source}: {len(rest)} more arcs slowed to keep their chords within {tol:g} mm "
+                    f"(lines {rest[0]} to {rest[-1]}; every one is in the samples' slowed)"), stacklevel=2)
     n = _counts(q, kind, seconds, dt, steps)
     _check_budget(program, moves, n)
     n = n.astype(np.int64)
