@@ -8,7 +8,7 @@
 //! the same number as the exhaustive search [`distance_to_polyline_exhaustive`] gives.
 
 use crate::error::{all_finite_rows, invalid, Result};
-use crate::segment_tree::{segment_distance2, SegmentTree};
+use crate::segment_tree::{segment_distance2, SegmentTree, BATCH};
 
 /// Check the shapes and values shared by both searches; returns the number of path vertices.
 fn check(points: &[f64], path: &[f64], n: usize) -> Result<usize> {
@@ -40,12 +40,13 @@ pub fn distance_to_polyline(points: &[f64], path: &[f64], n: usize) -> Result<Ve
     check(points, path, n)?;
     let scale = points.iter().chain(path).fold(0.0f64, |m, v| m.max(v.abs()));
     let tree = SegmentTree::new(path, n, scale);
-    let mut out = Vec::with_capacity(points.len() / n);
-    let (mut hint, mut stack) = (0usize, tree.stack());
-    for p in points.chunks_exact(n) {
-        let (d2, at) = tree.nearest(p, hint, &mut stack);
-        hint = at;
-        out.push(d2.sqrt());
+    let mut out = vec![0.0; points.len() / n];
+    let (mut hint, mut scratch) = (0usize, tree.batch_scratch());
+    for (batch, d) in points.chunks(BATCH * n).zip(out.chunks_mut(BATCH)) {
+        tree.nearest_batch(batch, &mut hint, d, &mut scratch);
+        for v in d.iter_mut() {
+            *v = v.sqrt();
+        }
     }
     Ok(out)
 }

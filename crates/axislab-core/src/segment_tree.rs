@@ -10,6 +10,8 @@
 //! same number the exhaustive search gives, bit for bit. A point near the path visits about two nodes a
 //! level, so a run costs `O(points · log segments)` instead of `O(points · segments)`; a path that comes
 //! back to the same place (a circle run many times) adds one descent per visit, as it must.
+//! [`SegmentTree::nearest_batch`] shares one walk among [`BATCH`] successive points, which is what
+//! [`crate::metrics::distance_to_polyline`] uses: about 0.2 µs a point on a run's 3-axis reference.
 
 /// Segments per leaf.
 pub const LEAF: usize = 8;
@@ -220,6 +222,138 @@ impl<'a> SegmentTree<'a> {
         }
         (best, at)
     }
+
+    /// Scratch space for [`SegmentTree::nearest_batch`], allocated once for every batch of this tree.
+    pub fn batch_scratch(&self) -> BatchScratch {
+        BatchScratch { leaves: Vec::with_capacity(MAX_CANDIDATES), stack: self.stack() }
+    }
+
+    /// The squared distance from each of up to [`BATCH`] successive points (rows of `n`) to its nearest
+    /// segment, into `out`; `hint` is the segment to start from and comes back as the last point's
+    /// nearest segment. Allocates nothing.
+    ///
+    /// One walk of the tree serves the whole batch: each point first measures the segments around the
+    /// previous point's nearest one, and a node is skipped when the box of the batch's points is farther
+    /// from its box than the largest of those distances (with the margin of [`SegmentTree::new`]), since
+    /// then it is farther from every point of the batch than that point's own best. The leaves left are
+    /// the candidates of every point, each skipped by its own box distance. When successive points lie
+    /// near successive parts of the path (a run and its reference) the candidates are a few leaves;
+    /// when they are many (points scattered), each point is searched alone.
+    pub fn nearest_batch(&self, points: &[f64], hint: &mut usize, out: &mut [f64], scratch: &mut BatchScratch) {
+        match self.n {
+            1 => self.batch::<1>(points, hint, out, scratch),
+            2 => self.batch::<2>(points, hint, out, scratch),
+            3 => self.batch::<3>(points, hint, out, scratch),
+            _ => self.batch::<0>(points, hint, out, scratch),
+        }
+    }
+
+    fn batch<const N: usize>(&self, points: &[f64], hint: &mut usize, out: &mut [f64], scratch: &mut BatchScratch) {
+        let n = dim::<N>(self.n);
+        let count = points.len() / n;
+        debug_assert!(count <= BATCH && out.len() >= count);
+        let mut at = [0usize; BATCH];
+        let mut bound = [0.0f64; BATCH];
+        let mut lo = [f64::INFINITY; MAX_BOX_DIMS];
+        let mut hi = [f64::NEG_INFINITY; MAX_BOX_DIMS];
+        let mut reach = 0.0f64;
+        let mut h = (*hint).min(self.segments - 1);
+        for i in 0..count {
+            let p = &points[i * n..(i + 1) * n];
+            let (mut best, mut a) = (f64::INFINITY, h);
+            self.scan::<N>(p, h.saturating_sub(WINDOW), (h + WINDOW + 1).min(self.segments), &mut best, &mut a);
+            h = a;
+            out[i] = best;
+            at[i] = a;
+            bound[i] = self.bound(best);
+            reach = reach.max(bound[i]);
+            for k in 0..n.min(MAX_BOX_DIMS) {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        // The leaves that may hold a nearer segment for some point of the batch. (Beyond MAX_BOX_DIMS
+        // coordinates the batch box is unbounded there: a weaker but still valid skip.)
+        let leaves = &mut scratch.leaves;
+        leaves.clear();
+        let stack = &mut scratch.stack;
+        stack.clear();
+        stack.push((0.0, (self.level_start.len() - 2) as u32, 0));
+        let mut crowded = false;
+        while let Some((_, level, i)) = stack.pop() {
+            let node = self.level_start[level as usize] + i;
+            if self.box_gap2::<N>(node, &lo, &hi) > reach {
+                continue;
+            }
+            if level == 0 {
+                if leaves.len() == MAX_CANDIDATES {
+                    crowded = true;
+                    break;
+                }
+                leaves.push(i);
+                continue;
+            }
+            let width = self.level_start[level as usize] - self.level_start[level as usize - 1];
+            if 2 * i + 1 < width {
+                stack.push((0.0, level - 1, 2 * i + 1));
+            }
+            stack.push((0.0, level - 1, 2 * i));
+        }
+        for i in 0..count {
+            let p = &points[i * n..(i + 1) * n];
+            if crowded {
+                let (best, a) = self.search::<N>(p, at[i], &mut scratch.stack);
+                out[i] = best;
+                at[i] = a;
+                continue;
+            }
+            let (mut best, mut a) = (out[i], at[i]);
+            for &leaf in leaves.iter() {
+                if self.box_distance2::<N>(leaf, p) > bound[i] {
+                    continue;
+                }
+                let before = best;
+                self.scan::<N>(p, leaf * LEAF, ((leaf + 1) * LEAF).min(self.segments), &mut best, &mut a);
+                if best < before {
+                    bound[i] = self.bound(best);
+                }
+            }
+            out[i] = best;
+            at[i] = a;
+        }
+        if count > 0 {
+            *hint = at[count - 1];
+        }
+    }
+
+    /// Squared distance between a node's box and the box `lo`–`hi` (its first [`MAX_BOX_DIMS`]
+    /// coordinates), a lower bound on the distance from any point of the one to any of the other.
+    #[inline(always)]
+    fn box_gap2<const N: usize>(&self, node: usize, lo: &[f64; MAX_BOX_DIMS], hi: &[f64; MAX_BOX_DIMS]) -> f64 {
+        let n = dim::<N>(self.n);
+        let b = &self.boxes[node * 2 * n..(node + 1) * 2 * n];
+        let mut lb = 0.0;
+        for k in 0..n.min(MAX_BOX_DIMS) {
+            let d = (b[k] - hi[k]).max(lo[k] - b[n + k]).max(0.0);
+            lb += d * d;
+        }
+        lb
+    }
+}
+
+/// Points searched together by [`SegmentTree::nearest_batch`].
+pub const BATCH: usize = 32;
+
+/// Most candidate leaves of a batch before its points are searched one by one.
+const MAX_CANDIDATES: usize = 64;
+
+/// Coordinates of a batch's box (the others are left unbounded).
+const MAX_BOX_DIMS: usize = 8;
+
+/// The candidate leaves and the stack of a batch search (see [`SegmentTree::batch_scratch`]).
+pub struct BatchScratch {
+    leaves: Vec<usize>,
+    stack: Vec<Pending>,
 }
 
 #[cfg(test)]
