@@ -73,7 +73,7 @@ def simulate(
     ``6 * axes + 3`` columns) is refused."""
 
 def distance_to_polyline(
-    points: npt.NDArray[np.float64], path: npt.NDArray[np.float64], *, exhaustive: bool = False
+    points: npt.NDArray[np.float64], path: npt.NDArray[np.float64], exhaustive: bool = False
 ) -> npt.NDArray[np.float64]:
     """Distance from each row of ``points`` to the polyline through the rows of ``path`` (both
     ``(rows, dimensions)``, the path with at least one row).

@@ -413,7 +413,7 @@ fn simulate<'py>(
 /// Seethaler 1993, section 4.1.5; see `axislab_core::metrics::distance_to_polyline`). `exhaustive`
 /// measures every point against every segment instead (the same numbers, for tests; quadratic).
 #[pyfunction]
-#[pyo3(signature = (points, path, *, exhaustive = false))]
+#[pyo3(signature = (points, path, exhaustive = false))]
 fn distance_to_polyline<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
