@@ -734,7 +734,8 @@ def _differs(a, b, tol):
             return f"turns {a.turns} against {b.turns}"
         ia, ib, _ = _ARC_AXES[a.plane]
         radius = max(math.hypot(a.end[ia] - a.centre[ia], a.end[ib] - a.centre[ib]), ZERO_LENGTH_MM)
-        if not abs(a.sweep - b.sweep) * radius <= 2 * tol:
+        # Each of the start, the end and the centre may be off by the tolerance in each coordinate.
+        if not abs(a.sweep - b.sweep) * radius <= 6 * tol:
             return f"sweep {a.sweep!r} against {b.sweep!r} rad"
     return None
 
@@ -834,8 +835,48 @@ def classify(path, run=None, read=None, tooltable=TOOL_TABLE):
         return Verdict(str(path), "crash", type(e).__name__, f"{type(e).__name__}: {e}", how=run.how)
     diff = compare(list(run.motions), mine)
     if diff:
+        split = _toolchange_split(path)
+        if split is not None:
+            # A second opinion on the same program with the offset on its own line (see _TOOLCHANGE).
+            with tempfile.TemporaryDirectory(prefix="oracle-split-") as d:
+                other = os.path.join(d, os.path.basename(str(path)))
+                with open(other, "w", encoding="utf-8") as f:
+                    f.write(split)
+                again = oracle(other, tooltable)
+            if again.error is None and compare(list(again.motions), mine) is None:
+                return Verdict(str(path), "agree", "tool change and offset split", how=again.how,
+                               motions=len(again.motions))
         return Verdict(str(path), "disagree", diff.why, str(diff), how=run.how, motions=len(run.motions))
     return Verdict(str(path), "agree", how=run.how, motions=len(run.motions))
+
+
+#: A line that changes the tool (M6) and applies a length offset (G43, G43.1, G43.2, G49) and moves no
+#: axis. LinuxCNC's interpreter re-reads its position from the canon after a tool change, and the
+#: standalone canons (rs274's and the gcode module's) return the last programmed position without the
+#: new offset: the next move then carries the whole offset into Z, where a machine, whose motion
+#: controller reports the real position, does not move. The same line split in two (M6, then the
+#: offset) shows no such jump in LinuxCNC, and is what axislab is compared with when the first
+#: comparison fails.
+_TOOLCHANGE = re.compile(r"^(?P<change>[^;(]*?\bM0*6\b[^;(]*?)(?P<offset>\bG4(?:3(?:\.[12])?|9)\b[^;(]*)"
+                         r"(?P<rest>[;(].*)?$", re.I)
+
+
+def _toolchange_split(path):
+    """The program's text with each M6 + length-offset line split in two, or None where there is none."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            lines = f.read().splitlines()
+    except OSError:
+        return None
+    out, changed = [], False
+    for line in lines:
+        m = _TOOLCHANGE.match(line)
+        if m and not re.search(r"[XYZABCUVW]\s*[-+.\d\[#]", m.group("change") + m.group("offset"), re.I):
+            out += [m.group("change").rstrip(), m.group("offset").rstrip() + " " + (m.group("rest") or "")]
+            changed = True
+        else:
+            out.append(line)
+    return "\n".join(out) + "\n" if changed else None
 
 
 def tally(verdicts, top=15):

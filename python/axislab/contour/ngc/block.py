@@ -4,10 +4,8 @@ import math
 
 from axislab.contour.ngc import codes
 from axislab.contour.ngc.cycles import CYCLES, run_cycle
-from axislab.contour.ngc.interpreter import (PLANES, RADIUS_TOLERANCE, SPIRAL_ABS_TOLERANCE,
-                                             SPIRAL_RELATIVE_TOLERANCE, _SAME, _Refusal)
-
-_AXES = "xyz"
+from axislab.contour.ngc.state import (AXES, PLANES, RADIUS_TOLERANCE, SAME, SPIRAL_ABS_TOLERANCE,
+                                       SPIRAL_RELATIVE_TOLERANCE, Refusal)
 _AXIS_USERS = (100, 280, 300, 920, 431)      # G10 G28 G30 G92 G43.1 take the axis words themselves
 _G_EXPECTED = "a G code of LinuxCNC's dialect that axislab reads (docs/gcode.md lists them)"
 _M_EXPECTED = "an M code of LinuxCNC's dialect that axislab reads (docs/gcode.md lists them)"
@@ -16,7 +14,7 @@ _COORD = {540: 1, 550: 2, 560: 3, 570: 4, 580: 5, 590: 6, 591: 7, 592: 8, 593: 9
 
 def _whole(value, index, text, what, low=0):
     if value != int(value) or value < low:
-        raise _Refusal(index, text, "not a whole number" + (f" >= {low}" if low else ""), what)
+        raise Refusal(index, text, "not a whole number" + (f" >= {low}" if low else ""), what)
     return int(value)
 
 
@@ -32,7 +30,7 @@ def execute_block(it, b):
             ms.append((value, index, text))
         else:
             if letter in w:
-                raise _Refusal(index, text, f"second {letter.upper()} word on the line",
+                raise Refusal(index, text, f"second {letter.upper()} word on the line",
                                f"one {letter.upper()} word per line")
             w[letter] = (value, index, text)
     if b.assigns:
@@ -45,7 +43,7 @@ def execute_block(it, b):
                 else:
                     it.params.set_named(ref.name, value)
             except Exception as e:   # EvalProblem: read-only or out of range
-                raise _Refusal(index, ref.describe(it.params), e.problem, e.expected) from None
+                raise Refusal(index, ref.describe(it.params), e.problem, e.expected) from None
     for kind, text in b.comments:
         if kind != "MSG":
             text = _substitute(it, text)
@@ -56,12 +54,12 @@ def execute_block(it, b):
     mgroups = _m_groups(ms)
     for letter, (value, index, text) in w.items():
         if letter in codes.REFUSED_LETTERS:
-            raise _Refusal(index, text, f"{codes.REFUSED_LETTERS[letter]}: not supported by axislab (LinuxCNC "
+            raise Refusal(index, text, f"{codes.REFUSED_LETTERS[letter]}: not supported by axislab (LinuxCNC "
                            "supports it)", "the axes X Y Z only (no rotary or UVW axes, no polar coordinates)")
         if letter not in codes.KNOWN_LETTERS:
-            raise _Refusal(index, text, "unknown word (LinuxCNC does not know it either)",
+            raise Refusal(index, text, "unknown word (LinuxCNC does not know it either)",
                            "a word of LinuxCNC's dialect: A-D F-N P-Z (docs/gcode.md)")
-    axes = [x for x in _AXES if x in w]
+    axes = [x for x in AXES if x in w]
     modal0 = groups.get("non-modal")
     motion_word = groups.get("motion")
     axis_user = None
@@ -70,7 +68,7 @@ def execute_block(it, b):
         if g and g[0] in _AXIS_USERS:
             axis_user = g
     if axis_user and motion_word and motion_word[0] != 800 and axes:
-        raise _Refusal(motion_word[2], motion_word[3], f"{motion_word[3]} and {axis_user[3]} both use the axis words",
+        raise Refusal(motion_word[2], motion_word[3], f"{motion_word[3]} and {axis_user[3]} both use the axis words",
                        "one G code that uses axis values per line")
     if motion_word:
         motion_to_be = codes.g_name(motion_word[0])
@@ -78,13 +76,13 @@ def execute_block(it, b):
         motion_to_be = it.motion
         if motion_to_be is None:
             _, index, text = min((w[x] for x in axes), key=lambda t: t[1])
-            raise _Refusal(index, text, "coordinates without a motion mode",
+            raise Refusal(index, text, "coordinates without a motion mode",
                            "G0, G1, G2 or G3 on this line or before")
     else:
         motion_to_be = None
     if motion_to_be == "G80" and axes and not axis_user:
         _, index, text = w[axes[0]]
-        raise _Refusal(index, text, "axis word with G80 (canned cycle off)", "G0 G1 G2 G3 or a cycle to move")
+        raise Refusal(index, text, "axis word with G80 (canned cycle off)", "G0 G1 G2 G3 or a cycle to move")
     _check_other_words(w, groups, mgroups, motion_to_be)
     # ---- execution, in LinuxCNC's order
     fm = groups.get("feed mode")
@@ -98,13 +96,13 @@ def execute_block(it, b):
     if "f" in w:
         value, index, text = w["f"]
         if value < 0:
-            raise _Refusal(index, text, "negative feed", "a feed F >= 0 [units/min]")
+            raise Refusal(index, text, "negative feed", "a feed F >= 0 [units/min]")
         it.feed_number = value
         it.feed = value if it.feed_mode == "G93" else value * it.unit
     if "s" in w:
         value, index, text = w["s"]
         if value < 0:
-            raise _Refusal(index, text, "negative spindle speed", "S >= 0 [rpm]")
+            raise Refusal(index, text, "negative spindle speed", "S >= 0 [rpm]")
         it.speed = value
         it.ignored["S"] += 1
     if "t" in w:
@@ -131,10 +129,10 @@ def execute_block(it, b):
                 it.mist = it.flood = False
     if modal0 and modal0[0] == 40:
         if "p" not in w:
-            raise _Refusal(modal0[2], modal0[3], "G4 without a P word", "G4 P<seconds>")
+            raise Refusal(modal0[2], modal0[3], "G4 without a P word", "G4 P<seconds>")
         value, index, text = w["p"]
         if value < 0:
-            raise _Refusal(index, text, "negative dwell", "P >= 0 [s]")
+            raise Refusal(index, text, "negative dwell", "P >= 0 [s]")
         it.emit_dwell(value, "G4", modal0[2])
     g = groups.get("plane")
     if g:
@@ -159,7 +157,7 @@ def execute_block(it, b):
         q = w["q"][0] * it.unit if "q" in w and g[0] == 640 else None
         for word, v in (("p", p), ("q", q)):
             if v is not None and v < 0:
-                raise _Refusal(w[word][1], w[word][2], "negative tolerance", "G64 P >= 0 and Q >= 0")
+                raise Refusal(w[word][1], w[word][2], "negative tolerance", "G64 P >= 0 and Q >= 0")
         it.path_mode, it.tolerance = codes.g_name(g[0]), p
         it.blending.append((b.line, it.path_mode, p, q))
     g = groups.get("distance")
@@ -186,7 +184,7 @@ def execute_block(it, b):
 
 
 def _refuse_missing(index, text, problem, expected):
-    raise _Refusal(index, text, problem, expected)
+    raise Refusal(index, text, problem, expected)
 
 
 def _substitute(it, text):
@@ -224,18 +222,18 @@ def _g_groups(gs):
     groups = {}
     for code, value, index, text in gs:
         if abs(value * 10 - code) > 1e-6 or code < 0:
-            raise _Refusal(index, text, "not a G code (LinuxCNC does not support it either)", _G_EXPECTED)
+            raise Refusal(index, text, "not a G code (LinuxCNC does not support it either)", _G_EXPECTED)
         if code in codes.REFUSED_G:
-            raise _Refusal(index, text, f"not supported by axislab (LinuxCNC supports it: {codes.REFUSED_G[code]})",
+            raise Refusal(index, text, f"not supported by axislab (LinuxCNC supports it: {codes.REFUSED_G[code]})",
                            _G_EXPECTED)
         group = codes.G_GROUP.get(code)
         if group is None:
-            raise _Refusal(index, text, "not a G code (LinuxCNC does not support it either)", _G_EXPECTED)
+            raise Refusal(index, text, "not a G code (LinuxCNC does not support it either)", _G_EXPECTED)
         if group == "cutter compensation" and code != 400:
-            raise _Refusal(index, text, "cutter radius compensation: not supported by axislab (LinuxCNC supports "
+            raise Refusal(index, text, "cutter radius compensation: not supported by axislab (LinuxCNC supports "
                            "it)", "G40 (compensation off) and a tool path computed by the CAM system")
         if group in groups:
-            raise _Refusal(index, text, f"second {group} code on the line (after {groups[group][3]})",
+            raise Refusal(index, text, f"second {group} code on the line (after {groups[group][3]})",
                            f"at most one {group} code per line")
         groups[group] = (code, value, index, text)
     return groups
@@ -250,22 +248,22 @@ def _m_groups(ms):
         elif code in codes.M_IGNORED:
             group = codes.M_IGNORED[code]
         elif code in codes.REFUSED_M:
-            raise _Refusal(index, text, f"not supported by axislab (LinuxCNC supports it: {codes.REFUSED_M[code]})",
+            raise Refusal(index, text, f"not supported by axislab (LinuxCNC supports it: {codes.REFUSED_M[code]})",
                            _M_EXPECTED)
         elif code is not None and 100 <= code <= 199:
-            raise _Refusal(index, text, "user-defined M code: not supported by axislab (LinuxCNC runs the program "
+            raise Refusal(index, text, "user-defined M code: not supported by axislab (LinuxCNC runs the program "
                            f"M{code} from its USER_M_PATH)", _M_EXPECTED)
         else:
-            raise _Refusal(index, text, "not an M code (LinuxCNC does not support it either)", _M_EXPECTED)
+            raise Refusal(index, text, "not an M code (LinuxCNC does not support it either)", _M_EXPECTED)
         prior = seen.get(group)
         if prior is not None and not (group == "coolant" and {prior, code} == {7, 8}):
-            raise _Refusal(index, text, f"second {group} M code on the line (after M{prior})",
+            raise Refusal(index, text, f"second {group} M code on the line (after M{prior})",
                            f"at most one {group} M code per line")
         seen[group] = code
         groups.setdefault(group, []).append((code, index, text))
     if len(ms) > 4:
         value, index, text = ms[4]
-        raise _Refusal(index, text, "a fifth M code on the line", "at most four M codes per line")
+        raise Refusal(index, text, "a fifth M code on the line", "at most four M codes per line")
     return groups
 
 
@@ -294,7 +292,7 @@ def _check_other_words(w, groups, mgroups, motion):
     for letter, (used, by) in uses.items():
         if letter in w and not used:
             value, index, text = w[letter]
-            raise _Refusal(index, text, f"{letter.upper()} word with no {by} to use it",
+            raise Refusal(index, text, f"{letter.upper()} word with no {by} to use it",
                            f"{letter.upper()} only with {by}")
 
 
@@ -303,16 +301,16 @@ def _tool_length(it, g, w):
     if code == 490:
         it.tool_offset = [0.0, 0.0, 0.0]
     elif code == 431:
-        it.tool_offset = [w[x][0] * it.unit if x in w else 0.0 for x in _AXES]
+        it.tool_offset = [w[x][0] * it.unit if x in w else 0.0 for x in AXES]
     else:
-        if code == 432 and "h" in w and any(x in w for x in _AXES):
-            raise _Refusal(index, text, "G43.2 with both H and axis words", "G43.2 H<tool> on a line without X Y Z")
+        if code == 432 and "h" in w and any(x in w for x in AXES):
+            raise Refusal(index, text, "G43.2 with both H and axis words", "G43.2 H<tool> on a line without X Y Z")
         if "h" in w:
             h = _whole(w["h"][0], w["h"][1], w["h"][2], "a tool number H0, H1, ...")
         elif code == 430:
             h = it.tool
         else:
-            raise _Refusal(index, text, "G43.2 without an H word", "G43.2 H<tool number>")
+            raise Refusal(index, text, "G43.2 without an H word", "G43.2 H<tool number>")
         entry = it.tools.get(h)
         if entry is None:
             if h == 0 or not it.tool_table_given:
@@ -325,9 +323,9 @@ def _tool_length(it, g, w):
             else:
                 where = w["h"] if "h" in w else (None, index, text)
                 known = " ".join(f"T{t}" for t in sorted(it.tools)) or "none: pass tools= or a tool table"
-                raise _Refusal(where[1], where[2], f"tool {h} is not in the tool table",
+                raise Refusal(where[1], where[2], f"tool {h} is not in the tool table",
                                f"a tool of the tool table ({known})")
-        offs = [float(entry.get(x, 0.0)) for x in _AXES]
+        offs = [float(entry.get(x, 0.0)) for x in AXES]
         if code == 430:
             it.tool_offset = offs
         else:
@@ -345,7 +343,7 @@ def _modal0(it, g, w, axes):
             it.emit_line(target, True, index, text)
         stored = [P.get(base + i, 0.0) for i in range(3)]
         end = list(it.pos)
-        for i, x in enumerate(_AXES):
+        for i, x in enumerate(AXES):
             if not axes or x in w:
                 end[i] = stored[i]
         it.emit_line(end, True, index, text)
@@ -355,8 +353,8 @@ def _modal0(it, g, w, axes):
             P[base + i] = it.pos[i]
     elif code == 920:
         if not axes:
-            raise _Refusal(index, text, "G92 without an axis word", "G92 X... Y... Z... (the coordinates to assign)")
-        for i, x in enumerate(_AXES):
+            raise Refusal(index, text, "G92 without an axis word", "G92 X... Y... Z... (the coordinates to assign)")
+        for i, x in enumerate(AXES):
             if x in w:
                 it.g92[i] = it.pos[i] - it.g5x[i] - it.tool_offset[i] - w[x][0] * u
         for i in range(3):
@@ -380,25 +378,25 @@ def _g10(it, g, w, axes):
     u = it.unit
     P = it.params.numbered
     if "l" not in w:
-        raise _Refusal(index, text, "G10 without an L word", "G10 L1, L2, L10, L11 or L20")
+        raise Refusal(index, text, "G10 without an L word", "G10 L1, L2, L10, L11 or L20")
     lv, li, lt = w["l"]
     if lv not in (1, 2, 10, 11, 20):
-        raise _Refusal(li, lt, "G10 L word not supported", "G10 L1, L2, L10, L11 or L20")
+        raise Refusal(li, lt, "G10 L word not supported", "G10 L1, L2, L10, L11 or L20")
     if "p" not in w:
-        raise _Refusal(index, text, f"G10 L{lv:g} without a P word", f"G10 L{lv:g} P<number>")
+        raise Refusal(index, text, f"G10 L{lv:g} without a P word", f"G10 L{lv:g} P<number>")
     pv, pi, pt = w["p"]
     lv = int(lv)
     if lv in (2, 20):
         n = _whole(pv, pi, pt, "P0 (the current system) to P9 (G59.3)")
         if n > 9:
-            raise _Refusal(pi, pt, "coordinate system number out of range", "P0 (the current system) to P9 (G59.3)")
+            raise Refusal(pi, pt, "coordinate system number out of range", "P0 (the current system) to P9 (G59.3)")
         n = n or it.coord
         if "r" in w and w["r"][0] != 0:
-            raise _Refusal(w["r"][1], w["r"][2], "rotated coordinate system: not supported by axislab (LinuxCNC "
+            raise Refusal(w["r"][1], w["r"][2], "rotated coordinate system: not supported by axislab (LinuxCNC "
                            "supports it)", "R0 or no R word")
         base = 5201 + 20 * n
         cur = it.program_position()
-        for i, x in enumerate(_AXES):
+        for i, x in enumerate(AXES):
             if x in w:
                 old = P.get(base + i, 0.0)
                 P[base + i] = (cur[i] * u + old - w[x][0] * u) if lv == 20 else w[x][0] * u
@@ -408,14 +406,14 @@ def _g10(it, g, w, axes):
     tool = _whole(pv, pi, pt, "a tool number P1, P2, ...")
     entry = it.tools.setdefault(tool, {})
     if lv == 1:
-        for x in _AXES:
+        for x in AXES:
             if x in w:
                 entry[x] = w[x][0] * u
         if "r" in w:
             entry["diameter"] = 2 * w["r"][0] * u
         return
     g593 = [P.get(5381 + i, 0.0) for i in range(3)]
-    for i, x in enumerate(_AXES):
+    for i, x in enumerate(AXES):
         if x in w:
             if lv == 10:
                 entry[x] = it.pos[i] - it.g5x[i] - it.g92[i] - w[x][0] * u
@@ -428,12 +426,12 @@ def _targets(it, w, axes, g53):
     u = it.unit
     if g53:
         end = list(it.pos)
-        for i, x in enumerate(_AXES):
+        for i, x in enumerate(AXES):
             if x in w:
                 end[i] = w[x][0] * u
         return end
     prog = it.program_position()
-    for i, x in enumerate(_AXES):
+    for i, x in enumerate(AXES):
         if x in w:
             prog[i] = w[x][0] if it.absolute else prog[i] + w[x][0]
     return it.to_machine(prog)
@@ -452,14 +450,14 @@ def _motion(it, motion, motion_word, w, axes, modal0):
     g53 = modal0 is not None and modal0[0] == 530
     if g53:
         if motion not in ("G0", "G1"):
-            raise _Refusal(modal0[2], modal0[3], f"G53 with {motion}", "G0 or G1 with G53")
+            raise Refusal(modal0[2], modal0[3], f"G53 with {motion}", "G0 or G1 with G53")
         if not it.absolute:
-            raise _Refusal(modal0[2], modal0[3], "G53 in incremental distance mode (G91)", "G90 with G53")
+            raise Refusal(modal0[2], modal0[3], "G53 in incremental distance mode (G91)", "G90 with G53")
     if motion == "G80":
         it.motion = None
         return
     if motion in CYCLES:
-        run_cycle(it, motion, w, index, word, _Refusal)
+        run_cycle(it, motion, w, index, word, Refusal)
         it.motion = motion
         return
     it.motion = motion
@@ -472,13 +470,13 @@ def _motion(it, motion, motion_word, w, axes, modal0):
 
 def _arc(it, motion, w, axes, index, word):
     if it.plane not in PLANES:
-        raise _Refusal(index, word, f"arc in the {it.plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
+        raise Refusal(index, word, f"arc in the {it.plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
     a, b, n = PLANES[it.plane]
     allowed = "ijk"[a] + "ijk"[b]
     shown = " ".join(sorted(allowed.upper()))
     for letter in "ijk":
         if letter in w and letter not in allowed:
-            raise _Refusal(w[letter][1], w[letter][2], f"not an offset in the {it.plane} plane",
+            raise Refusal(w[letter][1], w[letter][2], f"not an offset in the {it.plane} plane",
                            f"the centre offsets {shown} in {it.plane}")
     offsets = [x for x in allowed if x in w]
     u = it.unit
@@ -491,25 +489,25 @@ def _arc(it, motion, w, axes, index, word):
     if "p" in w:
         pv, pi, pt = w["p"]
         if abs(pv - round(pv)) > 0.001 or round(pv) < 1:
-            raise _Refusal(pi, pt, "not a whole number of turns >= 1", f"P1, P2, ... (turns) with {motion}")
+            raise Refusal(pi, pt, "not a whole number of turns >= 1", f"P1, P2, ... (turns) with {motion}")
         turns = int(round(pv))
     ccw = motion == "G3"
     sa, sb, ea, eb = ps[a], ps[b], pe[a], pe[b]
     if "r" in w:
         rv, ri, rt = w["r"]
         if offsets:
-            raise _Refusal(ri, rt, "radius and centre offsets together", f"either R or {shown}, not both")
+            raise Refusal(ri, rt, "radius and centre offsets together", f"either R or {shown}, not both")
         if sa == ea and sb == eb:
-            raise _Refusal(ri, rt, "R-form full circle (end point = start point)",
+            raise Refusal(ri, rt, "R-form full circle (end point = start point)",
                            f"centre offsets {shown} for a full circle")
         if rv == 0:
-            raise _Refusal(ri, rt, "zero radius", "a radius R != 0")
+            raise Refusal(ri, rt, "zero radius", "a radius R != 0")
         # LinuxCNC's arc_data_r: the centre lies on the chord's perpendicular bisector.
         radius = abs(rv)
         ma, mb = (sa + ea) / 2, (sb + eb) / 2
         half = math.hypot(ma - ea, mb - eb)
         if half - radius > RADIUS_TOLERANCE[inch]:
-            raise _Refusal(ri, rt, f"radius smaller than half the chord ({half:.6g} {'in' if inch else 'mm'})",
+            raise Refusal(ri, rt, f"radius smaller than half the chord ({half:.6g} {'in' if inch else 'mm'})",
                            f"|R| >= {half:.6g}")
         if half / radius > 1 - 1e-12:
             half = radius
@@ -521,20 +519,20 @@ def _arc(it, motion, w, axes, index, word):
         ca, cb = ma + offset * math.cos(theta), mb + offset * math.sin(theta)
     else:
         if not offsets:
-            raise _Refusal(index, word, "arc without a centre", f"centre offsets {shown} or a radius R")
+            raise Refusal(index, word, "arc without a centre", f"centre offsets {shown} or a radius R")
         ia = w[allowed[0]][0] if allowed[0] in w else 0.0
         ib = w[allowed[1]][0] if allowed[1] in w else 0.0
         ca, cb = (ia, ib) if it.ijk_absolute else (sa + ia, sb + ib)
         r0, r1 = math.hypot(ca - sa, cb - sb), math.hypot(ca - ea, cb - eb)
         unit = "in" if inch else "mm"
         if r0 < RADIUS_TOLERANCE[inch] or r1 < RADIUS_TOLERANCE[inch]:
-            raise _Refusal(index, word, "zero radius (centre at the start or end point)",
+            raise Refusal(index, word, "zero radius (centre at the start or end point)",
                            "a centre away from the start and end points")
         abs_err = abs(r0 - r1)
         rel_err = abs_err / max(r0, r1)
         tol = SPIRAL_ABS_TOLERANCE[inch]
         if abs_err > tol * 100 or (rel_err > SPIRAL_RELATIVE_TOLERANCE and abs_err > tol):
-            raise _Refusal(index, word, f"radius {r0:.6g} {unit} at the start, {r1:.6g} {unit} at the end",
+            raise Refusal(index, word, f"radius {r0:.6g} {unit} at the start, {r1:.6g} {unit} at the end",
                            f"start and end radii within {tol:.4g} {unit} or 0.1 % of each other (LinuxCNC's "
                            "tolerance)")
     # Back to machine coordinates: the offsets are a translation, so the centre moves with the points.
@@ -546,7 +544,7 @@ def _arc(it, motion, w, axes, index, word):
     t0 = math.atan2(start[b] - mb_, start[a] - ma_)
     t1 = math.atan2(end[b] - mb_, end[a] - ma_)
     chord = math.hypot(end[a] - start[a], end[b] - start[b])
-    if chord <= _SAME:
+    if chord <= SAME:
         sweep = 2 * math.pi
     else:
         sweep = ((t1 - t0) if ccw else (t0 - t1)) % (2 * math.pi) or 2 * math.pi

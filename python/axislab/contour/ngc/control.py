@@ -10,7 +10,7 @@ subroutine in a separate file (LinuxCNC looks for ``name.ngc`` on its SUBROUTINE
 
 import re
 
-from axislab.contour.ngc.interpreter import MAX_CALL_DEPTH, _Frame, _Refusal
+from axislab.contour.ngc.state import Frame, MAX_CALL_DEPTH, Refusal
 
 _OLINE = re.compile(r"^\s*/?\s*(?:[nN][\s\d]*)?[oO]")
 _LOOPS = ("while", "do", "repeat")
@@ -95,14 +95,14 @@ class Control:
         word = _oword_text(b)
         if ip in self.bad:
             problem, expected = self.bad[ip]
-            raise _Refusal(index, word, problem, expected)
+            raise Refusal(index, word, problem, expected)
         needs = {"if": 1, "elseif": 1, "while": 1, "repeat": 1}
         if kw in needs and len(args) != 1:
-            raise _Refusal(index, word, f"o{_label(name)} {kw} without a [condition]" if args == []
+            raise Refusal(index, word, f"o{_label(name)} {kw} without a [condition]" if args == []
                            else f"o{_label(name)} {kw} with {len(args)} [expressions]",
                            f"one [expression] after o{_label(name)} {kw}")
         if kw not in needs and kw not in ("call", "return", "endsub") and args:
-            raise _Refusal(index, word, f"an [expression] after o{_label(name)} {kw}",
+            raise Refusal(index, word, f"an [expression] after o{_label(name)} {kw}",
                            f"nothing after o{_label(name)} {kw}")
         p = self.partner
         if kw == "sub":
@@ -162,25 +162,25 @@ class Control:
             if okw == "do":
                 return end + 1 if kw == "break" else end
             return end + 1 if kw == "break" else opener
-        raise _Refusal(index, word, f"unknown O-word keyword {kw}", "an O-word keyword")
+        raise Refusal(index, word, f"unknown O-word keyword {kw}", "an O-word keyword")
 
     def _call(self, b, ip, name, args, index, word):
         it = self.it
         if name not in self.subs:
-            raise _Refusal(index, word, f"no subroutine o{_label(name)} in this program (LinuxCNC would look for "
+            raise Refusal(index, word, f"no subroutine o{_label(name)} in this program (LinuxCNC would look for "
                            f"a file {name}.ngc on its SUBROUTINE_PATH; axislab reads one file)",
                            f"o{_label(name)} sub ... o{_label(name)} endsub in the program")
         if len(args) > 30:
-            raise _Refusal(index, word, f"{len(args)} arguments", "at most 30 arguments (#1 to #30)")
+            raise Refusal(index, word, f"{len(args)} arguments", "at most 30 arguments (#1 to #30)")
         if len(it.frames) >= MAX_CALL_DEPTH:
-            raise _Refusal(index, word, f"subroutines nested {MAX_CALL_DEPTH} deep (endless recursion?)",
+            raise Refusal(index, word, f"subroutines nested {MAX_CALL_DEPTH} deep (endless recursion?)",
                            f"at most {MAX_CALL_DEPTH} nested calls")
         values = [self._value(b, f) for f in args]
         numbered = it.params.numbered
         saved = {k: numbered.get(k) for k in range(1, 31)}
         for k in range(1, 31):
             numbered[k] = values[k - 1] if k <= len(values) else 0.0
-        it.frames.append(_Frame(name, ip + 1, saved, b.line))
+        it.frames.append(Frame(name, ip + 1, saved, b.line))
         it.params.frames.append({})
         it.params.set_state("_value_returned", 0.0)
         return self.subs[name][0] + 1
@@ -188,11 +188,11 @@ class Control:
     def _return(self, b, name, kw, args, index, word):
         it = self.it
         if not it.frames:
-            raise _Refusal(index, word, f"o{_label(name)} {kw} outside a subroutine call",
+            raise Refusal(index, word, f"o{_label(name)} {kw} outside a subroutine call",
                            f"o{_label(name)} {kw} only inside o{_label(name)} sub ... endsub, reached by a call")
         frame = it.frames[-1]     # LinuxCNC returns from the current call whatever the label (retval.ngc)
         if len(args) > 1:
-            raise _Refusal(index, word, f"{len(args)} return values", "at most one [value]")
+            raise Refusal(index, word, f"{len(args)} return values", "at most one [value]")
         value = self._value(b, args[0]) if args else None
         it.frames.pop()
         it.params.frames.pop()

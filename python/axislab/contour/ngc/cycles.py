@@ -9,6 +9,8 @@ positions are increments repeated L times, R is measured from the initial level 
 pecking cycles retract by LinuxCNC's G83_RAPID_DELTA, 0.010 in (0.254 mm).
 """
 
+from axislab.contour.ngc.state import PLANES
+
 #: LinuxCNC's G83_RAPID_DELTA [in]: how far above the last depth a peck returns before feeding again.
 PECK_CLEARANCE_INCH = 0.010
 CYCLES = ("G73", "G81", "G82", "G83", "G85", "G86", "G87", "G89")
@@ -31,7 +33,6 @@ def run_cycle(it, code, w, index, word, refuse):
         raise refuse(index, word, f"canned cycle in the {it.plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
     if it.feed_mode == "G93":
         raise refuse(index, word, "canned cycle in inverse time (G93)", "G94 or G95 for a canned cycle")
-    from axislab.contour.ngc.interpreter import PLANES
     a, b, n = PLANES[it.plane]
     mem = it.cycle
     same = it.motion == code

@@ -14,48 +14,19 @@ import math
 from collections import Counter
 
 from axislab.contour.ngc import codes, cycles
+from axislab.contour.ngc.block import execute_block
+from axislab.contour.ngc.control import Control
 from axislab.contour.ngc.expressions import EvalProblem
 from axislab.contour.ngc.lexer import LineError, read_block
+from axislab.contour.ngc.moves import GcodeError, GcodeMove
 from axislab.contour.ngc.parameters import Parameters
+from axislab.contour.ngc.state import BLOCK_BUDGET, Frame, Refusal
 from axislab.units import MM_PER_INCH
-
-#: Plane -> (first in-plane axis, second in-plane axis, normal axis).
-PLANES = {"G17": (0, 1, 2), "G18": (2, 0, 1), "G19": (1, 2, 0)}
-#: LinuxCNC's default CENTER_ARC_RADIUS_TOLERANCE_{MM,INCH}: start and end radii of a centre-format arc
-#: may differ by this much outright (in the program's units) ...
-SPIRAL_ABS_TOLERANCE = {False: 2 * 0.01 * math.sqrt(2), True: 2 * 0.001 * math.sqrt(2)}
-#: ... or by up to 100 times it if the difference is within SPIRAL_RELATIVE_TOLERANCE of the radius.
-SPIRAL_RELATIVE_TOLERANCE = 0.001
-#: LinuxCNC's RADIUS_TOLERANCE_{MM,INCH}: smallest arc radius, and how far an R may fall short of half the chord.
-RADIUS_TOLERANCE = {False: 0.00005 * MM_PER_INCH, True: 0.00005}
-#: Executed blocks after which a program is taken to loop for ever.
-BLOCK_BUDGET = 10_000_000
-MAX_CALL_DEPTH = 50
-_SAME = 1e-9
-_AXES = "xyz"
-
-
-class _Refusal(Exception):
-    """An error at a word of the current block (converted to GcodeError with its line and column)."""
-
-    def __init__(self, index, word, problem, expected):
-        super().__init__(problem)
-        self.index, self.word, self.problem, self.expected = index, word, problem, expected
-
-
-class _Frame:
-    __slots__ = ("name", "return_ip", "saved", "repeats", "call_line")
-
-    def __init__(self, name, return_ip, saved, call_line):
-        self.name, self.return_ip, self.saved, self.call_line = name, return_ip, saved, call_line
-        self.repeats = {}
-
 
 class Interpreter:
     """One run of a program. Use :func:`interpret`."""
 
     def __init__(self, lines, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET):
-        from axislab.contour.gcode import GcodeError, GcodeMove
         self.GcodeError, self.GcodeMove = GcodeError, GcodeMove
         self.lines, self.source, self.block_delete, self.budget = lines, source, block_delete, budget
         self.blocks = [None] * len(lines)
@@ -173,17 +144,17 @@ class Interpreter:
         """The feed [mm/min] of a feed move of ``length`` mm in the current feed mode."""
         if self.feed_mode == "G93":
             if self.feed <= 0:
-                raise _Refusal(index, word, f"{self.code} move in inverse time (G93) without an F word on its line",
+                raise Refusal(index, word, f"{self.code} move in inverse time (G93) without an F word on its line",
                                "an F word > 0 [1/min] on every G1 G2 G3 line in G93")
             return length * self.feed
         if self.feed_mode == "G95":
             if self.feed <= 0 or self.speed <= 0:
-                raise _Refusal(index, word, f"{self.code} move in units per revolution (G95) at "
+                raise Refusal(index, word, f"{self.code} move in units per revolution (G95) at "
                                f"F{self.feed_number:g} S{self.speed:g}",
                                "an F word > 0 and a spindle speed S > 0 (the feed is F x S)")
             return self.feed * self.speed
         if self.feed <= 0:
-            raise _Refusal(index, word, f"{self.code} move at feed 0", "an F word > 0 on this line or before")
+            raise Refusal(index, word, f"{self.code} move at feed 0", "an F word > 0 on this line or before")
         return self.feed
 
     # ------------------------------------------------------------------------------------- execution
@@ -198,7 +169,6 @@ class Interpreter:
         return b
 
     def run(self):
-        from axislab.contour.ngc.control import Control
         n = len(self.lines)
         ip, percent, executed = 0, None, 0
         # A program may open with a lone % on its first non-blank line; the next % closes it.
@@ -240,7 +210,7 @@ class Interpreter:
                     continue
                 if self.execute(b):
                     return
-            except _Refusal as e:
+            except Refusal as e:
                 raise self.error(e.index, e.word, e.problem, e.expected) from None
             ip += 1
         if self.frames:
@@ -255,11 +225,10 @@ class Interpreter:
         try:
             return f(self.params)
         except EvalProblem as e:
-            raise _Refusal(index, word, e.problem, e.expected) from None
+            raise Refusal(index, word, e.problem, e.expected) from None
 
     def execute(self, b):
         """Execute one block (not an O-word); return True when it ends the program."""
-        from axislab.contour.ngc.block import execute_block
         return execute_block(self, b)
 
 
