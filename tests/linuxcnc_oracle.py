@@ -146,7 +146,8 @@ class Motion:
 
     Attributes
     ----------
-    kind : {"traverse", "feed", "arc", "dwell"}
+    kind : {"traverse", "feed", "arc", "dwell", "unmodelled"}
+        (``unmodelled``: a motion rs274 prints that the oracle does not model, RIGID_TAP; nothing follows it)
         A dwell stands for G4 and for the program stops (``stop`` says which).
     end : tuple of 3 floats
         X Y Z where the motion ends [mm] (a dwell: where it waits).
@@ -441,7 +442,11 @@ def parse_rs274(text):
         elif name == "PROGRAM_END":
             pallet = False
         elif name == "RIGID_TAP":
-            raise ValueError("rs274 output has RIGID_TAP (G33.1), which the oracle does not model")
+            # Spindle-synchronised: no motion the oracle models. The motions end here, so a reader
+            # that accepted the program would be caught by the motion count.
+            mach.motions.append(Motion("unmodelled", mach.motions[-1].end if mach.motions else (0.0, 0.0, 0.0),
+                                       None, None))
+            break
     return mach.motions
 
 

@@ -85,6 +85,10 @@ def _check_outputs(args):
         raise InputError("--parquet", True, "--csv DIR as well (the folder for the Parquet files)")
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"axislab: warning: {message}", file=sys.stderr)
+
+
 def _terminate(signum, frame):
     # SIGTERM as an exception, so that temporary files are removed on the way out.
     raise SystemExit(128 + signum)
@@ -100,6 +104,10 @@ def _run(args):
     # person at a terminal: the library checks every result and says what is wrong, once.
     with unmanaged(), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
+        # The library's own warnings (an arc slowed for its chord tolerance, ...) say where and why in
+        # their message: print that, once, not Python's file and source line.
+        if not getattr(args, "debug", False):
+            warnings.showwarning = _show_warning
         result = args.func(args)
         output.emit(result, args)
     return result.exit_code

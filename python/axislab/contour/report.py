@@ -14,7 +14,7 @@ import dataclasses
 
 from axislab.exceptions import InputError
 from axislab.results import Report
-from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, run_table, warning_lines
+from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, program_lines, run_table, warning_lines
 
 @dataclasses.dataclass(eq=False)
 class ContourReport(Report):
@@ -34,7 +34,8 @@ class ContourReport(Report):
         failed = [r for r in self.results if not hasattr(r, "path_error")]
         lines = [self.title, run_table(self.results, self.columns)]
         lines += [r.table() for r in failed]
-        lines += warning_lines([r for r in self.results if hasattr(r, "path_error")])
+        runs = [r for r in self.results if hasattr(r, "path_error")]
+        lines += warning_lines(runs) + program_lines(runs)
         lines.append(self.note)
         return "\n".join(lines)
 

@@ -321,7 +321,7 @@ class Run(Result):
         ``rms_path_error_master_blu`` (against the master polyline), ``hold_time_s``, ``eta_per_s``
         (eq 4.9; ``None`` for a run without path error), ``path_speed_blu_s``, ``peak_current_a``,
         ``saturated_time_s``, ``steps``, ``warnings`` (text, :mod:`axislab.contour.feed_check`) and
-        ``warning_count``. When the machine's axes define their BLU per mm, also ``max_path_error_um``,
+        ``warning_count``; for a G-code path also what :func:`program_summary` gives. When the machine's axes define their BLU per mm, also ``max_path_error_um``,
         ``rms_path_error_um``, ``stop_error_um``, ``max_path_error_master_um``, ``rms_path_error_master_um``;
         for a G-code path ``ignored_motion_mm`` and ``ignored_moves`` (what ``ignore_axes`` dropped) and,
         where the program sets a G64 P tolerance, ``program_tolerance_um``.
@@ -364,6 +364,7 @@ class Run(Result):
             if hasattr(program, "path_tolerance"):
                 tol = program.path_tolerance
                 d["program_tolerance_um"] = None if tol is None else 1000.0 * tol
+            d.update(program_summary(program))
         d["warnings"] = listed(self.feed_warnings)
         d["warning_count"] = len(self.feed_warnings)
         if not len(self.time):
@@ -385,7 +386,7 @@ class Run(Result):
 
     def table(self):
         """The run as a one-row table (the columns of ``axislab contour``) and its feed warnings."""
-        return "\n".join([run_table([self]), *warning_lines([self])])
+        return "\n".join([run_table([self]), *warning_lines([self]), *program_lines([self])])
 
     def figures(self):
         """``{"xy": ..., "errors": ..., "currents": ...}``: the X-Y path with an enlargement of the
@@ -419,6 +420,7 @@ RUN_COLUMNS = [
     ("max err [BLU]", "max_path_error_blu", fixed(1)),
     ("rms [BLU]", "rms_path_error_blu", fixed(1)),
     ("max err [µm]", "max_path_error_um", fixed(2)),
+    ("G64 P [µm]", "program_tolerance_um", fixed(1)),
     ("rms [µm]", "rms_path_error_um", fixed(2)),
     ("master [BLU]", "max_path_error_master_blu", fixed(1)),
     ("stop [BLU]", "stop_error_blu", fixed(1)),
@@ -440,7 +442,7 @@ def run_table(runs, columns=RUN_COLUMNS):
         d["status_text"] = r.status_text()
         rows.append(d)
     # The µm columns only where some run's machine defines BLU per mm.
-    columns = [c for c in columns if not c[1].endswith("_um") or any(c[1] in d for d in rows)]
+    columns = [c for c in columns if not c[1].endswith("_um") or any(d.get(c[1]) is not None for d in rows)]
     return text_table(rows, columns, left=3)
 
 
@@ -457,6 +459,64 @@ def warning_lines(runs, most=5):
         lines += [f"  {x}" for x in w[:most]]
         if len(w) > most:
             lines.append(f"  ... and {len(w) - most} more (all in --json: warnings)")
+    return lines
+
+
+def program_summary(program):
+    """What a part program did besides moving, for a run's ``to_dict()``: ``program_words`` (each word
+    that moves no axis, e.g. ``M3`` or ``S``, with how often it was executed: accepted, never dropped
+    silently), ``program_stops`` (``{"G4": n, "M0": n, ...}``), ``program_dwell_s`` (their total time),
+    ``program_messages`` (``"line 12: MSG: text"``) and ``program_notes`` (e.g. the encoding read).
+
+    Examples
+    --------
+    >>> from axislab.contour.gcode import parse
+    >>> s = program_summary(parse("S1000 M3\\nG1 X1 F100\\nG4 P0.5\\n(MSG, done)\\nM5\\nM2"))
+    >>> s["program_words"], s["program_stops"], s["program_dwell_s"], s["program_messages"]
+    ({'S': 1, 'M3': 1, 'M5': 1}, {'G4': 1}, 0.5, ['line 4: MSG: done'])
+    """
+    stops, dwell = {}, 0.0
+    for m in program.moves:
+        if m.kind == "dwell":
+            key = getattr(m, "stop", None) or "G4"
+            stops[key] = stops.get(key, 0) + 1
+            dwell += float(getattr(m, "seconds", 0.0))
+    return {
+        "program_words": dict(getattr(program, "ignored", ())),
+        "program_stops": stops,
+        "program_dwell_s": dwell,
+        "program_messages": [f"line {ln}: {kind}: {text}" for ln, kind, text in getattr(program, "messages", ())],
+        "program_notes": list(getattr(program, "notes", ())),
+    }
+
+
+def program_lines(runs, most=5):
+    """Lines for a table: for each G-code path once, the motion ``ignore_axes`` dropped, the words that
+    move no axis with their counts, the stops, the program's messages (at most ``most``) and the reader's
+    notes."""
+    lines, seen = [], set()
+    for r in runs:
+        program = getattr(r.path, "program", None)
+        if program is None or r.path.name in seen:
+            continue
+        seen.add(r.path.name)
+        s = program_summary(program)
+        dropped = getattr(r.path, "ignored_moves", 0)
+        if dropped:
+            axes = " ".join(a.upper() for a in getattr(r.path, "ignore_axes", ()))
+            lines.append(f"note: {r.path.name}: ignore_axes dropped {r.path.ignored_motion_mm:.6g} mm of {axes} "
+                         f"motion over {dropped} moves")
+        if s["program_words"]:
+            words = ", ".join(f"{w} x{n}" for w, n in s["program_words"].items())
+            lines.append(f"note: {r.path.name}: words that move no axis, accepted: {words}")
+        if s["program_stops"]:
+            stops = ", ".join(f"{w} x{n}" for w, n in s["program_stops"].items())
+            lines.append(f"note: {r.path.name}: stops {stops} ({s['program_dwell_s']:g} s of dwell)")
+        for text in s["program_messages"][:most]:
+            lines.append(f"message: {r.path.name}: {text}")
+        if len(s["program_messages"]) > most:
+            lines.append(f"  ... and {len(s['program_messages']) - most} more (all in --json: program_messages)")
+        lines += [f"note: {r.path.name}: {n}" for n in s["program_notes"]]
     return lines
 
 

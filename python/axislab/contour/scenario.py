@@ -369,6 +369,7 @@ def _gcode_factors(t, axes, program_axes):
 
 def _gcode_path(t, axes, name, base, program_axes=(), ignore_axes=()):
     """A ``kind = "gcode"`` path: an RS-274 program read relative to the scenario (docs/gcode.md)."""
+    from axislab.contour.gcode import read as read_program
     from axislab.contour.gcode_sample import GcodePath, _ignored
 
     file = t.string("file")
@@ -394,8 +395,37 @@ def _gcode_path(t, axes, name, base, program_axes=(), ignore_axes=()):
         if t.has(key):
             kw[key] = t.string(key, choices=choices)
     k = _gcode_factors(t, axes, program_axes)
+    tools = _tool_table(t, base)
     # A program's own errors keep their file:line:column message.
-    return GcodePath.from_file(path, k, name=name, **kw)
+    program = read_program(path, tools=tools, block_delete=t.boolean("block_delete", False))
+    return GcodePath(program, k, name=name, **kw)
+
+
+def _tool_table(t, base):
+    """The tool table of a G-code path: ``tool_table = "FILE"`` (LinuxCNC's .tbl format, in
+    ``tool_table_units``, mm by default) or ``tools = [{number = 1, z = "12.5 mm"}, ...]``; None without."""
+    from axislab.contour.gcode import read_tool_table
+
+    if t.has("tool_table") and t.has("tools"):
+        raise ScenarioError(t.key("tools"), t.raw("tools"), "either tool_table (a file) or tools, not both")
+    if t.has("tool_table"):
+        file = t.string("tool_table")
+        units = t.string("tool_table_units", "mm", choices=("mm", "in"))
+        return read_tool_table(file if os.path.isabs(file) else os.path.join(base, file), units=units)
+    if not t.has("tools"):
+        return None
+    entries = t.raw("tools")
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ScenarioError(t.key("tools"), entries, 'a list of tables such as {number = 1, z = "12.5 mm"}')
+    table = {}
+    for i, entry in enumerate(entries):
+        e = Table(entry, f"{t.key('tools')}[{i}]")
+        number = e.integer("number")
+        if number < 0 or number in table:
+            raise ScenarioError(e.key("number"), number, "distinct tool numbers >= 0")
+        table[number] = {axis: e.quantity(axis, "mm") for axis in ("x", "y", "z", "diameter") if e.has(axis)}
+        e.done()
+    return table
 
 
 def _samples_scale(t, axes, n):
@@ -411,6 +441,23 @@ def _samples_scale(t, axes, n):
                                 "screw_lead with encoder_counts, to its [[axis]] to give samples in mm)")
         scale.append(mm * a.servo.blu_per_mm)
     return scale
+
+
+def _program_tolerance(key, path):
+    """``tolerance = "program"``: the G64 P the part program asks for, in BLU, as the run's tolerance."""
+    program = getattr(path, "program", None)
+    if program is None:
+        raise ScenarioError(key, "program", 'a quantity in BLU ("program" is for kind = "gcode" paths)')
+    p_mm = program.path_tolerance
+    if p_mm is None:
+        raise ScenarioError(key, "program", f"a quantity in BLU: {program.source} sets no G64 P tolerance "
+                            "during its feed moves")
+    k = path.blu_per_mm
+    factors = set(k) if isinstance(k, tuple) else {k}
+    if len(factors) != 1:
+        raise ScenarioError(key, "program", "a quantity in BLU: the axes differ in BLU per mm, so a G64 P in mm "
+                            "is no one number of BLU")
+    return p_mm * factors.pop()
 
 
 def _path(t, axes, master_period, base=".", program_axes=(), ignore_axes=()):
@@ -538,8 +585,12 @@ def parse(data, where="scenario", base="."):
     default_tol = doc.quantity("path_tolerance", "BLU", None, positive=True)
     paths, tolerances = [], {}
     for t in _list_of_tables(doc, "path"):
-        tol = t.quantity("tolerance", "BLU", None, positive=True)
+        from_program = t.raw("tolerance", None) == "program"
+        tol = None if from_program else t.quantity("tolerance", "BLU", None, positive=True)
+        key = t.key("tolerance")
         p = _path(t, axes, master_period, base, program_axes, machine_ignore)
+        if from_program:
+            tol = _program_tolerance(key, p)
         paths.append(p)
         if tol is not None or default_tol is not None:
             tolerances[p.name] = tol if tol is not None else default_tol
