@@ -196,3 +196,31 @@ def _write(tmp_path, d):
     f = tmp_path / "scenario.toml"
     f.write_text("\n".join(out) + "\n")
     return f
+
+
+# ------------------------------------------------------------------------------------------ max_feed
+
+def test_max_feed_clamps_every_feed_and_counts_the_moves(tmp_path):
+    # F12000 on 10 mm and a rapid at 20000 mm/min, clamped to 6000 mm/min: 100 mm/s is 1.6 mm per 16 ms
+    # master period, so the 10 mm line takes ceil(10 / 1.6) = 7 periods (the last one short).
+    name = program(tmp_path, "G21 G1 X10 F12000\nG0 X0\nG1 Y2 F600\nM2\n")
+    sc = read(doc({"kind": "gcode", "file": name, "max_feed": "6000 mm/min", "rapid_feed": "20000 mm/min",
+                   "leading_rapids": "sample"}, axes=("x", "y")), tmp_path)
+    p = sc.paths[0]
+    assert p.clamped_moves == 2 and p.max_feed == pytest.approx(6000)
+    s = p.samples(0.016).positions / 1000
+    step = [abs(b - a) for a, b in zip(s[:8, 0], s[1:9, 0])]
+    assert step[:6] == pytest.approx([1.6] * 6) and step[6] == pytest.approx(10 - 6 * 1.6)
+    d = sc.machine.run(p, sc.controllers[0]).to_dict()
+    assert d["clamped_moves"] == 2
+
+
+def test_max_feed_removes_the_speed_warnings_it_clamps(tmp_path):
+    # 2000 rpm on a 4 mm lead is 8000 mm/min per axis: F12000 along X asks too much, unless clamped.
+    name = program(tmp_path, "G21 G1 X40 F12000\nM2\n")
+    base = {"kind": "gcode", "file": name}
+    runs = [read(doc(dict(base, **extra), axes=("x", "y")), tmp_path) for extra in ({}, {"max_feed": "8000 mm/min"})]
+    from axislab.contour.feed_check import feed_warnings
+
+    speeds = [[w for w in feed_warnings(sc.paths[0], sc.machine) if w.kind == "speed"] for sc in runs]
+    assert len(speeds[0]) == 1 and speeds[1] == []

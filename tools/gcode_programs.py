@@ -11,7 +11,9 @@ error in µm, the status and what was ignored (words that move no axis, dwells a
 
 The machine: three of the thesis's axes (Seethaler 1993, Tables 4.2-4.4) on 4 mm lead screws with
 4000-count encoders (1000 BLU/mm), Δt = 16 ms, ΔT = 0.5 ms, the velocity spline (eq 3.13) with the state
-line, rapids at 5000 mm/min, arcs within 0.005 mm per master period, and the oracle's tool table
+line, rapids at 5000 mm/min, feeds clamped to the axes' top speed (``max_feed``, 2000 rpm × 4 mm =
+8000 mm/min, as a controller clamps to its maximum velocity), arcs within 0.005 mm per master period,
+and the oracle's tool table
 (tests/data/oracle-tools.tbl, inches) so that programs that call tools run with the lengths LinuxCNC's
 interpreter is given in tests/test_linuxcnc_oracle.py.
 """
@@ -71,6 +73,7 @@ kind = "gcode"
 name = "{name}"
 file = "{program}"
 rapid_feed = "5000 mm/min"
+max_feed = "8000 mm/min"              # the axes' top speed: 2000 rpm on a 4 mm lead
 chord_tolerance = "0.005 mm"
 tool_table = "{tools}"
 tool_table_units = "in"

@@ -184,6 +184,8 @@ def feed_warnings(path, machine):
     if not moves:
         return ()
     feed = np.array([0.0 if m.kind == "dwell" else (rapid if m.rapid else m.feed * override) for m in moves])
+    if getattr(path, "max_feed", None) is not None:
+        np.minimum(feed, path.max_feed, out=feed)        # the feed the path runs at (clamped_moves counts them)
     if slowed:
         feed = np.array([min(f, slowed.get(m.line, f)) if m.kind == "arc" else f for f, m in zip(feed, moves)])
     T0, T1, peak_speed, peak_normal, plane, radius = _geometry(moves)

@@ -137,6 +137,22 @@ def ignored_motion(moves, ignore_axes):
     return total, count
 
 
+def clamped_moves(moves, max_feed, *, rapid_feed=None, feed_override=1.0):
+    """How many of ``moves`` ask a feed above ``max_feed`` [mm/min] (0 without a limit); a rapid asks
+    ``rapid_feed``.
+
+    Examples
+    --------
+    >>> from axislab.contour.gcode import parse
+    >>> clamped_moves(parse("G1 X1 F9000\\nX2 F600\\nG0 X0").moves, 8000, rapid_feed=10000)
+    2
+    """
+    if max_feed is None:
+        return 0
+    asked = [rapid_feed if m.rapid else m.feed * feed_override for m in moves if m.kind != "dwell"]
+    return sum(1 for f in asked if f is not None and f > max_feed)
+
+
 def _choice(key, value, choices):
     if value not in choices:
         raise InputError(key, value, "one of " + ", ".join(repr(c) for c in choices))
@@ -276,7 +292,8 @@ DWELL_SIDE_SAMPLES = 2
 
 
 def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_feed=None, axes=("x", "y"),
-           feed_override=1.0, chord_policy="slow", steps="feed", leading_rapids="position", ignore_axes=()):
+           feed_override=1.0, chord_policy="slow", steps="feed", leading_rapids="position", ignore_axes=(),
+           max_feed=None):
     """Master samples of ``program``: positions in BLU every master period at the programmed feed.
 
     Parameters
@@ -308,6 +325,10 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     ignore_axes : sequence of {"x", "y", "z"}
         Program axes the machine does not have: their motion is projected out (a plunge in Z on an XY
         machine is a pause as long as the plunge), and :func:`ignored_motion` says how much.
+    max_feed : float or None
+        The machine's top path speed [mm/min]: every feed above it (after the override, rapids
+        included) is traversed at it, as a controller clamps a programmed feed to its maximum velocity
+        (LinuxCNC's ``[TRAJ] MAX_LINEAR_VELOCITY``); :func:`clamped_moves` counts them. None: no limit.
 
     Returns
     -------
@@ -352,6 +373,8 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids,
                                           _ignored(ignore_axes, names))
     kind, s0, e0, feed, arcs, centre, plane, sweep, seconds = _table(moves, rapid, override)
+    if max_feed is not None:
+        np.minimum(feed, v.positive("max_feed", max_feed), out=feed)
     length, r0, r1 = _lengths(kind, s0, e0, arcs, centre, plane, sweep)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         q = length / (feed / 60.0 * dt)          # feed steps in each move
@@ -446,7 +469,7 @@ class GcodePath:
         A parsed program, or G-code text (parsed with source ``"<program>"``).
     blu_per_mm : float or tuple of float
         BLU per mm: one number for every axis, or one per axis of ``axes``.
-    axes, chord_tolerance, rapid_feed, feed_override, chord_policy, steps, leading_rapids, ignore_axes
+    axes, chord_tolerance, rapid_feed, feed_override, chord_policy, steps, leading_rapids, ignore_axes, max_feed
         As in :func:`sample`.
     name : str
         Label in tables and plots.
@@ -457,6 +480,8 @@ class GcodePath:
         Length [mm] of the motion in ``ignore_axes`` that the path drops (0 without them).
     ignored_moves : int
         How many of the sampled moves move in ``ignore_axes``.
+    clamped_moves : int
+        How many of the sampled moves ask a feed above ``max_feed`` (and are traversed at it).
 
     Examples
     --------
@@ -476,7 +501,9 @@ class GcodePath:
     leading_rapids: str = "position"
     name: str = "gcode"
     ignore_axes: tuple = ()
+    max_feed: float | None = None
     ignored_motion_mm: float = field(default=0.0, init=False)
+    clamped_moves: int = field(default=0, init=False)
     ignored_moves: int = field(default=0, init=False)
     _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
@@ -494,6 +521,12 @@ class GcodePath:
         moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids,
                       self.ignore_axes)[1]
         dropped, affected = ignored_motion(moves, self.ignore_axes)
+        if self.max_feed is not None:
+            object.__setattr__(self, "max_feed", v.positive("path.max_feed", self.max_feed))
+            rapid = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids,
+                          self.ignore_axes)[3]
+            object.__setattr__(self, "clamped_moves", clamped_moves(moves, self.max_feed, rapid_feed=rapid,
+                                                                    feed_override=self.feed_override))
         object.__setattr__(self, "ignored_motion_mm", dropped)
         object.__setattr__(self, "ignored_moves", affected)
         used = {"xyz".index(a) for a in self.axes}
@@ -531,7 +564,8 @@ class GcodePath:
                                       chord_tolerance=self.chord_tolerance, rapid_feed=self.rapid_feed,
                                       axes=self.axes, feed_override=self.feed_override,
                                       chord_policy=self.chord_policy, steps=self.steps,
-                                      leading_rapids=self.leading_rapids, ignore_axes=self.ignore_axes)
+                                      leading_rapids=self.leading_rapids, ignore_axes=self.ignore_axes,
+                                      max_feed=self.max_feed)
         return self._cache[key]
 
     def master_samples(self, master_period):

@@ -323,7 +323,8 @@ class Run(Result):
         ``saturated_time_s``, ``steps``, ``warnings`` (text, :mod:`axislab.contour.feed_check`) and
         ``warning_count``; for a G-code path also what :func:`program_summary` gives. When the machine's axes define their BLU per mm, also ``max_path_error_um``,
         ``rms_path_error_um``, ``stop_error_um``, ``max_path_error_master_um``, ``rms_path_error_master_um``;
-        for a G-code path ``ignored_motion_mm`` and ``ignored_moves`` (what ``ignore_axes`` dropped) and,
+        for a G-code path ``ignored_motion_mm`` and ``ignored_moves`` (what ``ignore_axes`` dropped),
+        ``clamped_moves`` (feeds above the path's ``max_feed``) and,
         where the program sets a G64 P tolerance, ``program_tolerance_um``.
         """
         from axislab.contour.feed_check import listed
@@ -360,6 +361,7 @@ class Run(Result):
         if program is not None:
             d["ignored_motion_mm"] = getattr(self.path, "ignored_motion_mm", 0.0)
             d["ignored_moves"] = getattr(self.path, "ignored_moves", 0)
+            d["clamped_moves"] = getattr(self.path, "clamped_moves", 0)
             # The interpreter's G64 P (Program.path_tolerance, mm), beside the error achieved.
             if hasattr(program, "path_tolerance"):
                 tol = program.path_tolerance
@@ -506,6 +508,10 @@ def program_lines(runs, most=5):
             axes = " ".join(a.upper() for a in getattr(r.path, "ignore_axes", ()))
             lines.append(f"note: {r.path.name}: ignore_axes dropped {r.path.ignored_motion_mm:.6g} mm of {axes} "
                          f"motion over {dropped} moves")
+        clamped = getattr(r.path, "clamped_moves", 0)
+        if clamped:
+            lines.append(f"note: {r.path.name}: {clamped} moves ask more than max_feed = {r.path.max_feed:g} mm/min "
+                         "and run at it")
         if s["program_words"]:
             words = ", ".join(f"{w} x{n}" for w, n in s["program_words"].items())
             lines.append(f"note: {r.path.name}: words that move no axis, accepted: {words}")

@@ -390,6 +390,8 @@ def _gcode_path(t, axes, name, base, program_axes=(), ignore_axes=()):
         kw["chord_tolerance"] = t.quantity("chord_tolerance", "mm", positive=True)
     if t.has("rapid_feed"):
         kw["rapid_feed"] = t.quantity("rapid_feed", "mm/min", positive=True)
+    if t.has("max_feed"):
+        kw["max_feed"] = t.quantity("max_feed", "mm/min", positive=True)
     for key, choices in (("chord_policy", ("slow", "keep", "raise")), ("steps", ("feed", "even")),
                          ("leading_rapids", ("position", "sample"))):
         if t.has(key):
