@@ -224,3 +224,29 @@ def test_max_feed_removes_the_speed_warnings_it_clamps(tmp_path):
 
     speeds = [[w for w in feed_warnings(sc.paths[0], sc.machine) if w.kind == "speed"] for sc in runs]
     assert len(speeds[0]) == 1 and speeds[1] == []
+
+
+# ------------------------------------------------------------------------------- δ from the program
+
+def test_delta_static_program_takes_each_programs_g64_p(tmp_path):
+    a = program(tmp_path, "G21 G64 P0.02\nG1 X5 F600\nY5\nM2\n", "a.ngc")
+    b = program(tmp_path, "G21 G64 P0.005\nG1 X5 F600\nY5\nM2\n", "b.ngc")
+    d = doc({"kind": "gcode", "file": a}, axes=("x", "y"))
+    d["path"].append({"kind": "gcode", "file": b})
+    d["controller"] = [{"kind": "velocity_spline", "delta_static": "program", "name": "vs from G64"},
+                       {"kind": "velocity_spline"}]
+    sc = read(d, tmp_path)
+    deltas = [(p.name, c.name, c.delta_static) for p, c in sc.runs()]
+    # 0.02 mm and 0.005 mm at 1000 BLU/mm; the other controller keeps the preset's 10 BLU.
+    assert deltas == [("a", "vs from G64", pytest.approx(20.0)), ("a", "velocity spline", 10.0),
+                      ("b", "vs from G64", pytest.approx(5.0)), ("b", "velocity spline", 10.0)]
+    rep = contour_report(sc)
+    assert [r.controller.delta_static for r in rep.results] == [pytest.approx(20.0), 10.0, pytest.approx(5.0), 10.0]
+
+
+def test_delta_static_program_needs_a_g64_p_on_every_path(tmp_path):
+    a = program(tmp_path, "G21 G1 X5 F600\nM2\n", "a.ngc")
+    d = doc({"kind": "gcode", "file": a}, axes=("x", "y"))
+    d["controller"] = [{"kind": "velocity_spline", "delta_static": "program"}]
+    with pytest.raises(ScenarioError, match=r"controller\[0\]\.delta_static = 'program': .*sets no G64 P"):
+        read(d, tmp_path)

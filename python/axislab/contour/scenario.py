@@ -5,6 +5,7 @@ See ``docs/scenario.md`` for every key and ``examples/`` for the thesis's experi
 
 import math
 import os
+import dataclasses
 from dataclasses import dataclass, field
 
 from axislab.contour.axis import ServoAxis
@@ -45,14 +46,22 @@ class ContourScenario:
     controllers: tuple
     tolerances: dict = field(default_factory=dict)
     program_axes: tuple = ()
+    program_delta: frozenset = frozenset()
 
     def tolerance(self, path):
         """The path tolerance [BLU] of ``path`` (its own, else the scenario's), or None."""
         return self.tolerances.get(path.name)
 
     def runs(self):
-        """Every ``(path, controller)`` pair, paths outermost."""
-        return [(p, s) for p in self.paths for s in self.controllers]
+        """Every ``(path, controller)`` pair, paths outermost. A controller given ``delta_static =
+        "program"`` (its name in ``program_delta``) takes its δ from each program's G64 P."""
+        out = []
+        for p in self.paths:
+            for s in self.controllers:
+                if s.name in self.program_delta:
+                    s = dataclasses.replace(s, delta_static=_program_tolerance("delta_static", p))
+                out.append((p, s))
+        return out
 
 
 def _merged(defaults, table, key):
@@ -527,7 +536,8 @@ def _controller(t):
     opts = {}
     if t.has("name"):
         opts["name"] = t.string("name")
-    if t.has("delta_static"):
+    from_program = t.raw("delta_static", None) == "program"
+    if t.has("delta_static") and not from_program:
         opts["delta_static"] = t.quantity("delta_static", "BLU", non_negative=True)
     if t.has("allowance"):
         opts["allowance"] = t.number("allowance")
@@ -541,7 +551,8 @@ def _controller(t):
         opts["spline"] = t.string("spline")
     t.done()
     try:
-        return preset(kind, **opts)
+        # delta_static = "program": ContourScenario.runs() sets δ from each program's G64 P.
+        return preset(kind, **opts), from_program
     except InputError as e:
         raise ScenarioError(t.key(e.key.split()[-1]), e.value, e.expected) from None
 
@@ -604,12 +615,17 @@ def parse(data, where="scenario", base="."):
     if doc.has("strategy") and doc.has("controller"):
         raise ScenarioError("strategy", "...", "[[controller]] tables only (strategy is its older name)")
     key = "strategy" if doc.has("strategy") else "controller"
-    controllers = tuple(_controller(t) for t in _list_of_tables(doc, key))
+    parsed = [(*_controller(t), t.key("delta_static")) for t in _list_of_tables(doc, key)]
+    controllers = tuple(c for c, _, _ in parsed)
+    program_delta = frozenset(c.name for c, from_program, _ in parsed if from_program)
+    for c, from_program, k in parsed:
+        for p in paths if from_program else ():
+            _program_tolerance(k, p)       # every path must give one: refused now, not mid-run
     snames = [s.name for s in controllers]
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
     doc.done()
-    return ContourScenario(title, machine, paths, controllers, tolerances, program_axes)
+    return ContourScenario(title, machine, paths, controllers, tolerances, program_axes, program_delta)
 
 
 def read(path):
