@@ -4,6 +4,7 @@ import math
 
 from axislab.contour.ngc import codes
 from axislab.contour.ngc.cycles import CYCLES, run_cycle
+from axislab.contour.ngc.moves import new_move
 from axislab.contour.ngc.state import (AXES, PLANES, RADIUS_TOLERANCE, SAME, SPIRAL_ABS_TOLERANCE,
                                        SPIRAL_RELATIVE_TOLERANCE, Refusal)
 _AXIS_USERS = (100, 280, 300, 920, 431)      # G10 G28 G30 G92 G43.1 take the axis words themselves
@@ -469,6 +470,18 @@ def _motion(it, motion, motion_word, w, axes, modal0):
 
 
 def _arc(it, motion, w, axes, index, word):
+    b_ = it.block
+    m = arc_move(it, motion, w, axes, index, word, b_.line, b_.column(index), b_.number)
+    it.moves.append(m)
+    it.pos = m.end
+
+
+def arc_move(it, motion, w, axes, index, word, line, column, number):
+    """The GcodeMove of arc ``motion`` ("G2" or "G3") for words ``w`` from the current position.
+
+    Changes nothing: raises Refusal (at ``index``, ``word``) if the arc cannot be programmed. The block's
+    ``line``, ``column`` and ``number`` go into the move. The plain-line reader executes its arcs with it.
+    """
     if it.plane not in PLANES:
         raise Refusal(index, word, f"arc in the {it.plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
     a, b, n = PLANES[it.plane]
@@ -553,8 +566,5 @@ def _arc(it, motion, w, axes, index, word):
     r1m = math.hypot(end[a] - ma_, end[b] - mb_)
     length = math.hypot(0.5 * (r0m + r1m) * sweep, end[n] - start[n])
     feed = it.feed_for(length, index, word)
-    b_ = it.block
-    it.moves.append(it.GcodeMove("arc", tuple(start), tuple(end), feed, False, b_.line, b_.column(index), b_.number,
-                                 tuple(centre), it.plane, "ccw" if ccw else "cw", sweep if ccw else -sweep,
-                                 tolerance=it.tolerance))
-    it.pos = list(end)
+    return new_move("arc", it.pos, tuple(end), feed, False, line, column, number, tuple(centre), it.plane,
+                    "ccw" if ccw else "cw", sweep if ccw else -sweep, 0.0, None, it.tolerance)

@@ -18,7 +18,7 @@ from axislab.contour.ngc.block import execute_block
 from axislab.contour.ngc.control import Control
 from axislab.contour.ngc.expressions import EvalProblem
 from axislab.contour.ngc.lexer import LineError, read_block
-from axislab.contour.ngc.moves import GcodeError, GcodeMove
+from axislab.contour.ngc.moves import GcodeError, GcodeMove, new_move
 from axislab.contour.ngc.parameters import Parameters
 from axislab.contour.ngc.state import BLOCK_BUDGET, Frame, Refusal
 from axislab.units import MM_PER_INCH
@@ -32,7 +32,7 @@ class Interpreter:
         self.blocks = [None] * len(lines)
         self.tools = {int(k): dict(v) for k, v in (tools or {}).items()}
         self.tool_table_given = tools is not None
-        self.pos = [0.0, 0.0, 0.0]
+        self.pos = (0.0, 0.0, 0.0)  # a tuple: the end of one move is the start of the next
         self.inch, self.absolute, self.ijk_absolute = False, True, False
         self.plane, self.feed_mode = "G17", "G94"
         self.feed = 0.0          # G94: mm/min; G95: mm/rev; G93: 1/min (of the current line)
@@ -125,20 +125,21 @@ class Interpreter:
     # ------------------------------------------------------------------------------------- the moves
     def emit_line(self, end, rapid, index, word):
         """Append a straight move from the current position to machine position ``end`` [mm]."""
-        start = tuple(self.pos)
+        start = self.pos
         end = tuple(end)
         length = math.dist(start, end)
         if length > 0:
             feed = None if rapid else self.feed_for(length, index, word)
-            self.moves.append(self.GcodeMove("line", start, end, feed, rapid, self.block.line,
-                                             self.block.column(index), self.block.number,
-                                             tolerance=None if rapid else self.tolerance))
-        self.pos = list(end)
+            b = self.block
+            self.moves.append(new_move("line", start, end, feed, rapid, b.line, b.column(index), b.number, None,
+                                       "G17", None, 0.0, 0.0, None, None if rapid else self.tolerance))
+        self.pos = end
 
     def emit_dwell(self, seconds, stop, index):
-        p = tuple(self.pos)
-        self.moves.append(self.GcodeMove("dwell", p, p, None, False, self.block.line, self.block.column(index),
-                                         self.block.number, seconds=seconds, stop=stop))
+        p = self.pos
+        b = self.block
+        self.moves.append(new_move("dwell", p, p, None, False, b.line, b.column(index), b.number, None, "G17", None,
+                                   0.0, seconds, stop, None))
 
     def feed_for(self, length, index, word):
         """The feed [mm/min] of a feed move of ``length`` mm in the current feed mode."""

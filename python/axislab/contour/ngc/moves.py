@@ -44,7 +44,8 @@ class GcodeError(InputError):
         super().__init__(where, word, expected, message=f"{where}: {word} = {problem}: expected {expected}")
 
 
-@dataclass(frozen=True)
+# Slots: a long program holds hundreds of thousands of moves (161 bytes each instead of 217 with a dict).
+@dataclass(frozen=True, slots=True)
 class GcodeMove:
     """One programmed segment or stop, in machine coordinates [mm].
 
@@ -154,6 +155,40 @@ class GcodeMove:
         p[:, b] = c[b] + r * np.sin(theta)
         p[:, n] = s[n] + u * (e[n] - s[n])
         return p
+
+
+_new = object.__new__
+# The fields' slot descriptors, in field order: setting them directly skips the frozen dataclass's
+# __init__, which costs a call of object.__setattr__ per field (a third of the time to read a CAM line).
+_SETTERS = tuple(GcodeMove.__dict__[f].__set__ for f in GcodeMove.__dataclass_fields__)
+
+
+def new_move(kind, start, end, feed, rapid, line, column, number, centre, plane, direction, sweep, seconds, stop,
+             tolerance):
+    """``GcodeMove(kind, start, ...)`` with every field given in order, built without the dataclass's __init__.
+
+    The interpreter's constructor of moves; the result is equal to (and indistinguishable from) the
+    :class:`GcodeMove` built from the same values.
+    """
+    m = _new(GcodeMove)
+    (s_kind, s_start, s_end, s_feed, s_rapid, s_line, s_column, s_number, s_centre, s_plane, s_direction, s_sweep,
+     s_seconds, s_stop, s_tolerance) = _SETTERS
+    s_kind(m, kind)
+    s_start(m, start)
+    s_end(m, end)
+    s_feed(m, feed)
+    s_rapid(m, rapid)
+    s_line(m, line)
+    s_column(m, column)
+    s_number(m, number)
+    s_centre(m, centre)
+    s_plane(m, plane)
+    s_direction(m, direction)
+    s_sweep(m, sweep)
+    s_seconds(m, seconds)
+    s_stop(m, stop)
+    s_tolerance(m, tolerance)
+    return m
 
 
 @dataclass(frozen=True)
