@@ -10,6 +10,9 @@ from axislab.contour.ngc.state import (AXES, PLANES, RADIUS_TOLERANCE, SAME, SPI
 _AXIS_USERS = (100, 280, 300, 920, 431)      # G10 G28 G30 G92 G43.1 take the axis words themselves
 _G_EXPECTED = "a G code of LinuxCNC's dialect that axislab reads (docs/gcode.md lists them)"
 _M_EXPECTED = "an M code of LinuxCNC's dialect that axislab reads (docs/gcode.md lists them)"
+#: Plane -> the letters of its centre offsets (first, second in-plane axis) and how a message names them.
+_ARC_OFFSETS = {"G17": ("ij", "I J"), "G18": ("ki", "I K"), "G19": ("jk", "J K")}
+_AXIS_INDEX = tuple(enumerate(AXES))
 _COORD = {540: 1, 550: 2, 560: 3, 570: 4, 580: 5, 590: 6, 591: 7, 592: 8, 593: 9}
 
 
@@ -482,22 +485,32 @@ def arc_move(it, motion, w, axes, index, word, line, column, number):
     Changes nothing: raises Refusal (at ``index``, ``word``) if the arc cannot be programmed. The block's
     ``line``, ``column`` and ``number`` go into the move. The plain-line reader executes its arcs with it.
     """
-    if it.plane not in PLANES:
-        raise Refusal(index, word, f"arc in the {it.plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
-    a, b, n = PLANES[it.plane]
-    allowed = "ijk"[a] + "ijk"[b]
-    shown = " ".join(sorted(allowed.upper()))
+    plane = it.plane
+    if plane not in PLANES:
+        raise Refusal(index, word, f"arc in the {plane} plane", "G17, G18 or G19 (the UVW planes are not supported)")
+    a, b, n = PLANES[plane]
+    allowed, shown = _ARC_OFFSETS[plane]
     for letter in "ijk":
         if letter in w and letter not in allowed:
-            raise Refusal(w[letter][1], w[letter][2], f"not an offset in the {it.plane} plane",
-                           f"the centre offsets {shown} in {it.plane}")
+            raise Refusal(w[letter][1], w[letter][2], f"not an offset in the {plane} plane",
+                           f"the centre offsets {shown} in {plane}")
     offsets = [x for x in allowed if x in w]
     u = it.unit
     inch = it.inch
-    start = list(it.pos)
-    end = _targets(it, w, axes, False)
-    ps, pe = it.program_position(), None
-    pe = [(end[i] - it.g5x[i] - it.g92[i] - it.tool_offset[i]) / u for i in range(3)]
+    start = it.pos
+    g5x, g92, tool = it.g5x, it.g92, it.tool_offset
+    # The end point as _targets computes it, from the start's program coordinates ps.
+    # (Written out per axis: a list comprehension costs more than its three terms here.)
+    ps = [(start[0] - g5x[0] - g92[0] - tool[0]) / u, (start[1] - g5x[1] - g92[1] - tool[1]) / u,
+          (start[2] - g5x[2] - g92[2] - tool[2]) / u]
+    prog = list(ps)
+    for i, x in _AXIS_INDEX:
+        if x in w:
+            prog[i] = w[x][0] if it.absolute else prog[i] + w[x][0]
+    end = [prog[0] * u + g5x[0] + g92[0] + tool[0], prog[1] * u + g5x[1] + g92[1] + tool[1],
+           prog[2] * u + g5x[2] + g92[2] + tool[2]]
+    pe = [(end[0] - g5x[0] - g92[0] - tool[0]) / u, (end[1] - g5x[1] - g92[1] - tool[1]) / u,
+          (end[2] - g5x[2] - g92[2] - tool[2]) / u]
     turns = 1
     if "p" in w:
         pv, pi, pt = w["p"]
@@ -551,7 +564,8 @@ def arc_move(it, motion, w, axes, index, word, line, column, number):
     # Back to machine coordinates: the offsets are a translation, so the centre moves with the points.
     centre_prog = list(ps)
     centre_prog[a], centre_prog[b] = ca, cb
-    centre = it.to_machine(centre_prog)
+    centre = [centre_prog[0] * u + g5x[0] + g92[0] + tool[0], centre_prog[1] * u + g5x[1] + g92[1] + tool[1],
+              centre_prog[2] * u + g5x[2] + g92[2] + tool[2]]
     centre[n] = start[n]
     ma_, mb_ = centre[a], centre[b]
     t0 = math.atan2(start[b] - mb_, start[a] - ma_)
@@ -566,5 +580,5 @@ def arc_move(it, motion, w, axes, index, word, line, column, number):
     r1m = math.hypot(end[a] - ma_, end[b] - mb_)
     length = math.hypot(0.5 * (r0m + r1m) * sweep, end[n] - start[n])
     feed = it.feed_for(length, index, word)
-    return new_move("arc", it.pos, tuple(end), feed, False, line, column, number, tuple(centre), it.plane,
+    return new_move("arc", start, tuple(end), feed, False, line, column, number, tuple(centre), plane,
                     "ccw" if ccw else "cw", sweep if ccw else -sweep, 0.0, None, it.tolerance)

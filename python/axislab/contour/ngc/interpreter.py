@@ -20,16 +20,20 @@ from axislab.contour.ngc.expressions import EvalProblem
 from axislab.contour.ngc.lexer import LineError, read_block
 from axislab.contour.ngc.moves import GcodeError, GcodeMove, new_move
 from axislab.contour.ngc.parameters import Parameters
+from axislab.contour.ngc.plain import read_plain, run_plain
 from axislab.contour.ngc.state import BLOCK_BUDGET, Frame, Refusal
 from axislab.units import MM_PER_INCH
 
 class Interpreter:
     """One run of a program. Use :func:`interpret`."""
 
-    def __init__(self, lines, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET):
+    def __init__(self, lines, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET, plain=True):
         self.GcodeError, self.GcodeMove = GcodeError, GcodeMove
         self.lines, self.source, self.block_delete, self.budget = lines, source, block_delete, budget
         self.blocks = [None] * len(lines)
+        # Per line: the words of a plain line (ngc.plain), False for a line the general path reads, None
+        # before it is first reached. plain=False sends every line to the general path.
+        self.plain = [None if plain else False] * len(lines)
         self.tools = {int(k): dict(v) for k, v in (tools or {}).items()}
         self.tool_table_given = tools is not None
         self.pos = (0.0, 0.0, 0.0)  # a tuple: the end of one move is the start of the next
@@ -188,7 +192,15 @@ class Interpreter:
                     end = k
                     break
         self.control = Control(self, ip, end)
+        lines, plain, budget = self.lines, self.plain, self.budget
         while ip < end:
+            words = plain[ip]
+            if words is None:
+                words = plain[ip] = read_plain(lines[ip]) or False
+            if words is not False and executed < budget and run_plain(self, words, ip + 1):
+                executed += 1
+                ip += 1
+                continue
             b = self.block_at(ip)
             self.block = b
             executed += 1
@@ -233,8 +245,13 @@ class Interpreter:
         return execute_block(self, b)
 
 
-def interpret(text, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET):
-    """Run the program ``text``; return the interpreter (moves, messages, ...)."""
-    it = Interpreter(text.splitlines(), source, tools=tools, block_delete=block_delete, budget=budget)
+def interpret(text, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET, plain=True):
+    """Run the program ``text``; return the interpreter (moves, messages, ...).
+
+    ``plain=False`` executes every line on the general path (without :mod:`~axislab.contour.ngc.plain`),
+    for the tests that compare the two.
+    """
+    it = Interpreter(text.splitlines(), source, tools=tools, block_delete=block_delete, budget=budget,
+                     plain=plain)
     it.run()
     return it
