@@ -10,10 +10,12 @@ subroutine in a separate file (LinuxCNC looks for ``name.ngc`` on its SUBROUTINE
 
 import re
 
+from axislab.contour.ngc.expressions import EvalProblem
 from axislab.contour.ngc.state import Frame, MAX_CALL_DEPTH, Refusal
 
 _OLINE = re.compile(r"^\s*/?\s*(?:[nN][\s\d]*)?[oO]")
 _LOOPS = ("while", "do", "repeat")
+_ONE_ARGUMENT = frozenset(("if", "elseif", "while", "repeat"))
 
 
 class Control:
@@ -25,9 +27,12 @@ class Control:
         self.partner = {}
         self.bad = {}
         self.main_repeats = {}
+        self.texts = {}                       # line index -> the O-word as messages name it
         stack = []
+        lines = it.lines
         for ip in range(start, end):
-            if not _OLINE.match(it.lines[ip]):
+            line = lines[ip]
+            if not ("o" in line or "O" in line) or not _OLINE.match(line):
                 continue
             try:
                 b = it.block_at(ip)
@@ -83,7 +88,10 @@ class Control:
     def _value(self, b, f):
         it = self.it
         it.block = b
-        return it.evaluate(f, b.oword[3], _oword_text(b))
+        try:
+            return f(it.params)
+        except EvalProblem as e:
+            raise Refusal(b.oword[3], _oword_text(b), e.problem, e.expected) from None
 
     def _repeats(self):
         return self.it.frames[-1].repeats if self.it.frames else self.main_repeats
@@ -92,11 +100,13 @@ class Control:
         """Execute the O-word line ``b`` at index ``ip``; return the next index (None: the program ended)."""
         it = self.it
         name, kw, args, index = b.oword
-        word = _oword_text(b)
+        word = self.texts.get(ip)
+        if word is None:
+            word = self.texts[ip] = _oword_text(b)
         if ip in self.bad:
             problem, expected = self.bad[ip]
             raise Refusal(index, word, problem, expected)
-        needs = {"if": 1, "elseif": 1, "while": 1, "repeat": 1}
+        needs = _ONE_ARGUMENT
         if kw in needs and len(args) != 1:
             raise Refusal(index, word, f"o{_label(name)} {kw} without a [condition]" if args == []
                            else f"o{_label(name)} {kw} with {len(args)} [expressions]",

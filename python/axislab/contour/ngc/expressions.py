@@ -108,6 +108,19 @@ _APPLY = {
 }
 
 
+#: The largest numbered parameter (LinuxCNC's RS274NGC_MAX_PARAMETERS - 1).
+MAX_NUMBERED = 5601
+
+
+def parameter_number(n):
+    """The parameter number ``n`` (a float read from the program) as an int; EvalProblem if it is not one."""
+    k = int(round(n))
+    if abs(n - k) > 1e-4 or not 1 <= k <= MAX_NUMBERED:
+        raise EvalProblem(f"parameter number {n:g} out of range",
+                          f"a whole parameter number from 1 to {MAX_NUMBERED}")
+    return k
+
+
 class Const:
     """A value known when it is read (a plain number): evaluated without a call."""
 
@@ -260,7 +273,11 @@ class ParameterRef:
         index = self.index
         if _const(index):
             n = index.value
-            return lambda p: p.get(n)
+            try:
+                k = parameter_number(n)
+            except EvalProblem:
+                return lambda p: p.get(n)        # refused when the block runs, with its line and column
+            return lambda p: p.get_number(k)
         return lambda p: p.get(index(p))
 
     def describe(self, params=None):

@@ -12,10 +12,9 @@ axislab machine; LinuxCNC keeps them in the machine's units too (``rs274`` run w
 inches, so those numbers read 25.4 times smaller there).
 """
 
-from axislab.contour.ngc.expressions import EvalProblem
+from axislab.contour.ngc.expressions import MAX_NUMBERED, EvalProblem, parameter_number
 
-#: The largest numbered parameter (LinuxCNC's RS274NGC_MAX_PARAMETERS - 1).
-MAX_NUMBERED = 5601
+__all__ = ["MAX_NUMBERED", "Parameters"]
 
 
 class Parameters:
@@ -33,22 +32,19 @@ class Parameters:
         self._named_state.update(named or {})
         self._numbered_state.update(numbered or {})
 
-    @staticmethod
-    def index(n):
-        """The parameter number ``n`` (a float read from the program) as an int, checked."""
-        k = int(round(n))
-        if abs(n - k) > 1e-4 or not 1 <= k <= MAX_NUMBERED:
-            raise EvalProblem(f"parameter number {n:g} out of range",
-                              f"a whole parameter number from 1 to {MAX_NUMBERED}")
-        return k
+    #: The parameter number ``n`` (a float read from the program) as an int, checked.
+    index = staticmethod(parameter_number)
 
-    def get(self, n):
-        """The value of ``#n``."""
-        k = self.index(n)
+    def get_number(self, k):
+        """The value of ``#k`` for a parameter number ``k`` already checked by :meth:`index`."""
         f = self._numbered_state.get(k)
         if f is not None:
             return float(f())
         return self.numbered.get(k, 0.0)
+
+    def get(self, n):
+        """The value of ``#n``."""
+        return self.get_number(parameter_number(n))
 
     def set(self, n, value):
         """Assign ``#n = value``."""

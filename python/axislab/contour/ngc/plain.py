@@ -14,6 +14,7 @@ on every line; ``interpret(..., plain=False)`` turns it off (the tests compare t
 
 import math
 import re
+from math import copysign as _copysign
 
 from axislab.contour.ngc.block import arc_move
 from axislab.contour.ngc.moves import new_move
@@ -147,23 +148,24 @@ def _target(it, pos, x, y, z):
     g5x, g92, tool = it.g5x, it.g92, it.tool_offset
     absolute = it.absolute
     if not it.inch and g5x == _ZERO and g92 == _ZERO and tool == _ZERO:
-        # Unit 1 and zero offsets: each step of that arithmetic returns its operand exactly, except for the
-        # sign of a zero result (-0.0 + 0.0 is 0.0), so only zeros take the general formula.
+        # Unit 1 and offsets that are zeros (of either sign): each step of that arithmetic returns its
+        # operand unchanged if it is not zero or is +0.0 (+0.0 - -0.0 and +0.0 + -0.0 are +0.0), so only a
+        # -0.0 in or out takes the general formula.
+        p0, p1, p2 = pos
         if absolute:
-            ex = pos[0] if x is None else x
-            ey = pos[1] if y is None else y
-            ez = pos[2] if z is None else z
-            if ex and ey and ez:
-                return ex, ey, ez
-        out = []
-        for a, v in ((0, x), (1, y), (2, z)):
-            p = pos[a]
-            if v is None:
-                out.append(p if p else _machine(it, a, _program(it, a, p)))
-            else:
-                q = v if absolute else (p + v if p else _program(it, a, p) + v)
-                out.append(q if q else _machine(it, a, q))
-        return tuple(out)
+            e0 = p0 if x is None else x
+            e1 = p1 if y is None else y
+            e2 = p2 if z is None else z
+        elif ((p0 or _copysign(1.0, p0) > 0) and (p1 or _copysign(1.0, p1) > 0)
+              and (p2 or _copysign(1.0, p2) > 0)):
+            e0 = p0 if x is None else p0 + x
+            e1 = p1 if y is None else p1 + y
+            e2 = p2 if z is None else p2 + z
+        else:
+            e0 = e1 = e2 = -0.0
+        if ((e0 or _copysign(1.0, e0) > 0) and (e1 or _copysign(1.0, e1) > 0)
+                and (e2 or _copysign(1.0, e2) > 0)):
+            return e0, e1, e2
     out = []
     for a, v in ((0, x), (1, y), (2, z)):
         p = pos[a]
