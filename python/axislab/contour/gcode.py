@@ -15,6 +15,7 @@ mode. :func:`~axislab.contour.gcode_sample.sample` turns a :class:`Program` into
 :class:`~axislab.contour.machine.Machine`.
 """
 
+import gc
 import math
 import os
 
@@ -74,9 +75,20 @@ def parse(text, *, source="<program>", tools=None, block_delete=False, notes=())
     if not isinstance(text, str):
         raise InputError("program", text, "G-code text (a str)")
     table = None if tools is None else _tools(tools)
-    it = interpret(text, source, tools=table, block_delete=bool(block_delete))
-    return Program(tuple(it.moves), source, ignored=tuple(it.ignored.items()), messages=tuple(it.messages),
-                   blending=tuple(it.blending), notes=tuple(notes) + tuple(it.notes))
+    # The interpreter makes no garbage the cycle collector has to find, but a long program makes a few
+    # objects per line (a move, its end point, the line's words), and the collector's passes over them
+    # all, as they pile up, take a fifth of the time: it is paused while the program runs.
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        it = interpret(text, source, tools=table, block_delete=bool(block_delete))
+    finally:
+        if paused:
+            gc.enable()
+    program = Program(tuple(it.moves), source, ignored=tuple(it.ignored.items()), messages=tuple(it.messages),
+                      blending=tuple(it.blending), notes=tuple(notes) + tuple(it.notes))
+    it.close()
+    return program
 
 
 def _tools(tools):

@@ -234,6 +234,15 @@ class Interpreter:
             raise self.GcodeError(self.source, percent + 1, 1, "%", "program opened with % but never closed",
                                   "a closing % line (or M2/M30)")
 
+    def close(self):
+        """Drop the program's lines, their caches, the parameters and the O-word tables.
+
+        The parameters' computed values refer back to the interpreter, so without this it is a
+        reference cycle that lives, with a cache entry per line, until the garbage collector's next full
+        pass; :func:`axislab.contour.gcode.parse` calls it once it has taken the moves.
+        """
+        self.lines = self.blocks = self.plain = self.params = self.control = None
+
     def evaluate(self, f, index, word):
         try:
             return f(self.params)
