@@ -143,6 +143,15 @@ def random_program(seed, lines=80):
         else:
             text = _plain_line(r, state)
         out.append(text)
+    if r.random() < 0.4:
+        # A loop around some of it, so that plain lines run again from their kept words.
+        i = r.randrange(2, len(out))
+        j = r.randrange(i, len(out)) + 1
+        out[i:j] = [f"o{seed % 97 + 1} repeat [{r.randint(1, 4)}]", *out[i:j], f"o{seed % 97 + 1} endrepeat"]
+    if r.random() < 0.2:
+        body = [_plain_line(r, dict(state)) for _ in range(5)]
+        out[2:2] = ["o<part> sub", "G91.1", *body, "o<part> endsub"]
+        out.insert(r.randrange(2 + len(body) + 3, len(out)), "o<part> call")
     out.append(r.choice(("M2", "M30", "", "G0 Z10")))
     return "\n".join(out)
 
@@ -171,7 +180,7 @@ def test_plain_and_general_paths_give_identical_programs(monkeypatch):
             it.run()
         except gcode.GcodeError:
             pass
-        taken += sum(isinstance(w, tuple) for w in it.plain)
+        taken += sum(w is True or isinstance(w, tuple) for w in it.plain)
         reached += sum(w is not None for w in it.plain)
     assert taken > 0.6 * reached
 
@@ -200,7 +209,7 @@ def test_plain_and_general_paths_agree_on_cam_output():
     fast = interpreter.interpret(text, "<cam>")
     slow = interpreter.interpret(text, "<cam>", plain=False)
     assert repr(fast.moves) == repr(slow.moves) and fast.ignored == slow.ignored
-    assert sum(isinstance(w, tuple) for w in fast.plain) >= 2000
+    assert sum(w is True for w in fast.plain) >= 2000        # plain lines, their words not kept (no loops)
     assert len(fast.moves) > 1900
 
 

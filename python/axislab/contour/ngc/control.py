@@ -30,10 +30,13 @@ class Control:
         self.texts = {}                       # line index -> the O-word as messages name it
         stack = []
         lines = it.lines
+        #: Whether the program has O-word lines: without them no line runs twice.
+        self.any = False
         for ip in range(start, end):
             line = lines[ip]
             if not ("o" in line or "O" in line) or not _OLINE.match(line):
                 continue
+            self.any = True
             try:
                 b = it.block_at(ip)
             except it.GcodeError:

@@ -31,8 +31,9 @@ class Interpreter:
         self.GcodeError, self.GcodeMove = GcodeError, GcodeMove
         self.lines, self.source, self.block_delete, self.budget = lines, source, block_delete, budget
         self.blocks = [None] * len(lines)
-        # Per line: the words of a plain line (ngc.plain), False for a line the general path reads, None
-        # before it is first reached. plain=False sends every line to the general path.
+        # Per line: the words of a plain line (ngc.plain), True for a plain line whose words are not kept,
+        # False for a line the general path reads, None before it is first reached. plain=False sends
+        # every line to the general path.
         self.plain = [None if plain else False] * len(lines)
         self.tools = {int(k): dict(v) for k, v in (tools or {}).items()}
         self.tool_table_given = tools is not None
@@ -193,11 +194,17 @@ class Interpreter:
                     break
         self.control = Control(self, ip, end)
         lines, plain, budget = self.lines, self.plain, self.budget
+        # The words of a plain line are kept for the next time it runs, if it can run again (a line runs
+        # once in a program without O-words): True marks a plain line whose words were not kept.
+        keep = self.control.any
         while ip < end:
             words = plain[ip]
             if words is None:
-                words = plain[ip] = read_plain(lines[ip]) or False
-            if words is not False and executed < budget and run_plain(self, words, ip + 1):
+                words = read_plain(lines[ip])
+                plain[ip] = False if words is None else words if keep else True
+            elif words is True:
+                words = read_plain(lines[ip])
+            if words and executed < budget and run_plain(self, words, ip + 1):
                 executed += 1
                 ip += 1
                 continue
