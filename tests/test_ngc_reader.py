@@ -95,3 +95,16 @@ def test_arcs_with_turns_and_helix_length():
     m = parse("G0 X5\nG3 I-5 Z-3 P3 F600").moves[-1]
     assert m.sweep == pytest.approx(6 * math.pi) and m.end == pytest.approx((5, 0, -3))
     assert m.length == pytest.approx(math.hypot(30 * math.pi, 3))
+
+
+def test_numbers_and_values_out_of_range_are_refused_not_infinite():
+    big = "9" * 400
+    with pytest.raises(GcodeError, match=r"^<program>:1:4: X9{400} = number out of range: expected a number below 1e308"):
+        parse(f"G1 X{big} F100")
+    with pytest.raises(GcodeError, match=r"^<program>:1:1: N9{400} = number out of range"):
+        parse(f"N{big} G1 X1 F100")
+    with pytest.raises(GcodeError, match=r"^<program>:2:4: X\[#1\*#1\] = value inf out of range"):
+        parse("#1=[10**200]\nG1 X[#1*#1] F100")
+    with pytest.raises(GcodeError, match=r"^<program>:2:1: O1 while = value nan out of range"):
+        parse("#1=[10**200]\no1 while [#1*#1-#1*#1]\no1 endwhile")
+    assert parse("G1 X1." + "9" * 400 + " F100").moves[0].end == (2.0, 0.0, 0.0)

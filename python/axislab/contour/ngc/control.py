@@ -10,7 +10,7 @@ subroutine in a separate file (LinuxCNC looks for ``name.ngc`` on its SUBROUTINE
 
 import re
 
-from axislab.contour.ngc.expressions import EvalProblem
+from axislab.contour.ngc.expressions import EvalProblem, finite
 from axislab.contour.ngc.state import Frame, MAX_CALL_DEPTH, Refusal
 
 _OLINE = re.compile(r"^\s*/?\s*(?:[nN][\s\d]*)?[oO]")
@@ -92,7 +92,7 @@ class Control:
         it = self.it
         it.block = b
         try:
-            return f(it.params)
+            return finite(f(it.params))
         except EvalProblem as e:
             raise Refusal(b.oword[3], _oword_text(b), e.problem, e.expected) from None
 

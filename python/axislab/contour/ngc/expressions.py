@@ -121,6 +121,13 @@ def parameter_number(n):
     return k
 
 
+def finite(value):
+    """``value`` if it is a finite number; EvalProblem if arithmetic made it infinite or NaN."""
+    if value - value == 0.0:
+        return value
+    raise EvalProblem(f"value {value} out of range", "a value below 1e308 in size")
+
+
 class Const:
     """A value known when it is read (a plain number): evaluated without a call."""
 
@@ -150,6 +157,8 @@ def read_number(s, i):
         raise SyntaxProblem(i, "malformed number" if text or j > i else "missing number",
                             "a number such as 1, -2.5 or .5", end=k)
     value = float(text)
+    if value == math.inf:
+        raise SyntaxProblem(i, "number out of range", "a number below 1e308 in size", end=k)
     return (-value if s[i] == "-" else value), k
 
 

@@ -16,7 +16,7 @@ from collections import Counter
 from axislab.contour.ngc import codes, cycles
 from axislab.contour.ngc.block import execute_block
 from axislab.contour.ngc.control import Control
-from axislab.contour.ngc.expressions import EvalProblem
+from axislab.contour.ngc.expressions import EvalProblem, finite
 from axislab.contour.ngc.lexer import LineError, read_block
 from axislab.contour.ngc.moves import GcodeError, GcodeMove, new_move
 from axislab.contour.ngc.parameters import Parameters
@@ -252,7 +252,7 @@ class Interpreter:
 
     def evaluate(self, f, index, word):
         try:
-            return f(self.params)
+            return finite(f(self.params))
         except EvalProblem as e:
             raise Refusal(index, word, e.problem, e.expected) from None
 

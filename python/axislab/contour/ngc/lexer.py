@@ -205,6 +205,8 @@ def _read_words(b, s, i):
             if e.index == i + 1 and e.problem in ("missing number", "malformed number"):
                 raise _problem(i, _word_text(c, s, i, e.end or j), e.problem,
                                "a number such as 1, -2.5 or .5 after the letter") from None
+            if e.index == i + 1 and e.problem == "number out of range":
+                raise _problem(i, _word_text(c, s, i, e.end), e.problem, e.expected) from None
             raise
         if c == "n":
             text = _word_text(c, s, i, j)

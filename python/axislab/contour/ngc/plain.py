@@ -44,6 +44,8 @@ def read_plain(raw):
     ``"G3"`` or None, the 1-based column of the motion word (or of the first of X Y Z, as a modal move's
     column is), and the values (float or None).
     """
+    if len(raw) > 300:
+        return None               # (so that no number can be out of range: the lexer refuses those)
     m = _PLAIN.fullmatch(raw)
     if m is None:
         return None
