@@ -31,12 +31,12 @@ class Control:
         stack = []
         lines = it.lines
         #: Whether the program has O-word lines: without them no line runs twice.
-        self.any = False
+        self.has_owords = False
         for ip in range(start, end):
             line = lines[ip]
             if not ("o" in line or "O" in line) or not _OLINE.match(line):
                 continue
-            self.any = True
+            self.has_owords = True
             try:
                 b = it.block_at(ip)
             except it.GcodeError:
@@ -109,12 +109,11 @@ class Control:
         if ip in self.bad:
             problem, expected = self.bad[ip]
             raise Refusal(index, word, problem, expected)
-        needs = _ONE_ARGUMENT
-        if kw in needs and len(args) != 1:
+        if kw in _ONE_ARGUMENT and len(args) != 1:
             raise Refusal(index, word, f"o{_label(name)} {kw} without a [condition]" if args == []
                            else f"o{_label(name)} {kw} with {len(args)} [expressions]",
                            f"one [expression] after o{_label(name)} {kw}")
-        if kw not in needs and kw not in ("call", "return", "endsub") and args:
+        if kw not in _ONE_ARGUMENT and kw not in ("call", "return", "endsub") and args:
             raise Refusal(index, word, f"an [expression] after o{_label(name)} {kw}",
                            f"nothing after o{_label(name)} {kw}")
         p = self.partner

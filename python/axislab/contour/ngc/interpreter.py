@@ -196,14 +196,14 @@ class Interpreter:
         lines, plain, budget = self.lines, self.plain, self.budget
         # The words of a plain line are kept for the next time it runs, if it can run again (a line runs
         # once in a program without O-words): True marks a plain line whose words were not kept.
-        keep = self.control.any
+        keep = self.control.has_owords
         while ip < end:
             words = plain[ip]
             if words is None:
                 words = read_plain(lines[ip])
                 plain[ip] = False if words is None else words if keep else True
             elif words is True:
-                words = read_plain(lines[ip])
+                words = read_plain(lines[ip])   # (not reached: only O-words send a program back)
             if words and executed < budget and run_plain(self, words, ip + 1):
                 executed += 1
                 ip += 1
