@@ -108,6 +108,26 @@ _APPLY = {
 }
 
 
+#: The largest numbered parameter (LinuxCNC's RS274NGC_MAX_PARAMETERS - 1).
+MAX_NUMBERED = 5601
+
+
+def parameter_number(n):
+    """The parameter number ``n`` (a float read from the program) as an int; EvalProblem if it is not one."""
+    k = int(round(n))
+    if abs(n - k) > 1e-4 or not 1 <= k <= MAX_NUMBERED:
+        raise EvalProblem(f"parameter number {n:g} out of range",
+                          f"a whole parameter number from 1 to {MAX_NUMBERED}")
+    return k
+
+
+def finite(value):
+    """``value`` if it is a finite number; EvalProblem if arithmetic made it infinite or NaN."""
+    if value - value == 0.0:
+        return value
+    raise EvalProblem(f"value {value} out of range", "a value below 1e308 in size")
+
+
 class Const:
     """A value known when it is read (a plain number): evaluated without a call."""
 
@@ -137,6 +157,8 @@ def read_number(s, i):
         raise SyntaxProblem(i, "malformed number" if text or j > i else "missing number",
                             "a number such as 1, -2.5 or .5", end=k)
     value = float(text)
+    if value == math.inf:
+        raise SyntaxProblem(i, "number out of range", "a number below 1e308 in size", end=k)
     return (-value if s[i] == "-" else value), k
 
 
@@ -260,7 +282,11 @@ class ParameterRef:
         index = self.index
         if _const(index):
             n = index.value
-            return lambda p: p.get(n)
+            try:
+                k = parameter_number(n)
+            except EvalProblem:
+                return lambda p: p.get(n)        # refused when the block runs, with its line and column
+            return lambda p: p.get_number(k)
         return lambda p: p.get(index(p))
 
     def describe(self, params=None):

@@ -16,23 +16,28 @@ from collections import Counter
 from axislab.contour.ngc import codes, cycles
 from axislab.contour.ngc.block import execute_block
 from axislab.contour.ngc.control import Control
-from axislab.contour.ngc.expressions import EvalProblem
+from axislab.contour.ngc.expressions import EvalProblem, finite
 from axislab.contour.ngc.lexer import LineError, read_block
-from axislab.contour.ngc.moves import GcodeError, GcodeMove
+from axislab.contour.ngc.moves import GcodeError, GcodeMove, new_move
 from axislab.contour.ngc.parameters import Parameters
+from axislab.contour.ngc.plain import read_plain, run_plain
 from axislab.contour.ngc.state import BLOCK_BUDGET, Frame, Refusal
 from axislab.units import MM_PER_INCH
 
 class Interpreter:
     """One run of a program. Use :func:`interpret`."""
 
-    def __init__(self, lines, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET):
+    def __init__(self, lines, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET, plain=True):
         self.GcodeError, self.GcodeMove = GcodeError, GcodeMove
         self.lines, self.source, self.block_delete, self.budget = lines, source, block_delete, budget
         self.blocks = [None] * len(lines)
+        # Per line: the words of a plain line (ngc.plain), True for a plain line whose words are not kept,
+        # False for a line the general path reads, None before it is first reached. plain=False sends
+        # every line to the general path.
+        self.plain = [None if plain else False] * len(lines)
         self.tools = {int(k): dict(v) for k, v in (tools or {}).items()}
         self.tool_table_given = tools is not None
-        self.pos = [0.0, 0.0, 0.0]
+        self.pos = (0.0, 0.0, 0.0)  # a tuple: the end of one move is the start of the next
         self.inch, self.absolute, self.ijk_absolute = False, True, False
         self.plane, self.feed_mode = "G17", "G94"
         self.feed = 0.0          # G94: mm/min; G95: mm/rev; G93: 1/min (of the current line)
@@ -125,20 +130,21 @@ class Interpreter:
     # ------------------------------------------------------------------------------------- the moves
     def emit_line(self, end, rapid, index, word):
         """Append a straight move from the current position to machine position ``end`` [mm]."""
-        start = tuple(self.pos)
+        start = self.pos
         end = tuple(end)
         length = math.dist(start, end)
         if length > 0:
             feed = None if rapid else self.feed_for(length, index, word)
-            self.moves.append(self.GcodeMove("line", start, end, feed, rapid, self.block.line,
-                                             self.block.column(index), self.block.number,
-                                             tolerance=None if rapid else self.tolerance))
-        self.pos = list(end)
+            b = self.block
+            self.moves.append(new_move("line", start, end, feed, rapid, b.line, b.column(index), b.number, None,
+                                       "G17", None, 0.0, 0.0, None, None if rapid else self.tolerance))
+        self.pos = end
 
     def emit_dwell(self, seconds, stop, index):
-        p = tuple(self.pos)
-        self.moves.append(self.GcodeMove("dwell", p, p, None, False, self.block.line, self.block.column(index),
-                                         self.block.number, seconds=seconds, stop=stop))
+        p = self.pos
+        b = self.block
+        self.moves.append(new_move("dwell", p, p, None, False, b.line, b.column(index), b.number, None, "G17", None,
+                                   0.0, seconds, stop, None))
 
     def feed_for(self, length, index, word):
         """The feed [mm/min] of a feed move of ``length`` mm in the current feed mode."""
@@ -187,7 +193,21 @@ class Interpreter:
                     end = k
                     break
         self.control = Control(self, ip, end)
+        lines, plain, budget = self.lines, self.plain, self.budget
+        # The words of a plain line are kept for the next time it runs, if it can run again (a line runs
+        # once in a program without O-words): True marks a plain line whose words were not kept.
+        keep = self.control.has_owords
         while ip < end:
+            words = plain[ip]
+            if words is None:
+                words = read_plain(lines[ip])
+                plain[ip] = False if words is None else words if keep else True
+            elif words is True:
+                words = read_plain(lines[ip])   # (not reached: only O-words send a program back)
+            if words and executed < budget and run_plain(self, words, ip + 1):
+                executed += 1
+                ip += 1
+                continue
             b = self.block_at(ip)
             self.block = b
             executed += 1
@@ -221,9 +241,18 @@ class Interpreter:
             raise self.GcodeError(self.source, percent + 1, 1, "%", "program opened with % but never closed",
                                   "a closing % line (or M2/M30)")
 
+    def close(self):
+        """Drop the program's lines, their caches, the parameters and the O-word tables.
+
+        The parameters' computed values refer back to the interpreter, so without this it is a
+        reference cycle that lives, with a cache entry per line, until the garbage collector's next full
+        pass; :func:`axislab.contour.gcode.parse` calls it once it has taken the moves.
+        """
+        self.lines = self.blocks = self.plain = self.params = self.control = None
+
     def evaluate(self, f, index, word):
         try:
-            return f(self.params)
+            return finite(f(self.params))
         except EvalProblem as e:
             raise Refusal(index, word, e.problem, e.expected) from None
 
@@ -232,8 +261,13 @@ class Interpreter:
         return execute_block(self, b)
 
 
-def interpret(text, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET):
-    """Run the program ``text``; return the interpreter (moves, messages, ...)."""
-    it = Interpreter(text.splitlines(), source, tools=tools, block_delete=block_delete, budget=budget)
+def interpret(text, source, *, tools=None, block_delete=False, budget=BLOCK_BUDGET, plain=True):
+    """Run the program ``text``; return the interpreter (moves, messages, ...).
+
+    ``plain=False`` executes every line on the general path (without :mod:`~axislab.contour.ngc.plain`),
+    for the tests that compare the two.
+    """
+    it = Interpreter(text.splitlines(), source, tools=tools, block_delete=block_delete, budget=budget,
+                     plain=plain)
     it.run()
     return it
