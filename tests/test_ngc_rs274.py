@@ -217,6 +217,35 @@ PROGRAMS = {
         G18 G81 X1 Y-2 Z1 R2
         G80
         M2""",
+    "polar coordinates @ ^ in G90 and G91 (LinuxCNC's find_ends)": """
+        G0 X10 Y0
+        G1 @10 ^30 F600
+        ^60
+        @5
+        G91 @2
+        ^45
+        G1 @1 ^10
+        G90 G2 @5 ^0 R6
+        G18 G0 @1 ^30
+        M2""",
+    "polar coordinates in canned cycles: bolt circles (LinuxCNC's convert_cycle_xy)": """
+        G0 X2 Y0 Z1
+        G81 R1 Z-1 F100
+        ^120
+        ^240
+        G90 @1 ^33
+        G91 G81 @1 R.1 Z-0.5 L5
+        G90 G0 X2 Y0 Z1
+        G91 G81 ^[360/7] R.1 Z-0.5 L7
+        G90 G80 G0 Z5
+        M2""",
+    "G80 on a line with another motion code, which wins": """
+        G90 G17 G40 G80 G00 G20
+        X1
+        G0 G80 X2
+        G1 G80 X3 F10
+        G80 G1 X2
+        M2""",
 }
 
 
@@ -237,7 +266,27 @@ def test_linuxcnc_arc_tolerance(tmp_path):
 
 def test_refused_features_name_themselves_and_linuxcnc():
     for text, word in [("G41 D1 G1 X1 F100", "G41"), ("G76 P0.05 Z-1 I-.075 J0.008 K0.045", "G76"),
-                       ("G1 X1 B90 F100", "B90"), ("G0 @1 ^45", "@1"), ("G33 Z-1 K0.1", "G33"),
+                       ("G1 X1 B90 F100", "B90"), ("G33 Z-1 K0.1", "G33"),
                        ("G38.2 Z-1 F10", "G38.2"), ("G7", "G7"), ("G5.2 X1 Y1 P1 L3", "G5.2")]:
         with pytest.raises(GcodeError, match=rf"1:\d+: {re.escape(word)} = .*LinuxCNC supports it"):
             parse(text)
+
+
+@pytest.mark.parametrize("text, problem", [
+    ("G0 @1 X1", "polar coordinates with an X or Y word"),
+    ("G18\nG0 @1 ^30", "polar coordinates in G18"),      # on G18's own line: the plane is checked first
+    ("G91 G0 @1", "incremental polar move from the origin"),
+    ("G0 @1", "polar radius at the origin without an angle"),
+    ("G0 X1\nG92 @1 ^30", "polar coordinates with G92"),
+    ("G0 X1\nG53 G0 @1 ^30", "polar coordinates with G53"),
+    ("G0 G1 X1 F100", "second motion code on the line"),
+])
+def test_polar_and_motion_code_errors_as_linuxcnc_has_them(text, problem, tmp_path):
+    # Each is an error in LinuxCNC too (interp_find.cc, interp_internal.cc, interp_read.cc).
+    with pytest.raises(GcodeError, match=re.escape(problem)):
+        parse(text)
+    src, out = tmp_path / "p.ngc", tmp_path / "p.out"
+    src.write_text(text + "\nM2\n")
+    r = subprocess.run([RS274, "-g", str(src), str(out)], stdin=subprocess.DEVNULL, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode != 0, (text, r.stdout, r.stderr)

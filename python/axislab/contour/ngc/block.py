@@ -64,6 +64,16 @@ def execute_block(it, b):
             raise Refusal(index, text, "unknown word (LinuxCNC does not know it either)",
                            "a word of LinuxCNC's dialect: A-D F-N P-Z (docs/gcode.md)")
     axes = [x for x in AXES if x in w]
+    polar = [w[x] for x in "@^" if x in w]
+    if polar:
+        # @ (radius) and ^ (angle) give X and Y (LinuxCNC's find_ends); not with X or Y themselves.
+        if "x" in w or "y" in w:
+            raise Refusal(polar[0][1], polar[0][2], "polar coordinates with an X or Y word",
+                          "either @ ^ or X Y on a line")
+        if it.plane != "G17":
+            raise Refusal(polar[0][1], polar[0][2], f"polar coordinates in {it.plane} (LinuxCNC refuses them too)",
+                          "@ ^ in the G17 plane only")
+        axes = axes + [x for x in "@^" if x in w]     # they move X and Y: the line has axis words
     modal0 = groups.get("non-modal")
     motion_word = groups.get("motion")
     axis_user = None
@@ -71,6 +81,9 @@ def execute_block(it, b):
         g = groups.get(key)
         if g and g[0] in _AXIS_USERS:
             axis_user = g
+    if polar and (axis_user or (modal0 and modal0[0] == 530)):
+        raise Refusal(polar[0][1], polar[0][2], f"polar coordinates with {(axis_user or modal0)[3]}",
+                      "@ ^ only to give the end point of a motion, without G53 G10 G28 G30 G92 G43.1")
     if axis_user and motion_word and motion_word[0] != 800 and axes:
         raise Refusal(motion_word[2], motion_word[3], f"{motion_word[3]} and {axis_user[3]} both use the axis words",
                        "one G code that uses axis values per line")
@@ -237,6 +250,11 @@ def _g_groups(gs):
             raise Refusal(index, text, "cutter radius compensation: not supported by axislab (LinuxCNC supports "
                            "it)", "G40 (compensation off) and a tool path computed by the CAM system")
         if group in groups:
+            if group == "motion" and 800 in (code, groups[group][0]) and code != groups[group][0]:
+                # LinuxCNC lets G80 share a line with one other motion code, which wins (interp_read.cc).
+                if code != 800:
+                    groups[group] = (code, value, index, text)
+                continue
             raise Refusal(index, text, f"second {group} code on the line (after {groups[group][3]})",
                            f"at most one {group} code per line")
         groups[group] = (code, value, index, text)
@@ -438,7 +456,41 @@ def _targets(it, w, axes, g53):
     for i, x in enumerate(AXES):
         if x in w:
             prog[i] = w[x][0] if it.absolute else prog[i] + w[x][0]
+    if "@" in w or "^" in w:
+        polar_xy(it, w, prog)
     return it.to_machine(prog)
+
+
+def polar_xy(it, w, prog):
+    """Set ``prog``'s X and Y [program units] from the polar words ``@`` (radius) and ``^`` (angle,
+    degrees) about the program's XY zero, as LinuxCNC's find_ends does: in G90 a missing word keeps the
+    current point's radius or angle; in G91 ``@`` is added to the radius and then ``^`` to the angle."""
+    x, y = prog[0], prog[1]
+    if it.absolute:
+        if "@" in w and "^" in w:
+            r, t = w["@"][0], math.radians(w["^"][0])
+        elif "@" in w:
+            if x == 0 and y == 0:
+                raise Refusal(w["@"][1], w["@"][2], "polar radius at the origin without an angle",
+                              "an angle ^ with @ at the origin")
+            r, t = w["@"][0], math.atan2(y, x)
+        else:
+            r, t = math.hypot(y, x), math.radians(w["^"][0])
+        prog[0], prog[1] = r * math.cos(t), r * math.sin(t)
+        return
+    for letter in "@^":
+        if letter not in w:
+            continue
+        if x == 0 and y == 0:
+            raise Refusal(w[letter][1], w[letter][2], "incremental polar move from the origin (no angle to add to)",
+                          "an incremental polar move away from the program's XY zero, or G90")
+        t, r = math.atan2(y, x), math.hypot(y, x)
+        if letter == "@":
+            r += w["@"][0]
+        else:
+            t += math.radians(w["^"][0])
+        x, y = r * math.cos(t), r * math.sin(t)
+    prog[0], prog[1] = x, y
 
 
 def _motion(it, motion, motion_word, w, axes, modal0):
@@ -507,6 +559,8 @@ def arc_move(it, motion, w, axes, index, word, line, column, number):
     for i, x in _AXIS_INDEX:
         if x in w:
             prog[i] = w[x][0] if it.absolute else prog[i] + w[x][0]
+    if "@" in w or "^" in w:
+        polar_xy(it, w, prog)
     end = [prog[0] * u + g5x[0] + g92[0] + tool[0], prog[1] * u + g5x[1] + g92[1] + tool[1],
            prog[2] * u + g5x[2] + g92[2] + tool[2]]
     pe = [(end[0] - g5x[0] - g92[0] - tool[0]) / u, (end[1] - g5x[1] - g92[1] - tool[1]) / u,

@@ -53,9 +53,8 @@ REFUSED_M = {70: "saving the modal state M70", 71: "invalidating the saved modal
 
 #: Letters LinuxCNC reads as words, and what axislab does with the ones it refuses.
 REFUSED_LETTERS = {"a": "the A axis", "b": "the B axis", "c": "the C axis", "u": "the U axis",
-                   "v": "the V axis", "w": "the W axis", "@": "polar coordinates (@ radius)",
-                   "^": "polar coordinates (^ angle)", "e": "the E word (G70 G76 M66-M68)"}
-KNOWN_LETTERS = frozenset("dfghijklmnpqrstxyz$")
+                   "v": "the V axis", "w": "the W axis", "e": "the E word (G70 G76 M66-M68)"}
+KNOWN_LETTERS = frozenset("dfghijklmnpqrstxyz$@^")
 
 
 def g_name(code10):

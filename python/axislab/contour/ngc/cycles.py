@@ -9,6 +9,8 @@ positions are increments repeated L times, R is measured from the initial level 
 pecking cycles retract by LinuxCNC's G83_RAPID_DELTA, 0.010 in (0.254 mm).
 """
 
+import math
+
 from axislab.contour.ngc.state import PLANES
 
 #: LinuxCNC's G83_RAPID_DELTA [in]: how far above the last depth a peck returns before feeding again.
@@ -88,14 +90,24 @@ def run_cycle(it, code, w, index, word, refuse):
         old_cc = mem.il = cur[n]
         mem.il_flag = True
     al, bl = _LETTERS[a], _LETTERS[b]
+    polar = "@" in w or "^" in w            # G17 only (the block refuses it in other planes)
+    inc_r = inc_t = 0.0
     if it.absolute:
         inc_a = inc_b = 0.0
         r, cc = r_word, cc_word
-        aa = w[al][0] if al in w else cur[a]
-        bb = w[bl][0] if bl in w else cur[b]
+        if polar:
+            # LinuxCNC's convert_cycle_xy: a missing polar word keeps the current point's radius or angle.
+            radius = w["@"][0] if "@" in w else math.hypot(cur[b], cur[a])
+            theta = math.radians(w["^"][0]) if "^" in w else math.atan2(cur[b], cur[a])
+            aa, bb = radius * math.cos(theta), radius * math.sin(theta)
+        else:
+            aa = w[al][0] if al in w else cur[a]
+            bb = w[bl][0] if bl in w else cur[b]
     else:
         inc_a = w[al][0] if al in w else 0.0
         inc_b = w[bl][0] if bl in w else 0.0
+        inc_r = w["@"][0] if "@" in w else 0.0
+        inc_t = math.radians(w["^"][0]) if "^" in w else 0.0
         r = r_word + old_cc
         cc = r + cc_word
         aa, bb = cur[a], cur[b]
@@ -122,6 +134,19 @@ def run_cycle(it, code, w, index, word, refuse):
     for repeat in range(repeats, 0, -1):
         aa += inc_a
         bb += inc_b
+        # Each repeat adds the polar increments about the program's XY zero (LinuxCNC's CYCLE_MACRO).
+        for inc, letter in ((inc_r, "@"), (inc_t, "^")):
+            if not inc:
+                continue
+            if aa == 0 and bb == 0:
+                raise refuse(w[letter][1], w[letter][2], "incremental polar move from the origin (no angle to "
+                             "add to)", "an incremental polar move away from the program's XY zero, or G90")
+            t, rr = math.atan2(bb, aa), math.hypot(bb, aa)
+            if letter == "@":
+                rr += inc
+            else:
+                t += inc
+            aa, bb = rr * math.cos(t), rr * math.sin(t)
         if repeat == repeats and current_cc > r:
             traverse(aa, bb, current_cc)
             traverse(aa, bb, r)
