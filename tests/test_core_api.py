@@ -330,8 +330,9 @@ def test_oversized_runs_name_the_size_they_would_need():
     with pytest.raises(_core.CoreInputError) as e:
         _simulate(criterion="velocity_spline", max_time=1e6, slave_period=1e-6)
     # Rows: the smaller of max_time / slave_period + 1 (10^12 + 1) and what the 50 reference samples can
-    # take, each held at most hold_timeout / slave_period rows plus 2 (50 * 1000002 + 1); 6 * 2 + 3 columns.
-    assert e.value.value == "50000101 rows x 15 columns = 750001515 values"
+    # take, each held at most hold_timeout / slave_period rows plus 2 (50 * 1000002 + 1); 5 * 2 + 3 columns
+    # (time, reference index, state line; position, error, filter output, voltage, current per axis).
+    assert e.value.value == "50000101 rows x 13 columns = 650001313 values"
     assert str(_core.MAX_RUN_VALUES) in e.value.expected
     with pytest.raises(_core.CoreInputError) as e:
         _core.profile_step(1.0, 1e-3, _core.MAX_SAMPLES + 1)

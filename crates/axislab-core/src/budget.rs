@@ -16,8 +16,14 @@ use crate::error::{invalid, Result};
 pub const MAX_SAMPLES: usize = 100_000_000;
 
 /// Most values (rows × recorded columns, every series of the run counted) that one simulated run may
-/// preallocate or grow to: 5·10⁷, 400 MB of `f64`.
-pub const MAX_RUN_VALUES: usize = 50_000_000;
+/// preallocate or grow to: 2·10⁸, at most 1.6 GB were every value an `f64`.
+///
+/// Sized for an hour-long part program, the longest a contouring run is expected to be (issue 12): three
+/// axes at ΔT = 0.5 ms record 7.2·10⁶ rows × 18 columns = 1.3·10⁸ values (1.0 GB, since the reference
+/// index and the state line take 4 and 1 bytes), which leaves half as much again for feed holds and
+/// settling. A budget ten times larger would let a mistyped period ask for tens of GB, which the
+/// operating system grants and then kills the process for, with no message naming the cause.
+pub const MAX_RUN_VALUES: usize = 200_000_000;
 
 /// Most integration or plant substeps per controller sample, in every simulation (the plant's step is the
 /// period divided by this count, and a step costs time even when it records nothing).
@@ -92,7 +98,7 @@ mod tests {
         assert!(check_run("run", MAX_RUN_VALUES as f64, "n").is_ok());
         let e = check_run("run", 1e12, "1e6 rows x 1e6 columns").unwrap_err();
         assert_eq!(e.value(), "1e6 rows x 1e6 columns = 1000000000000 values");
-        assert!(e.expected().contains("50000000"));
+        assert!(e.expected().contains("200000000"));
         assert!(check_run("run", f64::NAN, "n").is_err());
         assert!(check_samples("samples", MAX_SAMPLES as f64 + 1.0, "n").is_err());
     }

@@ -124,8 +124,10 @@ pub enum Status {
 
 /// The time series of a run, one row per slave period, axes interleaved (`row * n_axes + axis`).
 ///
-/// Row `k` is the instant `t = k ΔT`: the reference issued then, the position measured then, the error,
-/// the filter output and the voltage applied over the following period, and the current at that instant.
+/// Row `k` is the instant `t = k ΔT`: the reference sample issued then (`reference_index`), the position
+/// measured then, the error, the filter output and the voltage applied over the following period, and the
+/// current at that instant. The reference position itself is not recorded: it is the caller's own input
+/// at `reference_index` (every axis's sample `reference_index[k]`), and a copy would be an eighth of the run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
     /// Number of axes.
@@ -136,8 +138,6 @@ pub struct Run {
     pub reference_index: Vec<u32>,
     /// State line per row: 1 high (references advance), 0 low.
     pub state_line: Vec<u8>,
-    /// Reference position [BLU].
-    pub reference: Vec<f64>,
     /// Actual (continuous) position [BLU].
     pub position: Vec<f64>,
     /// Following error: reference minus measured position [BLU].
@@ -164,7 +164,6 @@ impl Run {
             time: Vec::with_capacity(rows),
             reference_index: Vec::with_capacity(rows),
             state_line: Vec::with_capacity(rows),
-            reference: Vec::with_capacity(rows * n_axes),
             position: Vec::with_capacity(rows * n_axes),
             error: Vec::with_capacity(rows * n_axes),
             filter_output: Vec::with_capacity(rows * n_axes),
@@ -186,8 +185,31 @@ impl Run {
     }
 }
 
-/// Check the settings, the axes and their references; returns the number of reference samples.
-fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<usize> {
+/// The slave references of every axis, borrowed as a `(samples, axes)` array gives them: row-major,
+/// `position[sample * n_axes + axis]` (one row is one instant of the machine, read together).
+#[derive(Debug, Clone, Copy)]
+pub struct References<'a> {
+    /// Number of axes (columns).
+    pub n_axes: usize,
+    /// Reference position [BLU], samples × axes.
+    pub position: &'a [f64],
+    /// Expected velocity [BLU/s], samples × axes.
+    pub velocity: &'a [f64],
+}
+
+impl References<'_> {
+    /// Number of reference samples (rows).
+    pub fn len(&self) -> usize {
+        self.position.len().checked_div(self.n_axes).unwrap_or(0)
+    }
+    /// Whether there is no sample.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// The settings and the axis count, checked before any reference is read.
+fn validate_settings(axes: &[AxisConfig], cfg: &MachineConfig) -> Result<()> {
     positive("slave period", cfg.slave_period)?;
     budget::check_substeps("integration substeps", cfg.substeps)?;
     positive("hold timeout", cfg.hold_timeout)?;
@@ -197,6 +219,24 @@ fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -
     if axes.is_empty() {
         return Err(invalid("axes", 0, "at least one axis"));
     }
+    Ok(())
+}
+
+/// One axis's own constants.
+fn validate_axis(a: &AxisConfig) -> Result<()> {
+    non_negative(&format!("{} allowance phase lag", a.name), a.allowance.phase_lag)?;
+    non_negative(&format!("{} delta_static", a.name), a.allowance.delta_static)?;
+    crate::error::finite(&format!("{} feedforward lag", a.name), a.feedforward_lag)?;
+    positive(&format!("{} dac gain", a.name), a.dac.gain)?;
+    positive(&format!("{} dac max counts", a.name), a.dac.max_counts)?;
+    non_negative(&format!("{} encoder resolution", a.name), a.encoder.resolution)?;
+    Ok(())
+}
+
+/// Check the settings, the axes and their references (one [`SlaveReference`] per axis); returns the
+/// number of reference samples.
+fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<usize> {
+    validate_settings(axes, cfg)?;
     if refs.len() != axes.len() {
         return Err(invalid("references", refs.len(), format!("one per axis ({})", axes.len())));
     }
@@ -216,20 +256,60 @@ fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -
                 return Err(invalid(format!("{name}[{k}, {i}]"), values[k], format!("a finite number ({} sample {k})", a.name)));
             }
         }
-        non_negative(&format!("{} allowance phase lag", a.name), a.allowance.phase_lag)?;
-        non_negative(&format!("{} delta_static", a.name), a.allowance.delta_static)?;
-        crate::error::finite(&format!("{} feedforward lag", a.name), a.feedforward_lag)?;
-        positive(&format!("{} dac gain", a.name), a.dac.gain)?;
-        positive(&format!("{} dac max counts", a.name), a.dac.max_counts)?;
-        non_negative(&format!("{} encoder resolution", a.name), a.encoder.resolution)?;
+        validate_axis(a)?;
     }
     Ok(n)
 }
 
-/// Recorded columns of a run with `n_axes` axes: time, reference index and state line, and six series
-/// per axis (reference, position, error, filter output, voltage, current).
+/// [`validate`] for references borrowed as rows: the same checks in the same order, with the same
+/// messages (a value is named `reference[sample, axis]`).
+fn validate_rows(axes: &[AxisConfig], refs: &References<'_>, cfg: &MachineConfig) -> Result<usize> {
+    validate_settings(axes, cfg)?;
+    let na = axes.len();
+    if refs.n_axes != na {
+        return Err(invalid("references", refs.n_axes, format!("one per axis ({na})")));
+    }
+    if refs.position.len() % na != 0 || refs.velocity.len() != refs.position.len() {
+        return Err(invalid(
+            "reference length",
+            format!("{} positions and {} velocities", refs.position.len(), refs.velocity.len()),
+            format!("whole rows of {na}, as many velocities as positions"),
+        ));
+    }
+    let n = refs.len();
+    ensure!(n >= 1, "reference", "0 samples", "at least one reference sample");
+    ensure!(n <= u32::MAX as usize, "reference", format!("{n} samples"), format!("at most {} samples", u32::MAX));
+    for (i, a) in axes.iter().enumerate() {
+        for (name, values) in [("reference", refs.position), ("velocity", refs.velocity)] {
+            if let Some(k) = values[i..].iter().step_by(na).position(|v| !v.is_finite()) {
+                let v = values[k * na + i];
+                return Err(invalid(format!("{name}[{k}, {i}]"), v, format!("a finite number ({} sample {k})", a.name)));
+            }
+        }
+        validate_axis(a)?;
+    }
+    Ok(n)
+}
+
+/// The references of every axis interleaved into rows (`sample * n_axes + axis`), as [`References`]
+/// borrows them.
+fn interleave(refs: &[SlaveReference]) -> (Vec<f64>, Vec<f64>) {
+    let (na, n) = (refs.len(), refs.first().map_or(0, |r| r.position.len()));
+    let mut position = Vec::with_capacity(n * na);
+    let mut velocity = Vec::with_capacity(n * na);
+    for k in 0..n {
+        for r in refs {
+            position.push(r.position[k]);
+            velocity.push(r.velocity[k]);
+        }
+    }
+    (position, velocity)
+}
+
+/// Recorded columns of a run with `n_axes` axes: time, reference index and state line, and five series
+/// per axis (position, error, filter output, voltage, current).
 pub fn run_columns(n_axes: usize) -> usize {
-    6 * n_axes + 3
+    5 * n_axes + 3
 }
 
 /// The most rows a run can record, as `f64` so that any input gives a number: the smaller of
@@ -289,10 +369,23 @@ pub fn simulate_coupled(
     cfg: &MachineConfig,
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
-    let n_ref = validate(axes, refs, cfg)?;
+    validate(axes, refs, cfg)?;
+    let (position, velocity) = interleave(refs);
+    simulate_rows(axes, References { n_axes: axes.len(), position: &position, velocity: &velocity }, cfg, coupling)
+}
+
+/// [`simulate_coupled`] over references borrowed as rows (a `(samples, axes)` array, not copied): the
+/// same run, bit for bit. The references are checked as [`simulate`] checks them.
+pub fn simulate_rows(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
+    let n_ref = validate_rows(axes, &refs, cfg)?;
     let na = axes.len();
     let dt = cfg.slave_period;
-    let (mut plants, mut filters) = slaves(axes, refs, cfg)?;
+    let (mut plants, mut filters) = slaves(axes, &refs, cfg)?;
     let mut ccc = match coupling {
         Some(c) => {
             validate_coupling(c, n_ref, na)?;
@@ -328,7 +421,7 @@ pub fn simulate_coupled(
         for i in 0..na {
             measured[i] = axes[i].encoder.measure(plants[i].theta());
         }
-        let holder = line_holder(axes, refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
+        let holder = line_holder(axes, &refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
         let line_high = holder.is_none();
         if finished_at.is_none() {
             if line_high {
@@ -352,7 +445,7 @@ pub fn simulate_coupled(
             if k >= f.saturating_add(settle_steps) {
                 // Record the final instant (a divergence found there sets the status itself), then stop.
                 let now = Instant { idx, t, line_high, at_rest: true };
-                let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
+                let _ = record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
                 break;
             }
         }
@@ -361,7 +454,7 @@ pub fn simulate_coupled(
             break;
         }
         let now = Instant { idx, t, line_high, at_rest: finished_at.is_some() };
-        if record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
+        if record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
             break;
         }
         k += 1;
@@ -372,11 +465,11 @@ pub fn simulate_coupled(
 
 /// Each slave's plant and control law (the lead-lag filter of eq 3.3, or a PID), at rest on its first
 /// reference sample.
-fn slaves(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<(Vec<DcServo>, Vec<Law>)> {
+fn slaves(axes: &[AxisConfig], refs: &References<'_>, cfg: &MachineConfig) -> Result<(Vec<DcServo>, Vec<Law>)> {
     let mut plants = Vec::with_capacity(axes.len());
     let mut filters = Vec::with_capacity(axes.len());
-    for (a, r) in axes.iter().zip(refs) {
-        plants.push(DcServo::new(a.plant, r.position[0], a.disturbance.clone(), a.clamp, &a.name)?);
+    for (a, &start) in axes.iter().zip(&refs.position[..axes.len()]) {
+        plants.push(DcServo::new(a.plant, start, a.disturbance.clone(), a.clamp, &a.name)?);
         filters.push(match a.pid {
             Some(g) => Law::Pid(Pid::new(g, cfg.slave_period, a.dac.max_counts, &a.name)?),
             None => {
@@ -393,20 +486,22 @@ fn slaves(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> 
 /// velocity; once the reference is traversed (`at_rest`) it stands still and its velocity is zero.
 fn line_holder(
     axes: &[AxisConfig],
-    refs: &[SlaveReference],
+    refs: &References<'_>,
     cfg: &MachineConfig,
     measured: &[f64],
     sign_v: &mut [f64],
     idx: usize,
     at_rest: bool,
 ) -> Option<usize> {
+    let na = axes.len();
+    let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     let mut holder = None;
-    for i in 0..axes.len() {
-        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
+    for i in 0..na {
+        let v = if at_rest { 0.0 } else { velocity[i] };
         if v != 0.0 {
             sign_v[i] = v.signum();
         }
-        let e = refs[i].position[idx] - measured[i] + axes[i].feedforward_lag * v;
+        let e = position[i] - measured[i] + axes[i].feedforward_lag * v;
         if holder.is_none() && cfg.criterion.holds(e, v, sign_v[i], &axes[i].allowance) {
             holder = Some(i);
         }
@@ -431,7 +526,7 @@ struct Instant {
 fn record_row(
     run: &mut Run,
     axes: &[AxisConfig],
-    refs: &[SlaveReference],
+    refs: &References<'_>,
     plants: &mut [DcServo],
     filters: &mut [Law],
     ccc: &mut Option<(Pid, &CrossCoupling)>,
@@ -442,12 +537,13 @@ fn record_row(
 ) -> std::result::Result<(), ()> {
     let Instant { idx, t, line_high, at_rest } = now;
     let na = axes.len();
-    let base = run.reference.len();
+    let base = run.position.len();
+    let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     // The contour error and its PID's correction, shared out along the coupling coefficients.
     let correction = match ccc {
         Some((pid, c)) => {
             let row = &c.coefficients[idx * na..(idx + 1) * na];
-            let err = |i: usize| refs[i].position[idx] - measured[i];
+            let err = |i: usize| position[i] - measured[i];
             let mut eps: f64 = (0..na).map(|i| row[i] * err(i)).sum();
             if !c.tangents.is_empty() {
                 let t = &c.tangents[idx * na..(idx + 1) * na];
@@ -459,9 +555,8 @@ fn record_row(
         None => None,
     };
     for i in 0..na {
-        let r = refs[i].position[idx];
-        let e = r - measured[i];
-        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
+        let e = position[i] - measured[i];
+        let v = if at_rest { 0.0 } else { velocity[i] };
         let e_loop = e + axes[i].feedforward_lag * v;
         let mut o = filters[i].step(e_loop, v);
         if let Some((u, row)) = correction {
@@ -476,7 +571,6 @@ fn record_row(
         let runaway = o.abs() > 1e6 * axes[i].dac.max_counts;
         if !finite || runaway || e.abs() > cfg.divergence_limit {
             // Drop this row's partial values so that no non-finite number reaches the output.
-            run.reference.truncate(base);
             run.position.truncate(base);
             run.error.truncate(base);
             run.filter_output.truncate(base);
@@ -486,7 +580,6 @@ fn record_row(
             run.status = Status::Diverged { axis: i, time };
             return Err(());
         }
-        run.reference.push(r);
         run.position.push(theta);
         run.error.push(e);
         run.filter_output.push(o);

@@ -78,11 +78,11 @@ fn pasch() -> PaschController {
 #[test]
 fn an_oversized_machine_run_is_refused_naming_its_size() {
     // A hold criterion can hold every sample until the timeout: 10^12 rows by max_time, 50 * (10^6 + 2)
-    // + 1 by the reference; 15 columns for two axes. Refused before the first allocation.
+    // + 1 by the reference; 13 columns for two axes. Refused before the first allocation.
     let cfg = MachineConfig { hold_timeout: 1.0, ..config(Criterion::VelocitySpline, 1e-6, 1e6) };
     let e = simulate(&[axis("x"), axis("y")], &ramp(50), &cfg).unwrap_err();
     assert_eq!(e.key(), "machine run");
-    assert_eq!(e.value(), "50000101 rows x 15 columns = 750001515 values");
+    assert_eq!(e.value(), "50000101 rows x 13 columns = 650001313 values");
     // The simple servo never holds: the same settings need only the reference's 50 rows.
     let run = simulate(&[axis("x"), axis("y")], &ramp(50), &config(Criterion::None, 1e-6, 1e6)).unwrap();
     assert_eq!(run.len(), 50);

@@ -82,7 +82,8 @@ proptest! {
             if run.state_line[k] == 0 {
                 prop_assert_eq!(step, 0);
                 for i in 0..2 {
-                    prop_assert_eq!(run.reference[k * 2 + i], run.reference[(k - 1) * 2 + i]);
+                    let at = |row: usize| refs[i].position[run.reference_index[row] as usize];
+                    prop_assert_eq!(at(k), at(k - 1));
                 }
             }
         }

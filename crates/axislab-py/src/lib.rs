@@ -15,9 +15,9 @@ use axislab_core::control::{DifferenceFeedback, DiscreteTf, PidCard, PidGains};
 use axislab_core::error::invalid;
 use axislab_core::feed_hold::{Allowance, Criterion};
 use axislab_core::integrate::Method;
-use axislab_core::interp::{self, PositionSpline, SlaveReference};
+use axislab_core::interp::{self, PositionSpline};
 use axislab_core::lti::DiscreteLti;
-use axislab_core::machine::{self, AxisConfig, CrossCoupling, MachineConfig, Status};
+use axislab_core::machine::{self, AxisConfig, CrossCoupling, MachineConfig, References, Status};
 use axislab_core::profile::{self, Profile};
 use axislab_core::sampled_loop::{self as sampled, Controller, LoopConfig, LoopStatus};
 use axislab_core::{metrics, Error};
@@ -350,8 +350,8 @@ fn cross_coupling(c: CouplingSpec<'_>, n: usize, na: usize) -> PyResult<CrossCou
     })
 }
 
-/// Run the master/slave machine (Seethaler 1993, chapter 3; see `axislab_core::machine::simulate_coupled`);
-/// returns a dict of arrays. `coupling` is `(gains [Kp, Ki, Kd, FF1, FF2], normals (samples, axes),
+/// Run the master/slave machine (Seethaler 1993, chapter 3; see `axislab_core::machine::simulate_rows`);
+/// returns a dict of arrays. The reference position is not among them: row `k`'s is `reference[reference_index[k]]`. `coupling` is `(gains [Kp, Ki, Kd, FF1, FF2], normals (samples, axes),
 /// tangents (samples, axes) or None, curvature (samples) or None)` for cross-coupled control (section 2.6;
 /// tangents and curvature: the variable-gain form).
 #[pyfunction]
@@ -377,13 +377,12 @@ fn simulate<'py>(
         return Err(bad("reference", format!("an array of shape (0, {na})"), expected));
     }
     check_shape("velocity", velocity.shape(), Some(n), na, &format!("an array of shape ({n}, {na}), as the reference"))?;
-    let (pos, vel) = (reference.as_array(), velocity.as_array());
-    let refs: Vec<SlaveReference> = (0..na)
-        .map(|i| SlaveReference { position: pos.column(i).to_vec(), velocity: vel.column(i).to_vec() })
-        .collect();
+    // Borrowed as the (samples, axes) rows the core reads, not copied: an hour's reference is 0.36 GB.
+    let (pos, vel) = (values2(&reference), values2(&velocity));
+    let refs = References { n_axes: na, position: &pos, velocity: &vel };
     let coupling = coupling.map(|c| cross_coupling(c, n, na)).transpose()?;
     let run = py
-        .allow_threads(|| machine::simulate_coupled(&axes, &refs, &cfg, coupling.as_ref()))
+        .allow_threads(|| machine::simulate_rows(&axes, refs, &cfg, coupling.as_ref()))
         .map_err(to_py)?;
     let d = PyDict::new(py);
     let (status, axis, time) = match run.status {
@@ -400,7 +399,6 @@ fn simulate<'py>(
     d.set_item("time", run.time.into_pyarray(py))?;
     d.set_item("reference_index", run.reference_index.into_pyarray(py))?;
     d.set_item("state_line", run.state_line.into_pyarray(py))?;
-    d.set_item("reference", rows(py, run.reference, na)?)?;
     d.set_item("position", rows(py, run.position, na)?)?;
     d.set_item("error", rows(py, run.error, na)?)?;
     d.set_item("filter_output", rows(py, run.filter_output, na)?)?;

@@ -257,7 +257,7 @@ class Machine:
             tolerance = v.positive("tolerance", tolerance)
         return Run.from_core(raw, machine=self, path=path, controller=controller, master=nominal,
                              slave_reference=nominal_pos, programmed_time=args.programmed_time,
-                             tolerance=tolerance)
+                             tolerance=tolerance, commanded_reference=args.reference)
 
     def core_arguments(self, path, controller):
         """What :meth:`run` hands to ``_core.simulate``: axis dicts, slave reference, velocity, config.
@@ -273,8 +273,9 @@ class Machine:
             pos, vel = np.ascontiguousarray(pos, float), np.ascontiguousarray(vel, float)
         programmed = (len(master) - 1) * self.master_period
         # By default a run may take 20x its programmed time (feed holds), but no longer than the core's
-        # budget of recorded values allows; a run that needs more ends as time_limit, not refused.
-        budget = (_core.MAX_RUN_VALUES // (6 * self.n_axes + 3) - 2) * self.slave_period
+        # budget of recorded values allows; a run that needs more ends as time_limit, not refused. The
+        # core records 5 columns per axis and 3 per row (axislab_core::machine::run_columns).
+        budget = (_core.MAX_RUN_VALUES // (5 * self.n_axes + 3) - 2) * self.slave_period
         max_time = self.max_time or min(20 * programmed + self.hold_timeout + self.settle_time + 1.0,
                                         max(budget, programmed + self.slave_period))
         config = {

@@ -14,7 +14,7 @@ import dataclasses
 
 from axislab.exceptions import InputError
 from axislab.results import Report
-from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, run_table, warning_lines
+from axislab.contour.run import RUN_COLUMNS, RUN_NOTE, measure_path_errors, run_table, warning_lines
 
 @dataclasses.dataclass(eq=False)
 class ContourReport(Report):
@@ -91,8 +91,8 @@ def contour_report(scenario, *, controllers=None, progress=None):
         if progress:
             progress(i, len(pairs), f"{p.name}: {s.name}")
         run = scenario.machine.run(p, s, tolerance=scenario.tolerance(p))
-        # Measure the path error now (it is cached), so that the progress shown is the work done.
-        run.path_error, run.path_error_master
+        # Measure the path errors now (they are cached), so that the progress shown is the work done.
+        measure_path_errors(run)
         runs.append(run)
     if progress:
         progress(len(pairs), len(pairs), "done")

@@ -33,7 +33,12 @@ class Run(Result):
         [s], shape ``(rows,)``.
     reference, position, error, filter_output, voltage, current : ndarray
         Shape ``(rows, n_axes)``: reference and actual position [BLU], following error [BLU], filter
-        output [D/A counts], command voltage [V] and current [A].
+        output [D/A counts], command voltage [V] and current [A]. ``reference`` is the slave reference
+        the core was given (:attr:`commanded_reference`) at each row's ``reference_index``, made when
+        first asked for (the core does not copy its own input into the run).
+    commanded_reference : ndarray
+        The slave reference the core ran, ``(samples, n_axes)`` [BLU]: :attr:`slave_reference` unless
+        a mismatch compensation or a prefilter changed the commands.
     state_line : ndarray
         1 while the line is high, 0 while a slave holds it low.
     core_status : str
@@ -65,7 +70,7 @@ class Run(Result):
     time: np.ndarray
     reference_index: np.ndarray
     state_line: np.ndarray
-    reference: np.ndarray
+    commanded_reference: np.ndarray
     position: np.ndarray
     error: np.ndarray
     filter_output: np.ndarray
@@ -93,11 +98,12 @@ class Run(Result):
 
     @classmethod
     def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time,
-                  tolerance=None):
-        """Wrap the dict that ``_core.simulate`` returns, ending it where the axes settled."""
+                  tolerance=None, commanded_reference=None):
+        """Wrap the dict that ``_core.simulate`` returns for the slave reference ``commanded_reference``
+        (default ``slave_reference``), ending it where the axes settled."""
         names = tuple(a.name for a in machine.axes)
         axis = raw["status_axis"]
-        series = {k: raw[k] for k in ("time", "reference_index", "state_line", "reference", "position", "error",
+        series = {k: raw[k] for k in ("time", "reference_index", "state_line", "position", "error",
                                       "filter_output", "voltage", "current")}
         from axislab.contour.feed_check import feed_warnings
 
@@ -107,8 +113,9 @@ class Run(Result):
             settle, end = settling(series["time"], series["error"], raw["traverse_time"], machine.settle_band,
                                    machine.slave_period)
             series = {k: v[:end] for k, v in series.items()}
+        commanded = slave_reference if commanded_reference is None else commanded_reference
         return cls(
-            **series, core_status=raw["status"], core_status_axis=None if axis is None else names[axis],
+            **series, commanded_reference=commanded, core_status=raw["status"], core_status_axis=None if axis is None else names[axis],
             core_status_time=raw["status_time"], traverse_time=raw["traverse_time"], hold_time=raw["hold_time"],
             axis_names=names, controller=controller, path=path, master=master, slave_reference=slave_reference,
             master_period=machine.master_period, slave_period=machine.slave_period,
@@ -117,6 +124,12 @@ class Run(Result):
             settle_time=settle, tolerance=tolerance, waited_to_settle=waited,
             blu_per_mm=_machine_blu_per_mm(machine), feed_warnings=feed_warnings(path, machine),
         )
+
+    @cached_property
+    def reference(self):
+        """Reference position [BLU] issued at each row, ``(rows, n_axes)``: the commanded slave
+        reference at ``reference_index``."""
+        return self.commanded_reference[self.reference_index]
 
     @property
     def status(self):
@@ -152,19 +165,21 @@ class Run(Result):
         overshoot of the final stop, which is the stop error and not path error."""
         n = len(self.time)
         ref = self.slave_reference
+        beyond = np.zeros(n, bool)
         if self.traverse_time is None or n == 0 or len(ref) < 2:
-            return np.zeros(n, bool)
+            return beyond
         end = ref[-1]
-        d = np.diff(ref, axis=0)
-        moving = np.flatnonzero(np.linalg.norm(d, axis=1) > 0)
-        if not len(moving):
-            return np.zeros(n, bool)
-        u = d[moving[-1]] / np.linalg.norm(d[moving[-1]])
-        rel = self.position - end
+        u = _last_direction(ref)
+        if u is None:
+            return beyond
+        # Only rows after the traverse can be past the end (time increases): measure those alone, so
+        # that a long run makes no temporary of its own size.
+        k = int(np.searchsorted(self.time, self.traverse_time, side="right"))
+        rel = self.position[k:] - end
         to_end = np.linalg.norm(rel, axis=1)
-        scale = 1e-9 * max(1.0, float(np.max(np.abs(ref))))
-        after = self.time > self.traverse_time
-        return after & (rel @ u > 0) & (np.abs(self.path_error - to_end) <= scale + 1e-9 * to_end)
+        scale = 1e-9 * max(1.0, float(max(np.max(ref), -np.min(ref))))
+        beyond[k:] = (rel @ u > 0) & (np.abs(self.path_error[k:] - to_end) <= scale + 1e-9 * to_end)
+        return beyond
 
     @property
     def worst_index(self):
@@ -291,7 +306,7 @@ class Run(Result):
     @property
     def peak_current(self):
         """Largest current magnitude on any axis [A]."""
-        return float(np.max(np.abs(self.current))) if self.current.size else 0.0
+        return float(max(np.max(self.current), -np.min(self.current))) if self.current.size else 0.0
 
     @property
     def saturated_time(self):
@@ -299,7 +314,11 @@ class Run(Result):
         if not self.current.size:
             return 0.0
         limits = np.asarray(self.current_limits) * (1 - 1e-9)
-        return float(np.count_nonzero(np.any(np.abs(self.current) >= limits, axis=1)) * self.slave_period)
+        # In blocks of rows, so that an hour's run makes no temporaries of its own size.
+        rows = 0
+        for k in range(0, len(self.current), _BLOCK):
+            rows += int(np.count_nonzero(np.any(np.abs(self.current[k:k + _BLOCK]) >= limits, axis=1)))
+        return float(rows * self.slave_period)
 
     @property
     def name(self):
@@ -491,6 +510,44 @@ def settling(time, error, traverse_time, band, period):
     if i + hold > len(time):
         return None, len(time)
     return float(time[i] - traverse_time), i + hold
+
+
+#: Rows per block where a measure over a whole run is taken in blocks (a few MB of temporaries).
+_BLOCK = 1 << 16
+
+
+def _last_direction(ref):
+    """Unit direction of the last segment of ``ref`` that moves, or None if none does; found from the
+    end in blocks (the reference stands still only over its last few samples, if at all)."""
+    stop = len(ref)
+    while stop > 1:
+        start = max(0, stop - _BLOCK - 1)
+        d = np.diff(ref[start:stop], axis=0)
+        moving = np.flatnonzero(np.linalg.norm(d, axis=1) > 0)
+        if len(moving):
+            last = d[moving[-1]]
+            return last / np.linalg.norm(last)
+        stop = start + 1
+    return None
+
+
+def measure_path_errors(run):
+    """Compute a run's two path errors (:attr:`Run.path_error`, against the slave reference, and
+    :attr:`Run.path_error_master`) at once, each on its own thread: the core releases the GIL, so on two
+    cores the pair takes the time of the longer. The numbers are those the properties compute one by one."""
+    todo = [name for name in ("path_error", "path_error_master") if name not in run.__dict__]
+    if len(todo) < 2 or len(run.position) < 4 * _BLOCK:
+        for name in todo:
+            getattr(run, name)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(2) as pool:
+        slave = pool.submit(_distance, run.position, run.slave_reference)
+        master = pool.submit(_distance, run.position, run.master)
+        # Stored where functools.cached_property keeps them, as the properties would.
+        run.__dict__["path_error"] = slave.result()
+        run.__dict__["path_error_master"] = master.result()
 
 
 def _distance(points, path):

@@ -170,6 +170,9 @@ pub struct DcServo {
     clamped: bool,
     /// State `[ω (rad/s), θ (BLU), I (A)]`.
     state: [f64; 3],
+    /// The bits of `(volts, h, ω, θ)` at which the last ideal RK2 step found Heun's rule at a fixed point
+    /// (see [`Self::step_ideal_rk2`]), if it did.
+    fixed_point: Option<[u64; 4]>,
 }
 
 impl DcServo {
@@ -195,7 +198,7 @@ impl DcServo {
             Some(c) => ((c - theta0).signum(), false),
             None => (0.0, false),
         };
-        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0] })
+        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0], fixed_point: None })
     }
 
     /// Angular velocity ω [rad/s].
@@ -242,12 +245,21 @@ impl DcServo {
         if self.disturbance.is_none() && self.p.amplifier_time_constant == 0.0 && !self.clamped && method == Method::Rk2 {
             self.step_ideal_rk2(volts, dt, substeps);
         } else {
+            self.fixed_point = None;
             self.step_general(volts, t, dt, substeps, method);
         }
     }
 
     /// The thesis's case, written out: ideal current amplifier, no disturbance, Heun's rule on `[ω, θ]`.
     /// The arithmetic is that of [`Self::step_general`] with the disturbance and current states removed.
+    ///
+    /// An axis left at rest decays towards ω = 0 through the subnormal numbers, where every operation costs
+    /// a microcode assist (about a hundred cycles), and settles on a subnormal ω that Heun's rule maps onto
+    /// itself (`ω + h ω' == ω` once `h ω'` is below half its last place), leaving θ unchanged: an idle axis
+    /// then cost ten times a moving one. The rule is a pure function of `(volts, h, ω, θ)`, so once a
+    /// substep returns its input bit for bit every later substep does too, and a later step from the same
+    /// bits with the same volts and `h` returns them unchanged: both are skipped, with bit-identical results.
+    /// (`fixed_point` only ever describes the step just taken, so the current kept is the one it computed.)
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
         let h = dt / substeps as f64;
@@ -255,8 +267,18 @@ impl DcServo {
         match self.clamp {
             // No clamp: the loop carries nothing but the state (fewer live registers, no spills).
             None => {
+                let key = [volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()];
+                if self.fixed_point == Some(key) {
+                    return; // the state, current included, is what this step would compute
+                }
+                self.fixed_point = None;
                 for _ in 0..substeps {
-                    (w, th) = self.heun(volts, h, w, th);
+                    let (w1, th1) = self.heun(volts, h, w, th);
+                    if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
+                        self.fixed_point = Some([volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()]);
+                        break;
+                    }
+                    (w, th) = (w1, th1);
                 }
             }
             Some(c) => {
