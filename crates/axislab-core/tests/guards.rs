@@ -113,10 +113,11 @@ fn substeps_and_orders_have_budgets() {
 #[test]
 fn oversized_loops_and_actuator_runs_are_refused() {
     let (mut p, mut c) = filter_loop(1.0);
-    let reference = vec![0.0; 10_000];
+    // 20 000 samples x 10 000 substeps + 2 x 20 000 values: just over the budget of 2e8.
+    let reference = vec![0.0; 20_000];
     let e = sampled::run(&mut p, &mut c, &reference, &loop_config(10_000)).unwrap_err();
     assert_eq!(e.key(), "reference");
-    assert!(e.value().ends_with("= 100020000 values"), "{}", e.value());
+    assert!(e.value().ends_with("= 200040000 values"), "{}", e.value());
     let cfg = ActuatorConfig { period: 2e-3, substeps: 10_000, speed_limit: 1e4 };
     let e = actuator::run(&HybridParams::example(), &pasch(), &cfg, &reference, &reference).unwrap_err();
     assert_eq!(e.key(), "reference");

@@ -308,7 +308,8 @@ fn interpolate<'py>(
         &format!("an even number of master periods from 2 to {}", interp::MAX_VELOCITY_AVERAGE),
     )?;
     let x = values1(&master);
-    let r = interp::interpolate(&x, steps, master_period.0, spline, average).map_err(to_py)?;
+    // Without the GIL, so that a machine's axes can be interpolated on threads at once.
+    let r = py.allow_threads(|| interp::interpolate(&x, steps, master_period.0, spline, average)).map_err(to_py)?;
     Ok((r.position.into_pyarray(py), r.velocity.into_pyarray(py)))
 }
 

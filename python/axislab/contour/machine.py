@@ -19,6 +19,10 @@ from axislab.exceptions import InputError
 #: The most slave periods in one master period (the thesis has 32).
 MAX_STEPS_PER_PERIOD = 100_000
 
+#: Slave samples from which a reference is interpolated on two threads (below, a thread costs more than
+#: it saves).
+_THREADED_SAMPLES = 1 << 18
+
 
 def slave_steps(master_period, slave_period):
     """Slave periods per master period, if Δt is a whole multiple of ΔT (Seethaler 1993, section 3.3)
@@ -178,13 +182,33 @@ class Machine:
     def reference(self, master, controller):
         """Slave reference ``(position, velocity)``, each ``(samples, n_axes)``, from the master samples."""
         m = self.steps_per_period
-        pos, vel = [], []
-        for i, ax in enumerate(self.axes):
-            p, w = _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, controller.spline,
-                                     ax.servo.max_acceleration, controller.velocity_average)
-            pos.append(p)
-            vel.append(w)
-        return np.column_stack(pos), np.column_stack(vel)
+
+        def one(i):
+            return _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, controller.spline,
+                                     self.axes[i].servo.max_acceleration, controller.velocity_average)
+
+        pos = vel = None
+        # Each axis's columns are written as they come, so that no more than two axes' own arrays exist
+        # beside the result (an hour's reference is 0.18 GB per array; stacking a list would double it).
+        # A long reference is interpolated two axes at a time: the core releases the GIL, and every axis is
+        # the same pure function of its own column, so the numbers are those of one axis after the other.
+        if self.n_axes > 1 and len(master) * m >= _THREADED_SAMPLES:
+            from concurrent.futures import ThreadPoolExecutor
+
+            pool = ThreadPoolExecutor(2)
+            results = pool.map(one, range(self.n_axes))
+        else:
+            pool, results = None, map(one, range(self.n_axes))
+        try:
+            for i, (p, w) in enumerate(results):
+                if pos is None:
+                    pos, vel = np.empty((len(p), self.n_axes)), np.empty((len(w), self.n_axes))
+                pos[:, i], vel[:, i] = p, w
+                del p, w
+        finally:
+            if pool is not None:
+                pool.shutdown()
+        return pos, vel
 
     def _axis_spec(self, ax, controller):
         s, f = ax.servo, ax.filter

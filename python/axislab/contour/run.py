@@ -174,12 +174,20 @@ class Run(Result):
             return beyond
         # Only rows after the traverse can be past the end (time increases): measure those alone, so
         # that a long run makes no temporary of its own size.
-        k = int(np.searchsorted(self.time, self.traverse_time, side="right"))
+        k = self._after_traverse
         rel = self.position[k:] - end
         to_end = np.linalg.norm(rel, axis=1)
         scale = 1e-9 * max(1.0, float(max(np.max(ref), -np.min(ref))))
         beyond[k:] = (rel @ u > 0) & (np.abs(self.path_error[k:] - to_end) <= scale + 1e-9 * to_end)
         return beyond
+
+    @cached_property
+    def _after_traverse(self):
+        """The first row after the traverse (every row before it is on the path); the row count if the
+        reference was never traversed."""
+        if self.traverse_time is None:
+            return len(self.time)
+        return int(np.searchsorted(self.time, self.traverse_time, side="right"))
 
     @property
     def worst_index(self):
@@ -220,8 +228,19 @@ class Run(Result):
         """Distance [BLU] of each actual position from the master polyline."""
         return _distance(self.position, self.master)
 
+    @cached_property
+    def _on_path_rows(self):
+        """Which rows count as path (not the final stop's overshoot), made once for every measure."""
+        return ~self._beyond_end
+
     def _on_path(self, e):
-        return e[~self._beyond_end]
+        return e[self._on_path_rows]
+
+    def _on_path_max(self, e):
+        """``max(self._on_path(e))``, 0 for no rows, without copying the rows before the traverse."""
+        k = self._after_traverse
+        parts = [np.max(x) for x in (e[:k], e[k:][self._on_path_rows[k:]]) if len(x)]
+        return float(np.max(parts)) if parts else 0.0
 
     def _um(self, reference, blu_error):
         """Distance [µm] of each actual position from ``reference``, or None without BLU per mm. With
@@ -249,7 +268,9 @@ class Run(Result):
     def _largest(self, e, on_path=True):
         if e is None:
             return None
-        e = self._on_path(e) if on_path else e[self._beyond_end]
+        if on_path:
+            return self._on_path_max(e)
+        e = e[self._beyond_end]
         return float(np.max(e)) if len(e) else 0.0
 
     def _rms(self, e):
@@ -262,8 +283,7 @@ class Run(Result):
     def max_path_error(self):
         """Largest distance from the slave reference path over the whole motion, the final stop's
         overshoot aside (:attr:`stop_error`) [BLU]."""
-        e = self._on_path(self.path_error)
-        return float(np.max(e)) if len(e) else 0.0
+        return self._on_path_max(self.path_error)
 
     @property
     def rms_path_error(self):
@@ -274,8 +294,7 @@ class Run(Result):
     @property
     def max_path_error_master(self):
         """Largest distance from the master polyline, the final overshoot aside [BLU]."""
-        e = self._on_path(self.path_error_master)
-        return float(np.max(e)) if len(e) else 0.0
+        return self._on_path_max(self.path_error_master)
 
     @property
     def rms_path_error_master(self):
@@ -317,7 +336,12 @@ class Run(Result):
         # In blocks of rows, so that an hour's run makes no temporaries of its own size.
         rows = 0
         for k in range(0, len(self.current), _BLOCK):
-            rows += int(np.count_nonzero(np.any(np.abs(self.current[k:k + _BLOCK]) >= limits, axis=1)))
+            at_limit = np.abs(self.current[k:k + _BLOCK]) >= limits
+            # Columns or-ed one by one: np.any along a row of 2 or 3 is several times slower.
+            any_axis = at_limit[:, 0].copy()
+            for j in range(1, at_limit.shape[1]):
+                any_axis |= at_limit[:, j]
+            rows += int(np.count_nonzero(any_axis))
         return float(rows * self.slave_period)
 
     @property

@@ -267,9 +267,12 @@ impl DcServo {
         match self.clamp {
             // No clamp: the loop carries nothing but the state (fewer live registers, no spills).
             None => {
-                let key = [volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()];
-                if self.fixed_point == Some(key) {
-                    return; // the state, current included, is what this step would compute
+                // Compared word by word with the registers (building the key as an array and comparing
+                // it whole stalls on store forwarding, a fifth of an idle axis's step).
+                if let Some([v0, h0, w0, th0]) = self.fixed_point {
+                    if v0 == volts.to_bits() && h0 == h.to_bits() && w0 == w.to_bits() && th0 == th.to_bits() {
+                        return; // the state, current included, is what this step would compute
+                    }
                 }
                 self.fixed_point = None;
                 for _ in 0..substeps {
@@ -400,6 +403,30 @@ mod tests {
         assert!((a.theta() - b.theta()).abs() < 1e-9 * b.theta().abs().max(1.0));
         assert!((a.omega() - b.omega()).abs() < 1e-9 * b.omega().abs().max(1.0));
         assert_eq!(a.current(), b.current());
+    }
+
+    #[test]
+    fn an_idle_axis_skips_only_steps_that_change_nothing() {
+        // Driven, then left at 0 V: ω decays through the subnormal numbers onto a fixed point of Heun's
+        // rule. Every step must give the bits that three plain Heun substeps give, and the shortcut must
+        // have been taken (a subnormal ω is reached, and held).
+        let mut s = DcServo::new(thesis(), -500.0, None, None, "z").unwrap();
+        let h = 5e-4 / 3.0;
+        let (mut w, mut th) = (s.omega(), s.theta());
+        for k in 0..40_000 {
+            let volts = if k < 40 { 0.3 } else { 0.0 };
+            s.step(volts, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+            for _ in 0..3 {
+                (w, th) = s.heun(volts, h, w, th);
+            }
+            assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (w.to_bits(), th.to_bits()), "step {k}");
+            assert_eq!(s.current().to_bits(), s.commanded_current(volts, w).to_bits(), "step {k}");
+        }
+        assert!(s.fixed_point.is_some());
+        assert!(w != 0.0 && w.abs() < f64::MIN_POSITIVE, "ω = {w:e} is not subnormal");
+        // A new command leaves the fixed point at once.
+        s.step(1.0, 20.0, 5e-4, 3, Method::Rk2);
+        assert!(s.fixed_point.is_none() && s.omega() > 1.0);
     }
 
     #[test]
