@@ -11,7 +11,9 @@ passes) at 100 000 blocks an hour, so that every program has the same density of
 peak resident memory (``ru_maxrss`` of the children). Aims (issue 12): the 1-hour program in at most
 15 s and 2 GiB, and simulated seconds per wall second within 20 % across the three. The 1-minute
 program's path error is also checked against the exhaustive search (every point against every segment)
-on every 20th row.
+on every 20th row. The fixed cost of a process (Python's start, the imports, the scenario's units) is
+measured on a 0.6 s program and the rates are also printed without it: it is what keeps the 1-minute
+program's rate below the others'.
 """
 
 import json
@@ -144,6 +146,16 @@ def agreement(scenario, stride=20):
     return worst, len(pos)
 
 
+def write_program(tmp, machine, mins):
+    """The program of ``mins`` minutes and its scenario in ``tmp``: (scenario path, blocks, feed)."""
+    text, blocks, feed = pocket(mins)
+    prog = tmp / f"pocket-{mins:g}min.ngc"
+    prog.write_text(text)
+    scen = tmp / f"pocket-{mins:g}min.toml"
+    scen.write_text(SCENARIO.format(minutes=mins, machine=machine, program=prog.name))
+    return scen, blocks, feed
+
+
 def main():
     quick = "--quick" in sys.argv[1:]
     minutes = (1, 10) if quick else (1, 10, 60)
@@ -151,12 +163,13 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         machine = machine_section()
+        # The fixed cost of a run: Python's start, the imports, the scenario's units, for a program of
+        # 0.6 s (17 blocks), best of three. Not part of the aims; it explains the rate of short programs.
+        start_scen = write_program(tmp, machine, 0.01)[0]
+        start = min(run_cli(start_scen)[0] for _ in range(3))
+        print(f"start-up (a 0.6 s program, best of 3): {start:.2f} s", flush=True)
         for mins in minutes:
-            text, blocks, feed = pocket(mins)
-            prog = tmp / f"pocket-{mins}min.ngc"
-            prog.write_text(text)
-            scen = tmp / f"pocket-{mins}min.toml"
-            scen.write_text(SCENARIO.format(minutes=mins, machine=machine, program=prog.name))
+            scen, blocks, feed = write_program(tmp, machine, mins)
             wall, rss, env = run_cli(scen)
             if isinstance(env, str):
                 print(f"{mins:>3} min program: {blocks} blocks at F{feed:.0f} mm/min: refused after {wall:.2f} s "
@@ -167,7 +180,8 @@ def main():
             rows.append((mins, blocks, feed, wall, rss, res, simulated))
             print(f"{mins:>3} min program: {blocks} blocks at F{feed:.0f} mm/min, programmed "
                   f"{res['programmed_time_s']:.1f} s, simulated {simulated:.1f} s ({res['steps']} steps), "
-                  f"status {res['status']}; wall {wall:.2f} s, {simulated / wall:.0f} simulated s per wall s, "
+                  f"status {res['status']}; wall {wall:.2f} s, {simulated / wall:.0f} simulated s per wall s "
+                  f"({simulated / max(wall - start, 1e-9):.0f} after the start-up), "
                   f"peak RSS {rss / 2**30:.2f} GiB, max path error {res['max_path_error_blu']:.2f} BLU",
                   flush=True)
             if mins == 1:
@@ -180,6 +194,9 @@ def main():
     spread = max(rates) / min(rates) - 1
     print(f"simulated s per wall s: {', '.join(f'{r:.0f}' for r in rates)}; spread {spread:.0%} "
           f"(aim <= 20 %: {'met' if spread <= 0.2 else 'NOT met'})")
+    net = [sim / max(wall - start, 1e-9) for *_, wall, _, _, sim in rows]
+    print(f"after the {start:.2f} s start-up: {', '.join(f'{r:.0f}' for r in net)}; spread "
+          f"{max(net) / min(net) - 1:.0%}")
     if not quick and rows[-1][0] == 60:
         mins, blocks, feed, wall, rss, res, sim = rows[-1]
         print(f"1-hour program: {wall:.1f} s (aim <= 15 s: {'met' if wall <= 15 else 'NOT met'}), "

@@ -19,7 +19,8 @@ MAX_SAMPLES: int
 """Most samples per output array of a profile, a shaped or an interpolated reference (10**8)."""
 
 MAX_RUN_VALUES: int
-"""Most recorded values (rows x columns, every series) of one simulated run (5 * 10**7)."""
+"""Most recorded values (rows x columns, every series) of one simulated run (2 * 10**8: an hour at
+0.5 ms on three axes, with room for holds; see axislab_core::budget)."""
 
 MAX_SUBSTEPS: int
 """Most plant or integration substeps per controller sample (10**5)."""
@@ -46,7 +47,8 @@ def interpolate(
     eq 3.9 or eqs A2.1-A2.19 for the position, eq 3.11 for the velocity). ``spline`` is
     ``"constant_acceleration"`` or ``"constant_jerk"`` (``max_acceleration`` [BLU/s^2] clamps the latter's
     velocity; inf for none); ``velocity_average`` is even, >= 2. The result has
-    ``(len(master) - 1) * steps + 1`` samples, at most :data:`MAX_SAMPLES`."""
+    ``(len(master) - 1) * steps + 1`` samples, at most :data:`MAX_SAMPLES`. Runs without the GIL (axes
+    can be interpolated on threads at once)."""
 
 def simulate(
     axes: Sequence[Mapping[str, Any]],
@@ -62,15 +64,17 @@ def simulate(
     | None = None,
 ) -> dict[str, Any]:
     """Run the N-axis master/slave machine (Seethaler 1993, chapter 3) over ``reference`` and
-    ``velocity``, both ``(samples, len(axes))``; returns arrays (time, reference, position, error,
-    filter_output, voltage, current, state_line, reference_index) and the status (``ok``,
-    ``feed_hold_timeout``, ``diverged``, ``time_limit``) with its axis and time.
+    ``velocity``, both ``(samples, len(axes))`` (read in place when C-contiguous, without the GIL);
+    returns arrays (time, position, error, filter_output, voltage, current, state_line,
+    reference_index) and the status (``ok``, ``feed_hold_timeout``, ``diverged``, ``time_limit``) with
+    its axis and time. The reference issued at row ``k`` is not copied into the result: it is
+    ``reference[reference_index[k]]``.
 
     ``coupling`` is ``(gains [Kp, Ki, Kd, FF1, FF2], normals (samples, axes), tangents (samples, axes) or
     None, curvature (samples,) or None)`` for cross-coupled control (section 2.6; tangents and curvature
     together give the variable-gain form). A run that could record more than :data:`MAX_RUN_VALUES`
     values (``min(max_time / slave_period + 1, what the reference can take)`` rows of
-    ``6 * axes + 3`` columns) is refused."""
+    ``5 * axes + 3`` columns) is refused."""
 
 def distance_to_polyline(
     points: npt.NDArray[np.float64], path: npt.NDArray[np.float64], exhaustive: bool = False
