@@ -12,6 +12,7 @@ from axislab.contour.axis import ServoAxis
 from axislab.contour.paths import LinePath
 from axislab.contour.run import Run
 from axislab.contour.controllers import Controller
+from axislab.contour.feed_check import feed_warnings
 from axislab.design.ubc_filter import UbcFilter
 from axislab.exceptions import InputError
 
@@ -19,8 +20,8 @@ from axislab.exceptions import InputError
 #: The most slave periods in one master period (the thesis has 32).
 MAX_STEPS_PER_PERIOD = 100_000
 
-#: Slave samples from which a reference is interpolated on two threads (below, a thread costs more than
-#: it saves).
+#: Slave samples from which a run is simulated on a thread beside the Python work that does not need it
+#: (below, the thread costs more than it saves).
 _THREADED_SAMPLES = 1 << 18
 
 
@@ -182,32 +183,17 @@ class Machine:
     def reference(self, master, controller):
         """Slave reference ``(position, velocity)``, each ``(samples, n_axes)``, from the master samples."""
         m = self.steps_per_period
-
-        def one(i):
-            return _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, controller.spline,
-                                     self.axes[i].servo.max_acceleration, controller.velocity_average)
-
         pos = vel = None
-        # Each axis's columns are written as they come, so that no more than two axes' own arrays exist
+        # Each axis's columns are written as they come, so that no more than one axis's own arrays exist
         # beside the result (an hour's reference is 0.18 GB per array; stacking a list would double it).
-        # A long reference is interpolated two axes at a time: the core releases the GIL, and every axis is
-        # the same pure function of its own column, so the numbers are those of one axis after the other.
-        if self.n_axes > 1 and len(master) * m >= _THREADED_SAMPLES:
-            from concurrent.futures import ThreadPoolExecutor
-
-            pool = ThreadPoolExecutor(2)
-            results = pool.map(one, range(self.n_axes))
-        else:
-            pool, results = None, map(one, range(self.n_axes))
-        try:
-            for i, (p, w) in enumerate(results):
-                if pos is None:
-                    pos, vel = np.empty((len(p), self.n_axes)), np.empty((len(w), self.n_axes))
-                pos[:, i], vel[:, i] = p, w
-                del p, w
-        finally:
-            if pool is not None:
-                pool.shutdown()
+        # (Two axes at a time on threads gained nothing: the time goes to faulting in fresh pages.)
+        for i, ax in enumerate(self.axes):
+            p, w = _core.interpolate(np.ascontiguousarray(master[:, i]), m, self.master_period, controller.spline,
+                                     ax.servo.max_acceleration, controller.velocity_average)
+            if pos is None:
+                pos, vel = np.empty((len(p), self.n_axes)), np.empty((len(w), self.n_axes))
+            pos[:, i], vel[:, i] = p, w
+            del p, w
         return pos, vel
 
     def _axis_spec(self, ax, controller):
@@ -275,13 +261,13 @@ class Machine:
                 coupling = (list(controller.cross_coupling), normals, tangents, list(curvature))
             else:
                 coupling = (list(controller.cross_coupling), normals, None, None)
-        # The core's refusals arrive typed (axislab._core.CoreInputError, an InputError) naming the key.
-        raw = _core.simulate(args.axes, args.reference, args.velocity, args.config, coupling)
         if tolerance is not None:
             tolerance = v.positive("tolerance", tolerance)
+        # The core's refusals arrive typed (axislab._core.CoreInputError, an InputError) naming the key.
+        raw, warnings = _simulate_beside(args, coupling, lambda: feed_warnings(path, self))
         return Run.from_core(raw, machine=self, path=path, controller=controller, master=nominal,
                              slave_reference=nominal_pos, programmed_time=args.programmed_time,
-                             tolerance=tolerance, commanded_reference=args.reference)
+                             tolerance=tolerance, commanded_reference=args.reference, feed_warnings=warnings)
 
     def core_arguments(self, path, controller):
         """What :meth:`run` hands to ``_core.simulate``: axis dicts, slave reference, velocity, config.
@@ -314,6 +300,27 @@ class Machine:
         }
         specs = [self._axis_spec(ax, controller) for ax in self.axes]
         return CoreArguments(specs, pos, vel, config, programmed)
+
+
+def _simulate_beside(args, coupling, work):
+    """``(_core.simulate(...), work())``: a long run is simulated on a thread (the core releases the GIL)
+    while ``work`` (Python, independent of the run) goes on here. The core's error, if any, is raised
+    first, as if the two had run one after the other."""
+    call = (args.axes, args.reference, args.velocity, args.config, coupling)
+    if len(args.reference) < _THREADED_SAMPLES:
+        return _core.simulate(*call), work()
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(1) as pool:
+        run = pool.submit(_core.simulate, *call)
+        try:
+            done, failed = work(), None
+        except Exception as e:                      # raised after the core's own error, if it has one
+            done, failed = None, e
+        raw = run.result()
+    if failed is not None:
+        raise failed
+    return raw, done
 
 
 def contour_frame(reference):

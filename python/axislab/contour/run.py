@@ -98,15 +98,18 @@ class Run(Result):
 
     @classmethod
     def from_core(cls, raw, *, machine, path, controller, master, slave_reference, programmed_time,
-                  tolerance=None, commanded_reference=None):
+                  tolerance=None, commanded_reference=None, feed_warnings=None):
         """Wrap the dict that ``_core.simulate`` returns for the slave reference ``commanded_reference``
-        (default ``slave_reference``), ending it where the axes settled."""
+        (default ``slave_reference``), ending it where the axes settled. ``feed_warnings`` are the
+        path's (:func:`axislab.contour.feed_check.feed_warnings`), found here when not given."""
         names = tuple(a.name for a in machine.axes)
         axis = raw["status_axis"]
         series = {k: raw[k] for k in ("time", "reference_index", "state_line", "position", "error",
                                       "filter_output", "voltage", "current")}
-        from axislab.contour.feed_check import feed_warnings
+        if feed_warnings is None:
+            from axislab.contour.feed_check import feed_warnings as find
 
+            feed_warnings = find(path, machine)
         settle = None
         waited = machine.settle_time > 0
         if raw["status"] == "ok" and raw["traverse_time"] is not None and waited:
@@ -122,7 +125,7 @@ class Run(Result):
             programmed_time=programmed_time,
             current_limits=tuple(a.servo.current_limit for a in machine.axes),
             settle_time=settle, tolerance=tolerance, waited_to_settle=waited,
-            blu_per_mm=_machine_blu_per_mm(machine), feed_warnings=feed_warnings(path, machine),
+            blu_per_mm=_machine_blu_per_mm(machine), feed_warnings=tuple(feed_warnings),
         )
 
     @cached_property
