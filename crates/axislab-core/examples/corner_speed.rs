@@ -1,11 +1,12 @@
 //! Steps per second of the 2-axis corner run (simple servo), timed in Rust alone:
-//! `cargo run --release -p axislab-core --example corner_speed`.
+//! `cargo run --release -p axislab-core --example corner_speed`. The run is timed as Python calls it:
+//! `simulate_rows` over the reference rows, laid out once beforehand.
 
 use axislab_core::axis::{THESIS_AXIS, THESIS_DAC, THESIS_ENCODER};
 use axislab_core::feed_hold::{Allowance, Criterion};
 use axislab_core::integrate::Method;
 use axislab_core::interp::{interpolate, PositionSpline};
-use axislab_core::machine::{simulate, AxisConfig, MachineConfig};
+use axislab_core::machine::{simulate, simulate_rows, AxisConfig, MachineConfig, References};
 use std::time::Instant;
 
 fn main() {
@@ -42,11 +43,19 @@ fn main() {
         max_time: 100.0,
         divergence_limit: 1e9,
     };
+    // The (samples, axes) rows a numpy array hands the binding.
+    let n = refs[0].position.len();
+    let rows = |f: fn(&axislab_core::interp::SlaveReference) -> &Vec<f64>| -> Vec<f64> {
+        (0..n).flat_map(|k| refs.iter().map(move |r| f(r)[k])).collect()
+    };
+    let (position, velocity) = (rows(|r| &r.position), rows(|r| &r.velocity));
+    let view = References { n_axes: 2, position: &position, velocity: &velocity };
+    assert_eq!(simulate_rows(&axes, view, &cfg, None).unwrap(), simulate(&axes, &refs, &cfg).unwrap());
     let mut best = f64::INFINITY;
     let mut steps = 0;
     for _ in 0..200 {
         let t = Instant::now();
-        let run = simulate(&axes, &refs, &cfg).unwrap();
+        let run = simulate_rows(&axes, view, &cfg, None).unwrap();
         best = best.min(t.elapsed().as_secs_f64());
         steps = run.len();
     }

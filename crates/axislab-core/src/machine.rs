@@ -295,12 +295,13 @@ fn validate_rows(axes: &[AxisConfig], refs: &References<'_>, cfg: &MachineConfig
 /// borrows them.
 fn interleave(refs: &[SlaveReference]) -> (Vec<f64>, Vec<f64>) {
     let (na, n) = (refs.len(), refs.first().map_or(0, |r| r.position.len()));
-    let mut position = Vec::with_capacity(n * na);
-    let mut velocity = Vec::with_capacity(n * na);
-    for k in 0..n {
-        for r in refs {
-            position.push(r.position[k]);
-            velocity.push(r.velocity[k]);
+    let (mut position, mut velocity) = (vec![0.0; n * na], vec![0.0; n * na]);
+    for (i, r) in refs.iter().enumerate() {
+        for (row, &x) in position.chunks_exact_mut(na).zip(&r.position) {
+            row[i] = x;
+        }
+        for (row, &v) in velocity.chunks_exact_mut(na).zip(&r.velocity) {
+            row[i] = v;
         }
     }
     (position, velocity)
@@ -369,9 +370,10 @@ pub fn simulate_coupled(
     cfg: &MachineConfig,
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
-    validate(axes, refs, cfg)?;
+    let n_ref = validate(axes, refs, cfg)?;
     let (position, velocity) = interleave(refs);
-    simulate_rows(axes, References { n_axes: axes.len(), position: &position, velocity: &velocity }, cfg, coupling)
+    let refs = References { n_axes: axes.len(), position: &position, velocity: &velocity };
+    run_checked(axes, refs, n_ref, cfg, coupling)
 }
 
 /// [`simulate_coupled`] over references borrowed as rows (a `(samples, axes)` array, not copied): the
@@ -383,6 +385,17 @@ pub fn simulate_rows(
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
     let n_ref = validate_rows(axes, &refs, cfg)?;
+    run_checked(axes, refs, n_ref, cfg, coupling)
+}
+
+/// The run of [`simulate_rows`] once the settings, the axes and the `n_ref` reference rows are checked.
+fn run_checked(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    n_ref: usize,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
     let na = axes.len();
     let dt = cfg.slave_period;
     let (mut plants, mut filters) = slaves(axes, &refs, cfg)?;

@@ -257,8 +257,9 @@ impl DcServo {
     /// a microcode assist (about a hundred cycles), and settles on a subnormal ω that Heun's rule maps onto
     /// itself (`ω + h ω' == ω` once `h ω'` is below half its last place), leaving θ unchanged: an idle axis
     /// then cost ten times a moving one. The rule is a pure function of `(volts, h, ω, θ)`, so once a
-    /// substep returns its input bit for bit every later substep does too, and a later step from the same
-    /// bits with the same volts and `h` returns them unchanged: both are skipped, with bit-identical results.
+    /// step's first substep returns its input bit for bit every later substep does too, and a later step
+    /// from the same bits with the same volts and `h` returns them unchanged: both are skipped, with
+    /// bit-identical results.
     /// (`fixed_point` only ever describes the step just taken, so the current kept is the one it computed.)
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
@@ -275,13 +276,18 @@ impl DcServo {
                     }
                 }
                 self.fixed_point = None;
-                for _ in 0..substeps {
+                // Only the first substep is compared (a step that reaches the fixed point part-way is
+                // caught by the next one's first substep), so a moving axis pays one comparison a step.
+                if substeps > 0 {
                     let (w1, th1) = self.heun(volts, h, w, th);
                     if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
                         self.fixed_point = Some([volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()]);
-                        break;
+                    } else {
+                        (w, th) = (w1, th1);
+                        for _ in 1..substeps {
+                            (w, th) = self.heun(volts, h, w, th);
+                        }
                     }
-                    (w, th) = (w1, th1);
                 }
             }
             Some(c) => {
