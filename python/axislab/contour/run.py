@@ -118,7 +118,8 @@ class Run(Result):
             series = {k: v[:end] for k, v in series.items()}
         commanded = slave_reference if commanded_reference is None else commanded_reference
         return cls(
-            **series, commanded_reference=commanded, core_status=raw["status"], core_status_axis=None if axis is None else names[axis],
+            **series, commanded_reference=commanded, core_status=raw["status"],
+            core_status_axis=None if axis is None else names[axis],
             core_status_time=raw["status_time"], traverse_time=raw["traverse_time"], hold_time=raw["hold_time"],
             axis_names=names, controller=controller, path=path, master=master, slave_reference=slave_reference,
             master_period=machine.master_period, slave_period=machine.slave_period,
