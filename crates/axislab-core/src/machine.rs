@@ -9,11 +9,14 @@
 use crate::axis::{Dac, DcServo, DcServoParams, Disturbance, Encoder};
 use crate::control::{LeadLag, Pid, PidGains};
 use crate::budget;
-use crate::ensure;
-use crate::error::{invalid, non_negative, positive, Result};
+use crate::error::{invalid, Result};
 use crate::feed_hold::{Allowance, Criterion};
 use crate::integrate::Method;
 use crate::interp::SlaveReference;
+
+mod references;
+pub use references::References;
+use references::{interleave, validate, validate_rows};
 
 /// Everything one slave axis needs.
 #[derive(Debug, Clone)]
@@ -124,8 +127,10 @@ pub enum Status {
 
 /// The time series of a run, one row per slave period, axes interleaved (`row * n_axes + axis`).
 ///
-/// Row `k` is the instant `t = k ΔT`: the reference issued then, the position measured then, the error,
-/// the filter output and the voltage applied over the following period, and the current at that instant.
+/// Row `k` is the instant `t = k ΔT`: the reference sample issued then (`reference_index`), the position
+/// measured then, the error, the filter output and the voltage applied over the following period, and the
+/// current at that instant. The reference position itself is not recorded: it is the caller's own input
+/// at `reference_index` (every axis's sample `reference_index[k]`), and a copy would be an eighth of the run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
     /// Number of axes.
@@ -136,8 +141,6 @@ pub struct Run {
     pub reference_index: Vec<u32>,
     /// State line per row: 1 high (references advance), 0 low.
     pub state_line: Vec<u8>,
-    /// Reference position [BLU].
-    pub reference: Vec<f64>,
     /// Actual (continuous) position [BLU].
     pub position: Vec<f64>,
     /// Following error: reference minus measured position [BLU].
@@ -164,7 +167,6 @@ impl Run {
             time: Vec::with_capacity(rows),
             reference_index: Vec::with_capacity(rows),
             state_line: Vec::with_capacity(rows),
-            reference: Vec::with_capacity(rows * n_axes),
             position: Vec::with_capacity(rows * n_axes),
             error: Vec::with_capacity(rows * n_axes),
             filter_output: Vec::with_capacity(rows * n_axes),
@@ -186,50 +188,10 @@ impl Run {
     }
 }
 
-/// Check the settings, the axes and their references; returns the number of reference samples.
-fn validate(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<usize> {
-    positive("slave period", cfg.slave_period)?;
-    budget::check_substeps("integration substeps", cfg.substeps)?;
-    positive("hold timeout", cfg.hold_timeout)?;
-    non_negative("settle time", cfg.settle_time)?;
-    positive("max time", cfg.max_time)?;
-    positive("divergence limit", cfg.divergence_limit)?;
-    if axes.is_empty() {
-        return Err(invalid("axes", 0, "at least one axis"));
-    }
-    if refs.len() != axes.len() {
-        return Err(invalid("references", refs.len(), format!("one per axis ({})", axes.len())));
-    }
-    let n = refs[0].position.len();
-    ensure!(n >= 1, "reference", "0 samples", "at least one reference sample");
-    ensure!(n <= u32::MAX as usize, "reference", format!("{n} samples"), format!("at most {} samples", u32::MAX));
-    for (i, (a, r)) in axes.iter().zip(refs).enumerate() {
-        if r.position.len() != n || r.velocity.len() != n {
-            return Err(invalid(
-                format!("{} reference length", a.name),
-                format!("{} positions and {} velocities", r.position.len(), r.velocity.len()),
-                format!("{n} of each, the same for every axis"),
-            ));
-        }
-        for (name, values) in [("reference", &r.position), ("velocity", &r.velocity)] {
-            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-                return Err(invalid(format!("{name}[{k}, {i}]"), values[k], format!("a finite number ({} sample {k})", a.name)));
-            }
-        }
-        non_negative(&format!("{} allowance phase lag", a.name), a.allowance.phase_lag)?;
-        non_negative(&format!("{} delta_static", a.name), a.allowance.delta_static)?;
-        crate::error::finite(&format!("{} feedforward lag", a.name), a.feedforward_lag)?;
-        positive(&format!("{} dac gain", a.name), a.dac.gain)?;
-        positive(&format!("{} dac max counts", a.name), a.dac.max_counts)?;
-        non_negative(&format!("{} encoder resolution", a.name), a.encoder.resolution)?;
-    }
-    Ok(n)
-}
-
-/// Recorded columns of a run with `n_axes` axes: time, reference index and state line, and six series
-/// per axis (reference, position, error, filter output, voltage, current).
+/// Recorded columns of a run with `n_axes` axes: time, reference index and state line, and five series
+/// per axis (position, error, filter output, voltage, current).
 pub fn run_columns(n_axes: usize) -> usize {
-    6 * n_axes + 3
+    5 * n_axes + 3
 }
 
 /// The most rows a run can record, as `f64` so that any input gives a number: the smaller of
@@ -290,9 +252,34 @@ pub fn simulate_coupled(
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
     let n_ref = validate(axes, refs, cfg)?;
+    let (position, velocity) = interleave(refs);
+    let refs = References { n_axes: axes.len(), position: &position, velocity: &velocity };
+    run_checked(axes, refs, n_ref, cfg, coupling)
+}
+
+/// [`simulate_coupled`] over references borrowed as rows (a `(samples, axes)` array, not copied): the
+/// same run, bit for bit. The references are checked as [`simulate`] checks them.
+pub fn simulate_rows(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
+    let n_ref = validate_rows(axes, &refs, cfg)?;
+    run_checked(axes, refs, n_ref, cfg, coupling)
+}
+
+/// The run of [`simulate_rows`] once the settings, the axes and the `n_ref` reference rows are checked.
+fn run_checked(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    n_ref: usize,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
     let na = axes.len();
     let dt = cfg.slave_period;
-    let (mut plants, mut filters) = slaves(axes, refs, cfg)?;
+    let (mut plants, mut filters) = slaves(axes, &refs, cfg)?;
     let mut ccc = match coupling {
         Some(c) => {
             validate_coupling(c, n_ref, na)?;
@@ -328,7 +315,7 @@ pub fn simulate_coupled(
         for i in 0..na {
             measured[i] = axes[i].encoder.measure(plants[i].theta());
         }
-        let holder = line_holder(axes, refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
+        let holder = line_holder(axes, &refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
         let line_high = holder.is_none();
         if finished_at.is_none() {
             if line_high {
@@ -352,7 +339,7 @@ pub fn simulate_coupled(
             if k >= f.saturating_add(settle_steps) {
                 // Record the final instant (a divergence found there sets the status itself), then stop.
                 let now = Instant { idx, t, line_high, at_rest: true };
-                let _ = record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
+                let _ = record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
                 break;
             }
         }
@@ -361,7 +348,7 @@ pub fn simulate_coupled(
             break;
         }
         let now = Instant { idx, t, line_high, at_rest: finished_at.is_some() };
-        if record_row(&mut run, axes, refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
+        if record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
             break;
         }
         k += 1;
@@ -372,11 +359,11 @@ pub fn simulate_coupled(
 
 /// Each slave's plant and control law (the lead-lag filter of eq 3.3, or a PID), at rest on its first
 /// reference sample.
-fn slaves(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> Result<(Vec<DcServo>, Vec<Law>)> {
+fn slaves(axes: &[AxisConfig], refs: &References<'_>, cfg: &MachineConfig) -> Result<(Vec<DcServo>, Vec<Law>)> {
     let mut plants = Vec::with_capacity(axes.len());
     let mut filters = Vec::with_capacity(axes.len());
-    for (a, r) in axes.iter().zip(refs) {
-        plants.push(DcServo::new(a.plant, r.position[0], a.disturbance.clone(), a.clamp, &a.name)?);
+    for (a, &start) in axes.iter().zip(&refs.position[..axes.len()]) {
+        plants.push(DcServo::new(a.plant, start, a.disturbance.clone(), a.clamp, &a.name)?);
         filters.push(match a.pid {
             Some(g) => Law::Pid(Pid::new(g, cfg.slave_period, a.dac.max_counts, &a.name)?),
             None => {
@@ -393,20 +380,22 @@ fn slaves(axes: &[AxisConfig], refs: &[SlaveReference], cfg: &MachineConfig) -> 
 /// velocity; once the reference is traversed (`at_rest`) it stands still and its velocity is zero.
 fn line_holder(
     axes: &[AxisConfig],
-    refs: &[SlaveReference],
+    refs: &References<'_>,
     cfg: &MachineConfig,
     measured: &[f64],
     sign_v: &mut [f64],
     idx: usize,
     at_rest: bool,
 ) -> Option<usize> {
+    let na = axes.len();
+    let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     let mut holder = None;
-    for i in 0..axes.len() {
-        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
+    for i in 0..na {
+        let v = if at_rest { 0.0 } else { velocity[i] };
         if v != 0.0 {
             sign_v[i] = v.signum();
         }
-        let e = refs[i].position[idx] - measured[i] + axes[i].feedforward_lag * v;
+        let e = position[i] - measured[i] + axes[i].feedforward_lag * v;
         if holder.is_none() && cfg.criterion.holds(e, v, sign_v[i], &axes[i].allowance) {
             holder = Some(i);
         }
@@ -431,7 +420,7 @@ struct Instant {
 fn record_row(
     run: &mut Run,
     axes: &[AxisConfig],
-    refs: &[SlaveReference],
+    refs: &References<'_>,
     plants: &mut [DcServo],
     filters: &mut [Law],
     ccc: &mut Option<(Pid, &CrossCoupling)>,
@@ -442,12 +431,13 @@ fn record_row(
 ) -> std::result::Result<(), ()> {
     let Instant { idx, t, line_high, at_rest } = now;
     let na = axes.len();
-    let base = run.reference.len();
+    let base = run.position.len();
+    let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     // The contour error and its PID's correction, shared out along the coupling coefficients.
     let correction = match ccc {
         Some((pid, c)) => {
             let row = &c.coefficients[idx * na..(idx + 1) * na];
-            let err = |i: usize| refs[i].position[idx] - measured[i];
+            let err = |i: usize| position[i] - measured[i];
             let mut eps: f64 = (0..na).map(|i| row[i] * err(i)).sum();
             if !c.tangents.is_empty() {
                 let t = &c.tangents[idx * na..(idx + 1) * na];
@@ -459,9 +449,8 @@ fn record_row(
         None => None,
     };
     for i in 0..na {
-        let r = refs[i].position[idx];
-        let e = r - measured[i];
-        let v = if at_rest { 0.0 } else { refs[i].velocity[idx] };
+        let e = position[i] - measured[i];
+        let v = if at_rest { 0.0 } else { velocity[i] };
         let e_loop = e + axes[i].feedforward_lag * v;
         let mut o = filters[i].step(e_loop, v);
         if let Some((u, row)) = correction {
@@ -476,7 +465,6 @@ fn record_row(
         let runaway = o.abs() > 1e6 * axes[i].dac.max_counts;
         if !finite || runaway || e.abs() > cfg.divergence_limit {
             // Drop this row's partial values so that no non-finite number reaches the output.
-            run.reference.truncate(base);
             run.position.truncate(base);
             run.error.truncate(base);
             run.filter_output.truncate(base);
@@ -486,7 +474,6 @@ fn record_row(
             run.status = Status::Diverged { axis: i, time };
             return Err(());
         }
-        run.reference.push(r);
         run.position.push(theta);
         run.error.push(e);
         run.filter_output.push(o);

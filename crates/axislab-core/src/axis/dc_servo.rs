@@ -170,6 +170,9 @@ pub struct DcServo {
     clamped: bool,
     /// State `[ω (rad/s), θ (BLU), I (A)]`.
     state: [f64; 3],
+    /// The bits of `(volts, h, ω, θ)` at which the last ideal RK2 step found Heun's rule at a fixed point
+    /// (see [`Self::step_ideal_rk2`]), if it did.
+    fixed_point: Option<[u64; 4]>,
 }
 
 impl DcServo {
@@ -195,7 +198,7 @@ impl DcServo {
             Some(c) => ((c - theta0).signum(), false),
             None => (0.0, false),
         };
-        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0] })
+        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0], fixed_point: None })
     }
 
     /// Angular velocity ω [rad/s].
@@ -242,12 +245,22 @@ impl DcServo {
         if self.disturbance.is_none() && self.p.amplifier_time_constant == 0.0 && !self.clamped && method == Method::Rk2 {
             self.step_ideal_rk2(volts, dt, substeps);
         } else {
+            self.fixed_point = None;
             self.step_general(volts, t, dt, substeps, method);
         }
     }
 
     /// The thesis's case, written out: ideal current amplifier, no disturbance, Heun's rule on `[ω, θ]`.
     /// The arithmetic is that of [`Self::step_general`] with the disturbance and current states removed.
+    ///
+    /// An axis left at rest decays towards ω = 0 through the subnormal numbers, where every operation costs
+    /// a microcode assist (about a hundred cycles), and settles on a subnormal ω that Heun's rule maps onto
+    /// itself (`ω + h ω' == ω` once `h ω'` is below half its last place), leaving θ unchanged: an idle axis
+    /// then cost ten times a moving one. The rule is a pure function of `(volts, h, ω, θ)`, so once a
+    /// step's first substep returns its input bit for bit every later substep does too, and a later step
+    /// from the same bits with the same volts and `h` returns them unchanged: both are skipped, with
+    /// bit-identical results.
+    /// (`fixed_point` only ever describes the step just taken, so the current kept is the one it computed.)
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
         let h = dt / substeps as f64;
@@ -255,8 +268,26 @@ impl DcServo {
         match self.clamp {
             // No clamp: the loop carries nothing but the state (fewer live registers, no spills).
             None => {
-                for _ in 0..substeps {
-                    (w, th) = self.heun(volts, h, w, th);
+                // Compared word by word with the registers (building the key as an array and comparing
+                // it whole stalls on store forwarding, a fifth of an idle axis's step).
+                if let Some([v0, h0, w0, th0]) = self.fixed_point {
+                    if v0 == volts.to_bits() && h0 == h.to_bits() && w0 == w.to_bits() && th0 == th.to_bits() {
+                        return; // the state, current included, is what this step would compute
+                    }
+                }
+                self.fixed_point = None;
+                // Only the first substep is compared (a step that reaches the fixed point part-way is
+                // caught by the next one's first substep), so a moving axis pays one comparison a step.
+                if substeps > 0 {
+                    let (w1, th1) = self.heun(volts, h, w, th);
+                    if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
+                        self.fixed_point = Some([volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()]);
+                    } else {
+                        (w, th) = (w1, th1);
+                        for _ in 1..substeps {
+                            (w, th) = self.heun(volts, h, w, th);
+                        }
+                    }
                 }
             }
             Some(c) => {
@@ -378,6 +409,30 @@ mod tests {
         assert!((a.theta() - b.theta()).abs() < 1e-9 * b.theta().abs().max(1.0));
         assert!((a.omega() - b.omega()).abs() < 1e-9 * b.omega().abs().max(1.0));
         assert_eq!(a.current(), b.current());
+    }
+
+    #[test]
+    fn an_idle_axis_skips_only_steps_that_change_nothing() {
+        // Driven, then left at 0 V: ω decays through the subnormal numbers onto a fixed point of Heun's
+        // rule. Every step must give the bits that three plain Heun substeps give, and the shortcut must
+        // have been taken (a subnormal ω is reached, and held).
+        let mut s = DcServo::new(thesis(), -500.0, None, None, "z").unwrap();
+        let h = 5e-4 / 3.0;
+        let (mut w, mut th) = (s.omega(), s.theta());
+        for k in 0..40_000 {
+            let volts = if k < 40 { 0.3 } else { 0.0 };
+            s.step(volts, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+            for _ in 0..3 {
+                (w, th) = s.heun(volts, h, w, th);
+            }
+            assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (w.to_bits(), th.to_bits()), "step {k}");
+            assert_eq!(s.current().to_bits(), s.commanded_current(volts, w).to_bits(), "step {k}");
+        }
+        assert!(s.fixed_point.is_some());
+        assert!(w != 0.0 && w.abs() < f64::MIN_POSITIVE, "ω = {w:e} is not subnormal");
+        // A new command leaves the fixed point at once.
+        s.step(1.0, 20.0, 5e-4, 3, Method::Rk2);
+        assert!(s.fixed_point.is_none() && s.omega() > 1.0);
     }
 
     #[test]
