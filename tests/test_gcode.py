@@ -254,7 +254,7 @@ def test_rapids_and_leading_rapids():
     assert d[s.lines[1:] == 3].size > np.sum(fast.lines[1:] == 3)
     assert S(text, leading_rapids="sample").positions[0, 0] == 0
     assert S("G0 X5\nG0 Y5").positions.tolist() == [[5000, 5000]]   # nothing but positioning
-    with pytest.raises(GcodeError, match=r"<program>:1:1: G0 = rapid without a feed: expected rapid_feed="):
+    with pytest.raises(GcodeError, match=r"<program>:1:1: G0 = rapid without a feed: expected a rapid_feed or max_feed"):
         S("G0 X5\nG0 Y5", leading_rapids="sample")
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from axislab.contour.gcode import PLANES
 
 #: The most warnings a run's ``to_dict()`` lists one by one; the rest are counted.
-MAX_LISTED = 100
+MAX_LISTED = 1000
 _SAME = 1e-9            # mm: a move shorter than this stands still
 
 
@@ -52,6 +52,9 @@ class FeedWarning:
         acceleration.
     blu_per_mm : float
         The axis's BLU per mm, to state both in mm.
+    programmed : float or None
+        The feed the program asked for [mm/min] where the path runs the block at another (``max_feed``
+        clamped it, or the move is shorter than one master period's feed step); None where it is ``feed``.
 
     Examples
     --------
@@ -67,15 +70,19 @@ class FeedWarning:
     asked: float
     limit: float
     blu_per_mm: float
+    programmed: float | None = None
 
     def __str__(self):
         k = self.blu_per_mm
+        feed = f"F{self.feed:.6g}" if self.programmed is None else f"F{self.programmed:.6g} (run at {self.feed:.6g})"
+        if self.code in ("G4", "M0", "M1", "M60") and not self.feed:
+            feed = "(a stop)"
         if self.kind == "speed":
-            return (f"line {self.line}: {self.code} F{self.feed:.6g} needs {self.asked / k * 60:.6g} mm/min of axis "
+            return (f"line {self.line}: {self.code} {feed} needs {self.asked / k * 60:.6g} mm/min of axis "
                     f"{self.axis}, beyond its top speed of {self.limit / k * 60:.6g} mm/min")
         where = {"arc acceleration": "on the arc", "corner acceleration": "where its velocity takes over from the last move's (within one master period)",
                  "stop acceleration": "to stop at its end (within one master period)"}[self.kind]
-        return (f"line {self.line}: {self.code} F{self.feed:.6g} needs {self.asked / k:.6g} mm/s² of axis "
+        return (f"line {self.line}: {self.code} {feed} needs {self.asked / k:.6g} mm/s² of axis "
                 f"{self.axis} {where}, beyond the {self.limit / k:.6g} mm/s² its current limit gives")
 
     def to_dict(self):
@@ -169,7 +176,8 @@ def feed_warnings(path, machine):
     if program is None or not hasattr(path, "axes"):
         return ()
     _, moves, override, rapid = _plan(program, path.axes, path.rapid_feed, path.feed_override,
-                                      path.leading_rapids, getattr(path, "ignore_axes", ()))
+                                      path.leading_rapids, getattr(path, "ignore_axes", ()),
+                                      getattr(path, "max_feed", None))
     n = len(path.axes)
     k = np.broadcast_to(np.asarray(path.blu_per_mm, float), (n,))
     cols = ["xyz".index(a) for a in path.axes]
@@ -183,11 +191,16 @@ def feed_warnings(path, machine):
         slowed = {line: used for line, _, used in cache[float(dt)].slowed}
     if not moves:
         return ()
-    feed = np.array([0.0 if m.kind == "dwell" else (rapid if m.rapid else m.feed * override) for m in moves])
+    asked_feed = np.array([0.0 if m.kind == "dwell" else (rapid if m.rapid else m.feed * override) for m in moves])
+    feed = asked_feed.copy()
     if getattr(path, "max_feed", None) is not None:
         np.minimum(feed, path.max_feed, out=feed)        # the feed the path runs at (clamped_moves counts them)
     if slowed:
         feed = np.array([min(f, slowed.get(m.line, f)) if m.kind == "arc" else f for f, m in zip(feed, moves)])
+    # A move shorter than one feed step is covered in one master period, at its length per period: a
+    # 25 nm move at F5000 asks nothing like F5000's velocity change of the axes.
+    length = np.array([m.length for m in moves])
+    feed = np.minimum(feed, length * 60.0 / dt)
     T0, T1, peak_speed, peak_normal, plane, radius = _geometry(moves)
     v = feed[:, None] / 60.0 * k                                   # BLU/s per unit of tangent, (N, n)
     start, end = T0[:, cols] * v, T1[:, cols] * v
@@ -210,20 +223,19 @@ def feed_warnings(path, machine):
     for i, _, j, kind, asked, limit in found:
         m = moves[i]
         code = (getattr(m, "stop", None) or "G4") if m.kind == "dwell" else m.code
-        out.append(FeedWarning(m.line, code, names[j], kind, float(feed[i]), asked, limit, float(k[j])))
+        programmed = None if m.kind == "dwell" or asked_feed[i] == feed[i] else float(asked_feed[i])
+        out.append(FeedWarning(m.line, code, names[j], kind, float(feed[i]), asked, limit, float(k[j]), programmed))
     return tuple(out)
 
 
 def listed(warnings):
-    """The warnings as text for a run's ``to_dict()``: at most :data:`MAX_LISTED`, then a count of the rest.
+    """The warnings as text for a run's ``to_dict()``: the first :data:`MAX_LISTED` (``warning_count``
+    says how many there are in all).
 
     Examples
     --------
     >>> w = FeedWarning(3, "G1", "x", "speed", 9000.0, 150000.0, 133333.3, 1000.0)
-    >>> listed([w] * 102)[-1]
-    '... and 2 more'
+    >>> len(listed([w] * (MAX_LISTED + 2))) == MAX_LISTED
+    True
     """
-    text = [str(w) for w in warnings[:MAX_LISTED]]
-    if len(warnings) > MAX_LISTED:
-        text.append(f"... and {len(warnings) - MAX_LISTED} more")
-    return text
+    return [str(w) for w in warnings[:MAX_LISTED]]

@@ -74,6 +74,9 @@ def parse(text, *, source="<program>", tools=None, block_delete=False, notes=())
     """
     if not isinstance(text, str):
         raise InputError("program", text, "G-code text (a str)")
+    if not isinstance(block_delete, bool):
+        raise InputError("block_delete", block_delete, "True or False")
+    source = str(source)
     table = None if tools is None else _tools(tools)
     # The interpreter makes no garbage the cycle collector has to find, but a long program makes a few
     # objects per line (a move, its end point, the line's words), and the collector's passes over them
@@ -178,7 +181,10 @@ def read(path, *, tools=None, block_delete=False):
     """
     from axislab.textfile import read_text
 
-    name = os.fsdecode(os.fspath(path))
+    try:
+        name = os.fsdecode(os.fspath(path))
+    except TypeError:
+        raise InputError("program file", path, "a file name (str or path)") from None
     notes = []
     text = read_text(name, "G-code file", key="program file", fallback="latin-1", notes=notes)
     return parse(text, source=name, tools=tools, block_delete=block_delete, notes=notes)

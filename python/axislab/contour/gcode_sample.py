@@ -51,6 +51,8 @@ class GcodeSamples:
         Arcs traversed slower than programmed to keep the chord tolerance [mm/min].
     length : float
         Programmed length of the sampled moves [mm].
+    slowed_time : float
+        Time [s] the arcs in ``slowed`` take beyond their programmed feed.
     """
 
     positions: np.ndarray
@@ -60,6 +62,7 @@ class GcodeSamples:
     max_sagitta: float
     slowed: tuple
     length: float
+    slowed_time: float = 0.0
 
 
 def _axes(axes):
@@ -159,7 +162,7 @@ def _choice(key, value, choices):
     return value
 
 
-def _plan(program, axes, rapid_feed, feed_override, leading_rapids, ignore_axes=()):
+def _plan(program, axes, rapid_feed, feed_override, leading_rapids, ignore_axes=(), max_feed=None):
     """Start point, the moves to sample, and the rapid feed [mm/min]; checks what needs no period.
 
     A move in an axis neither in ``axes`` nor in ``ignore_axes`` is an error; the ignored axes are
@@ -194,6 +197,8 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids, ignore_axes=
     feeds = [m.feed * override for m in moves if not m.rapid and m.kind != "dwell"]
     if rapid_feed is not None:
         rapid = v.positive("rapid_feed", rapid_feed)
+    elif max_feed is not None:
+        rapid = v.positive("max_feed", max_feed)      # a controller's rapids run at its top speed
     elif feeds:
         rapid = max(feeds)
     else:
@@ -201,7 +206,8 @@ def _plan(program, axes, rapid_feed, feed_override, leading_rapids, ignore_axes=
         first = next((m for m in moves if m.rapid), None)
         if first is not None:
             raise GcodeError(program.source, first.line, first.column, "G0", "rapid without a feed",
-                             "rapid_feed= [mm/min], or a G1 G2 or G3 move with an F word to take it from")
+                             "a rapid_feed or max_feed [mm/min], or a G1 G2 or G3 move with an F word to take "
+                             "it from")
     return start, moves, override, rapid
 
 
@@ -306,7 +312,8 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     chord_tolerance : float
         Largest sagitta of a master segment on an arc [mm].
     rapid_feed : float or None
-        Feed of G0 moves [mm/min]; default the fastest feed of the program's G1/G2/G3 moves.
+        Feed of G0 moves [mm/min]; default ``max_feed`` if given, else the fastest feed of the program's
+        G1/G2/G3 moves.
     axes : sequence of {"x", "y", "z"}
         Program axes, in the machine's axis order. A move in any other axis is an error, unless the axis
         is in ``ignore_axes``.
@@ -371,7 +378,7 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     _choice("chord_policy", chord_policy, CHORD_POLICIES)
     _choice("steps", steps, STEPS)
     start, moves, override, rapid = _plan(program, names, rapid_feed, feed_override, leading_rapids,
-                                          _ignored(ignore_axes, names))
+                                          _ignored(ignore_axes, names), max_feed)
     kind, s0, e0, feed, arcs, centre, plane, sweep, seconds = _table(moves, rapid, override)
     if max_feed is not None:
         np.minimum(feed, v.positive("max_feed", max_feed), out=feed)
@@ -379,7 +386,7 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         q = length / (feed / 60.0 * dt)          # feed steps in each move
     q[kind == _DWELL] = 0.0
-    slowed, sag_max = [], 0.0
+    slowed, sag_max, slowed_time = [], 0.0, 0.0
     if len(arcs):
         r = np.maximum(r0, r1)
         with np.errstate(invalid="ignore"):
@@ -399,6 +406,7 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
                                  f"at this radius, or chord_policy='slow' or 'keep'")
             q[i] = tu / lim
             slowed = [(moves[j].line, fj, uj) for j, fj, uj in zip(i.tolist(), f.tolist(), used.tolist())]
+            slowed_time = float(np.sum(length[i] * 60.0 * (1.0 / used - 1.0 / f)))
             for j, k_ in enumerate(i[:WARNED_ARCS].tolist()):
                 m = moves[k_]
                 warnings.warn(GcodeWarning(
@@ -456,7 +464,7 @@ def sample(program, *, master_period, blu_per_mm, chord_tolerance=0.001, rapid_f
     lines[0] = moves[0].line if moves else 0
     lines[1:] = np.array([m.line for m in moves], dtype=int)[move] if moves else []
     return GcodeSamples(positions, np.arange(total + 1) * dt, lines, names, sag_max, tuple(slowed),
-                        float(sum(length.tolist())))
+                        float(sum(length.tolist())), slowed_time)
 
 
 @dataclass(frozen=True)
@@ -519,12 +527,12 @@ class GcodePath:
         _choice("path.steps", self.steps, STEPS)
         # Everything that does not need the master period is checked now, before any run.
         moves = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids,
-                      self.ignore_axes)[1]
+                      self.ignore_axes, self.max_feed)[1]
         dropped, affected = ignored_motion(moves, self.ignore_axes)
         if self.max_feed is not None:
             object.__setattr__(self, "max_feed", v.positive("path.max_feed", self.max_feed))
             rapid = _plan(self.program, self.axes, self.rapid_feed, self.feed_override, self.leading_rapids,
-                          self.ignore_axes)[3]
+                          self.ignore_axes, self.max_feed)[3]
             object.__setattr__(self, "clamped_moves", clamped_moves(moves, self.max_feed, rapid_feed=rapid,
                                                                     feed_override=self.feed_override))
         object.__setattr__(self, "ignored_motion_mm", dropped)
@@ -532,8 +540,11 @@ class GcodePath:
         used = {"xyz".index(a) for a in self.axes}
         if not any(m.kind != "dwell" and m.length > 0 and _moved(m) & used for m in moves):
             # A program that moves no axis would run as an empty path and report "ok".
+            hint = ""
+            if self.leading_rapids == "position" and any(m.rapid for m in self.program.moves):
+                hint = '; leading_rapids = "sample" runs the rapids it opens with'
             raise InputError("program", self.program.source, f"a program that moves the {'/'.join(self.axes)} "
-                             "axes (it has no move of non-zero length beyond its opening rapids)")
+                             f"axes (it has no move of non-zero length beyond its opening rapids{hint})")
 
 
     @classmethod

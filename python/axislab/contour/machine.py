@@ -277,6 +277,23 @@ class Machine:
         if not isinstance(controller, Controller):
             raise InputError("controller", controller, "a Controller")
         master = self.master_samples(path, controller)
+        # A run records every slave period of at least the programmed time: refuse one beyond the core's
+        # budget now, before its reference is interpolated (gigabytes, for a path that cannot run).
+        rows = (len(master) - 1) * self.steps_per_period + 1
+        columns = 5 * self.n_axes + 3
+        if rows * columns > _core.MAX_RUN_VALUES:
+            hours = (len(master) - 1) * self.master_period / 3600
+            where = ""
+            if hasattr(path, "samples") and hasattr(path, "program"):
+                # A part program: name its longest block, which is where a feed too low usually is.
+                lines, counts = np.unique(path.samples(self.master_period).lines, return_counts=True)
+                k = int(np.argmax(counts))
+                where = f"; its longest block is line {int(lines[k])}, {int(counts[k]):,} master samples"
+            raise InputError(f"path {getattr(path, 'name', '')!r}".strip(), f"{len(master):,} master samples",
+                             f"a path the machine can run in at most {_core.MAX_RUN_VALUES:,} recorded values: "
+                             f"{hours:.3g} h of master samples are {rows:,} slave periods of {columns} values "
+                             f"(at most {_core.MAX_RUN_VALUES // columns:,}); a shorter path, a longer "
+                             f"slave_period or fewer axes{where}")
         pos, vel = self.reference(master, controller)
         if controller.prefilter is not None:
             pos, vel = controller.prefilter.apply(pos, vel, self)

@@ -324,7 +324,8 @@ class Run(Result):
     def eta(self):
         """Performance factor ``η = path speed / max path error`` [1/s] (eq 4.9), against the slave path."""
         e = self.max_path_error
-        return self.path_speed / e if e > 0 else float("inf")
+        # An error below a billionth of a BLU is rounding (a path that is followed exactly), not an error.
+        return self.path_speed / e if e > 1e-9 else float("inf")
 
     @property
     def peak_current(self):
@@ -409,6 +410,10 @@ class Run(Result):
             d["ignored_motion_mm"] = getattr(self.path, "ignored_motion_mm", 0.0)
             d["ignored_moves"] = getattr(self.path, "ignored_moves", 0)
             d["clamped_moves"] = getattr(self.path, "clamped_moves", 0)
+            if hasattr(self.path, "samples"):
+                samples = self.path.samples(self.master_period)
+                d["slowed_arcs"] = len(samples.slowed)          # slowed for the chord tolerance
+                d["slowed_time_s"] = samples.slowed_time
             # The interpreter's G64 P (Program.path_tolerance, mm), beside the error achieved.
             if hasattr(program, "path_tolerance"):
                 tol = program.path_tolerance
@@ -507,7 +512,10 @@ def warning_lines(runs, most=5):
         lines.append(f"warning: {r.path.name}: {len(w)} block(s) ask more than the axes can give:")
         lines += [f"  {x}" for x in w[:most]]
         if len(w) > most:
-            lines.append(f"  ... and {len(w) - most} more (all in --json: warnings)")
+            from axislab.contour.feed_check import MAX_LISTED
+
+            shown = "all" if len(w) <= MAX_LISTED else f"the first {MAX_LISTED}"
+            lines.append(f"  ... and {len(w) - most} more ({shown} in --json: warnings)")
     return lines
 
 
@@ -557,8 +565,8 @@ def program_lines(runs, most=5):
                          f"motion over {dropped} moves")
         clamped = getattr(r.path, "clamped_moves", 0)
         if clamped:
-            lines.append(f"note: {r.path.name}: {clamped} moves ask more than max_feed = {r.path.max_feed:g} mm/min "
-                         "and run at it")
+            lines.append(f"note: {r.path.name}: {clamped} move{'s' if clamped != 1 else ''} ask more than max_feed = "
+                         f"{r.path.max_feed:g} mm/min and run at it")
         if s["program_words"]:
             words = ", ".join(f"{w} x{n}" for w, n in s["program_words"].items())
             lines.append(f"note: {r.path.name}: words that move no axis, accepted: {words}")
@@ -570,6 +578,18 @@ def program_lines(runs, most=5):
         if len(s["program_messages"]) > most:
             lines.append(f"  ... and {len(s['program_messages']) - most} more (all in --json: program_messages)")
         lines += [f"note: {r.path.name}: {n}" for n in s["program_notes"]]
+        samples = r.path.samples(r.master_period) if hasattr(r.path, "samples") else None
+        if samples is not None and samples.slowed:
+            lines.append(f"note: {r.path.name}: {len(samples.slowed)} arc{'s' if len(samples.slowed) != 1 else ''} "
+                         f"slowed to keep chord_tolerance = {r.path.chord_tolerance:g} mm, "
+                         f"{samples.slowed_time:.3g} s beyond the programmed feed")
+    for r in runs:
+        tol = getattr(getattr(r.path, "program", None), "path_tolerance", None)
+        if tol and r.tolerance is None and getattr(r, "blu_per_mm", None):
+            err = r.to_dict().get("max_path_error_um")
+            if err is not None and err > 1000 * tol:
+                lines.append(f"note: {r.name}: max error {err:.4g} µm is beyond the program's G64 P "
+                             f"{1000 * tol:.4g} µm (tolerance = \"program\" holds the run to it)")
     return lines
 
 

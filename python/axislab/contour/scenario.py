@@ -477,7 +477,18 @@ def _path(t, axes, master_period, base=".", program_axes=(), ignore_axes=()):
     kind = t.string("kind", choices=("corner", "line", "circle", "samples", "gcode"))
     name = t.string("name", kind if kind != "gcode" else os.path.splitext(os.path.basename(str(t.raw("file", "gcode"))))[0])
     if kind == "gcode":
-        p = _gcode_path(t, axes, name, base, program_axes, ignore_axes)
+        from axislab.contour.gcode import GcodeError
+
+        try:
+            p = _gcode_path(t, axes, name, base, program_axes, ignore_axes)
+        except InputError as e:
+            if isinstance(e, (GcodeError, ScenarioError)):
+                raise                      # a program's file:line:column, or a key already named
+            # The path's own checks name their argument (feed_override, path.chord_tolerance, program
+            # file): name the scenario key instead, with the value as the file wrote it.
+            key = {"program file": "file", "program": "file"}.get(e.key, e.key.split(".", 1)[-1])
+            value = list(e.value) if isinstance(e.value, tuple) else e.value
+            raise ScenarioError(t.key(key), value, e.expected) from None
         t.done()
         if p.n_axes != len(axes):
             raise ScenarioError(t.key("axes"), p.n_axes, f"a program in {len(axes)} axes, as many as [[axis]] tables")
@@ -538,7 +549,11 @@ def _controller(t):
         opts["name"] = t.string("name")
     from_program = t.raw("delta_static", None) == "program"
     if t.has("delta_static") and not from_program:
-        opts["delta_static"] = t.quantity("delta_static", "BLU", non_negative=True)
+        try:
+            opts["delta_static"] = t.quantity("delta_static", "BLU", non_negative=True)
+        except ScenarioError as e:
+            raise ScenarioError(e.key, e.value, 'a quantity in BLU >= 0 such as "10 BLU", or "program" (each G-code '
+                                "path's G64 P)") from None
     if t.has("allowance"):
         opts["allowance"] = t.number("allowance")
     if t.has("velocity_average"):
@@ -599,7 +614,11 @@ def parse(data, where="scenario", base="."):
     paths, tolerances = [], {}
     for t in _list_of_tables(doc, "path"):
         from_program = t.raw("tolerance", None) == "program"
-        tol = None if from_program else t.quantity("tolerance", "BLU", None, positive=True)
+        try:
+            tol = None if from_program else t.quantity("tolerance", "BLU", None, positive=True)
+        except ScenarioError as e:
+            raise ScenarioError(e.key, e.value, 'a quantity in BLU such as "20 BLU", or "program" (the G64 P of a '
+                                'G-code path)') from None
         key = t.key("tolerance")
         p = _path(t, axes, master_period, base, program_axes, machine_ignore)
         if from_program:

@@ -338,7 +338,8 @@ def _tool_length(it, g, w):
             if h == 0 or not it.tool_table_given:
                 # Without a tool table every tool has zero offsets, as in rs274 run without one.
                 if h and not it.tool_table_given:
-                    note = "no tool table: tool offsets taken as 0 (G43/G43.2 H or M6 T with tools=None)"
+                    note = ("no tool table: tool offsets taken as 0 (a G43/G43.2 H or an M6 with no tool table: give a "
+                            "scenario's tool_table or tools, or parse(..., tools=...))")
                     if note not in it.notes:
                         it.notes.append(note)
                 entry = {}
@@ -527,6 +528,7 @@ def _motion(it, motion, motion_word, w, axes, modal0):
 def _arc(it, motion, w, axes, index, word):
     b_ = it.block
     m = arc_move(it, motion, w, axes, index, word, b_.line, b_.column(index), b_.number)
+    it.room(1, index, word)
     it.moves.append(m)
     it.pos = m.end
 

@@ -53,7 +53,7 @@ REFUSED_M = {70: "saving the modal state M70", 71: "invalidating the saved modal
 
 #: Letters LinuxCNC reads as words, and what axislab does with the ones it refuses.
 REFUSED_LETTERS = {"a": "the A axis", "b": "the B axis", "c": "the C axis", "u": "the U axis",
-                   "v": "the V axis", "w": "the W axis", "e": "the E word (G70 G76 M66-M68)"}
+                   "v": "the V axis", "w": "the W axis", "e": "the E word (G70 G76 M66-M68; G-code numbers have no exponent: 1e5 is 1 and the E word)"}
 KNOWN_LETTERS = frozenset("dfghijklmnpqrstxyz$@^")
 
 

@@ -56,6 +56,18 @@ class Control:
                 self.partner[top[2]] = ip
                 self.partner[ip] = ("do-while", top[2])
                 return
+            if kw == "sub":
+                outer = next((e for e in reversed(stack) if e[1] == "sub"), None)
+                if outer is not None:
+                    # LinuxCNC refuses a definition inside another once it passes the outer one.
+                    self.bad.setdefault(outer[2], (f"o{_label(name)} sub on line {ip + 1} inside o{_label(outer[0])} "
+                                                   "sub (a nested definition)",
+                                                   "each o<name> sub ... endsub at the top level of the program"))
+                elif name in self.subs or any(e[0] == name and e[1] == "sub" for e in stack):
+                    first = self.subs[name][0] + 1 if name in self.subs else None
+                    self.bad.setdefault(ip, (f"o{_label(name)} sub defined again"
+                                             + (f" (first on line {first})" if first else ""),
+                                             "one definition of each subroutine"))
             stack.append((name, kw, ip, []))
             return
         opener = {"endsub": "sub", "elseif": "if", "else": "if", "endif": "if", "endwhile": "while",

@@ -125,6 +125,9 @@ def run_cycle(it, code, w, index, word, refuse):
     def feed(pa, pb, level):
         it.emit_line(point(pa, pb, level), False, index, word)
 
+    # At most 5 moves a hole, and a peck cycle's moves per peck: refused before any is made.
+    per_hole = 5 + (3 * math.ceil(max(r - cc, 0.0) / q_word) if code in ("G73", "G83") else 0)
+    it.room(repeats * per_hole, w["l"][1] if "l" in w else index, w["l"][2] if "l" in w else word)
     current_cc = cur[n]
     if old_cc < r:
         traverse(cur[a], cur[b], r)

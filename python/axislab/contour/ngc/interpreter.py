@@ -21,7 +21,7 @@ from axislab.contour.ngc.lexer import LineError, read_block
 from axislab.contour.ngc.moves import GcodeError, GcodeMove, new_move
 from axislab.contour.ngc.parameters import Parameters
 from axislab.contour.ngc.plain import read_plain, run_plain
-from axislab.contour.ngc.state import BLOCK_BUDGET, Frame, Refusal
+from axislab.contour.ngc.state import BLOCK_BUDGET, MOVE_BUDGET, Frame, Refusal
 from axislab.units import MM_PER_INCH
 
 class Interpreter:
@@ -128,12 +128,20 @@ class Interpreter:
         return self.GcodeError(self.source, b.line if b else 1, column, word, problem, expected)
 
     # ------------------------------------------------------------------------------------- the moves
+    def room(self, moves, index, word):
+        """Refuse (at ``index``, ``word``) a block that would take the program past :data:`MOVE_BUDGET` moves."""
+        if len(self.moves) + moves > MOVE_BUDGET:
+            raise Refusal(index, word, f"{len(self.moves) + moves:,} moves (this block would command {moves:,})",
+                          f"a program of at most {MOVE_BUDGET:,} moves")
+
     def emit_line(self, end, rapid, index, word):
         """Append a straight move from the current position to machine position ``end`` [mm]."""
         start = self.pos
         end = tuple(end)
         length = math.dist(start, end)
         if length > 0:
+            if len(self.moves) >= MOVE_BUDGET:
+                self.room(1, index, word)
             feed = None if rapid else self.feed_for(length, index, word)
             b = self.block
             self.moves.append(new_move("line", start, end, feed, rapid, b.line, b.column(index), b.number, None,
@@ -141,6 +149,8 @@ class Interpreter:
         self.pos = end
 
     def emit_dwell(self, seconds, stop, index):
+        if len(self.moves) >= MOVE_BUDGET:
+            self.room(1, index, stop)
         p = self.pos
         b = self.block
         self.moves.append(new_move("dwell", p, p, None, False, b.line, b.column(index), b.number, None, "G17", None,

@@ -78,6 +78,11 @@ class Block:
         return (cols[-1] + 1) if cols else 1
 
 
+#: Deepest nesting of [ ] in an expression: the reader recurses once a level, and a program has no use
+#: for more.
+MAX_NESTING = 100
+
+
 class LineError(Exception):
     """A syntax error at a column of a line (the interpreter adds the source)."""
 
@@ -150,6 +155,13 @@ def read_block(raw, ln):
     if sig[0] == "/":
         b.delete = True
         i = 1
+    if "[" in sig:
+        depth = deepest = 0
+        for k, c in enumerate(sig):
+            depth += (c == "[") - (c == "]")
+            if depth > MAX_NESTING:
+                raise LineError(b.column(k), "[", f"brackets nested more than {MAX_NESTING} deep",
+                                f"an expression of at most {MAX_NESTING} nested [ ]")
     try:
         _read_words(b, sig, i)
     except SyntaxProblem as e:

@@ -41,7 +41,8 @@ class GcodeError(InputError):
     def __init__(self, source, line, column, word, problem, expected):
         self.source, self.line, self.column, self.word, self.problem = source, line, column, word, problem
         where = f"{source}:{line}:{column}"
-        super().__init__(where, word, expected, message=f"{where}: {word} = {problem}: expected {expected}")
+        shown = word if str(word).isprintable() else repr(str(word))[1:-1]   # an ESC or NUL shown escaped
+        super().__init__(where, word, expected, message=f"{where}: {shown} = {problem}: expected {expected}")
 
 
 # Slots: a long program holds hundreds of thousands of moves (161 bytes each instead of 217 with a dict).
@@ -246,5 +247,6 @@ class Program:
     @property
     def path_tolerance(self):
         """The largest G64 P path tolerance in effect during a feed move [mm], or None if there was none."""
-        t = [m.tolerance for m in self.moves if m.feed is not None and m.tolerance is not None]
+        # G64 P0 asks for no tolerance (blend as fast as the machine can), as LinuxCNC reads it.
+        t = [m.tolerance for m in self.moves if m.feed is not None and m.tolerance]
         return max(t) if t else None

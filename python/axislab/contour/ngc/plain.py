@@ -18,7 +18,7 @@ from math import copysign as _copysign
 
 from axislab.contour.ngc.block import arc_move
 from axislab.contour.ngc.moves import new_move
-from axislab.contour.ngc.state import Refusal
+from axislab.contour.ngc.state import MOVE_BUDGET, Refusal
 
 # Possessive quantifiers (*+ ?+ ++): nothing after a run of blanks or digits can start with one, so
 # backtracking into them is never needed, and the engine is told not to try (a fifth faster).
@@ -78,8 +78,8 @@ def run_plain(it, words, line):
     Returns False, having changed nothing the general path would not set to the same value, when the
     general path must execute the line instead.
     """
-    if it.feed_mode != "G94":
-        return False
+    if it.feed_mode != "G94" or len(it.moves) >= MOVE_BUDGET:
+        return False            # (at the move budget the general path refuses the line)
     number, motion, column, x, y, z, i, j, k, r, f = words
     offsets = i is not None or j is not None or k is not None or r is not None
     if motion is None:

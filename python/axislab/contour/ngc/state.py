@@ -17,6 +17,10 @@ SPIRAL_RELATIVE_TOLERANCE = 0.001
 RADIUS_TOLERANCE = {False: 0.00005 * MM_PER_INCH, True: 0.00005}
 #: Executed blocks after which a program is taken to loop for ever.
 BLOCK_BUDGET = 10_000_000
+#: The most moves a program may command (about 300 bytes each): 2 million moves take at least 2 million
+#: master periods, 9 hours at 16 ms, beyond any run's budget; a loop or a canned cycle's L or peck count
+#: that would command more is refused at its block, before the moves are made.
+MOVE_BUDGET = 2_000_000
 MAX_CALL_DEPTH = 50
 SAME = 1e-9
 AXES = "xyz"
