@@ -11,6 +11,7 @@ differing motion with its lines on both sides. ``python tools/linuxcnc_tally.py`
 """
 
 import importlib.util
+import os
 import pathlib
 import sys
 
@@ -208,3 +209,22 @@ def test_refusals_are_tallied_by_feature():
     t = lo.tally(vs)
     assert "| agree | 1 |" in t and "| refused | 3 |" in t and "| `M3` | 2 |" in t and "| **total** | 5 |" in t
     assert "1 of 3 refusals name no unsupported feature" in t and "Unknown m code used: … | 1 |" in t
+
+
+@needs_rs274
+def test_the_real_program_table_runs_a_shipped_program_end_to_end():
+    # tools/gcode_programs.py (docs/gcode.md, "Real programs end to end") on one of LinuxCNC's programs:
+    # arcspiral.ngc turns gently, so its error stays within micrometres on the 3-axis machine in mm.
+    import subprocess
+    import sys
+
+    prog = "/usr/share/linuxcnc/ncfiles/arcspiral.ngc"
+    if not os.path.exists(prog):
+        pytest.skip(f"{prog} is not installed")
+    p = subprocess.run([sys.executable, str(ROOT / "tools" / "gcode_programs.py"), prog], capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    row = [r for r in p.stdout.splitlines() if "arcspiral" in r]
+    assert len(row) == 1
+    cells = [c.strip() for c in row[0].strip("|").split("|")]
+    assert cells[6] == "ok" and 0 < float(cells[5]) < 50 and float(cells[3]) > 100   # µm; programmed s
