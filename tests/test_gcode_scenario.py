@@ -250,3 +250,14 @@ def test_delta_static_program_needs_a_g64_p_on_every_path(tmp_path):
     d["controller"] = [{"kind": "velocity_spline", "delta_static": "program"}]
     with pytest.raises(ScenarioError, match=r"controller\[0\]\.delta_static = 'program': .*sets no G64 P"):
         read(d, tmp_path)
+
+
+def test_timeseries_in_mm_and_um_on_a_machine_in_mm(tmp_path):
+    # 1000 BLU/mm: a position of P BLU is P/1000 mm, an error of E BLU is E µm.
+    name = program(tmp_path, "G21 G1 X5 F600\nY5\nM2\n")
+    sc = read(doc({"kind": "gcode", "file": name}, axes=("x", "y")), tmp_path)
+    run = sc.machine.run(sc.paths[0], sc.controllers[0])
+    cols = run.timeseries()
+    assert cols["x_position_mm"] == pytest.approx(run.position[:, 0] / 1000)
+    assert cols["y_error_um"] == pytest.approx(run.error[:, 1])
+    assert cols["path_error_um"] == pytest.approx(run.path_error)

@@ -456,13 +456,20 @@ class Run(Result):
     def timeseries(self):
         """Columns ``time_s``, ``reference_index``, ``state_line``, ``path_error_blu`` and per axis
         ``AXIS_reference_blu``, ``AXIS_position_blu``, ``AXIS_error_blu``, ``AXIS_filter_output_counts``,
-        ``AXIS_voltage_v``, ``AXIS_current_a``; one row per slave period."""
+        ``AXIS_voltage_v``, ``AXIS_current_a``; one row per slave period. On a machine whose axes say what
+        a BLU is (``blu_per_mm``), also ``path_error_um`` and per axis ``AXIS_position_mm`` and
+        ``AXIS_error_um``."""
         cols = {"time_s": self.time, "reference_index": self.reference_index, "state_line": self.state_line,
                 "path_error_blu": self.path_error}
+        if self.blu_per_mm:
+            cols["path_error_um"] = self.path_error_um
         for k, a in enumerate(self.axis_names):
             for key, unit in (("reference", "blu"), ("position", "blu"), ("error", "blu"),
                               ("filter_output", "counts"), ("voltage", "v"), ("current", "a")):
                 cols[f"{a}_{key}_{unit}"] = getattr(self, key)[:, k]
+            if self.blu_per_mm:
+                cols[f"{a}_position_mm"] = self.position[:, k] / self.blu_per_mm[k]
+                cols[f"{a}_error_um"] = self.error[:, k] * (1000.0 / self.blu_per_mm[k])
         return cols
 
 
