@@ -654,11 +654,12 @@ def discretize(system, period, method, *, prewarp=None, label="system"):
 
     Examples
     --------
-    Tustin maps Oei's lead zero s = -1/0.1402 at T = 10 ms to β of eq 4.2:
+    Tustin maps s = -1/0.1402, the pole of Oei's lead (eq 3.3 prints its time constant in the zero), at
+    T = 10 ms to β of eq 4.2:
 
     >>> import control
-    >>> d = discretize(control.tf([0.1402, 1.0], [1.0]), 1e-2, "tustin")
-    >>> print(f"{float(d.zeros[0]):.10f}")
+    >>> d = discretize(control.tf([1.0], [0.1402, 1.0]), 1e-2, "tustin")
+    >>> print(f"{float(d.poles[0]):.10f}")
     0.9311294766
     >>> discretize(control.tf([1.0], [1.0, 2.0]), 0.1, "forward").discrete.den[0][0].tolist()
     [1.0, -0.8]
