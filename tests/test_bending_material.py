@@ -138,3 +138,17 @@ def test_the_fitted_material_predicts_table_5_1():
     # An independent check: fitted to Table 5.5's 45° bends only, the material predicts the springback
     # of Table 5.1's 90° bends, which the protractor read at 65.80° on average (65.25-66.33).
     assert PB.unloaded_angle(90.0) == pytest.approx(65.80, abs=1.0)
+
+
+def test_no_strip_springs_back_with_a_slope_near_table_5_2s_below_90_degrees():
+    # docs/bending.md: Table 5.2's local slope of 2.1 fits no elastic-plastic strip. The steepest slope
+    # d(unloaded)/d(commanded) below 90° over yield angles and hardenings is 1.60 (yield 50°, h = 0, near
+    # 90°), which an earlier version of the page gave as 1.35: the scan must find it, and nothing near 2.1.
+    steepest = 0.0
+    for y in range(2, 90, 2):
+        for h in (0.0, 0.05, 0.2, 0.5, 0.9):
+            m = Material("scan", float(y), h)
+            for c in [float(x) for x in range(y + 1, 90)] + [89.9]:
+                steepest = max(steepest, m.springback_slope(c))
+    assert 1.55 < steepest < 1.65 < 2.1
+    assert Material("scan", 50.0, 0.0).springback_slope(89.9) > 1.35     # the page's old bound is broken
