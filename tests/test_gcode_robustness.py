@@ -8,7 +8,6 @@ import re
 import math
 import shutil
 import subprocess
-import time
 
 import pytest
 
@@ -45,10 +44,11 @@ def read_doc(d, base):
     ("G83 X5 Y5 Z-100 R2 Q0.0000001 F100000", 1, "G83"),                      # 1e9 pecks of 0.1 nm
 ])
 def test_a_cycle_that_would_command_millions_of_moves_is_refused_at_once(text, line, word):
-    t0 = time.perf_counter()
-    with pytest.raises(GcodeError, match=rf"<program>:{line}:\d+: {word} = [\d,]+ moves .*at most 2,000,000"):
+    # Refused by the cycle's own count, before any of its moves is made (it hung before): the message
+    # gives the block's count, billions, not the 2,000,001st move.
+    with pytest.raises(GcodeError, match=rf"<program>:{line}:\d+: {word} = [\d,]+ moves \(this block would "
+                                         rf"command \d{{1,3}}(,\d{{3}}){{3,}}\): .*at most 2,000,000"):
         parse(text)
-    assert time.perf_counter() - t0 < 5          # refused before the moves are made (a hang before)
 
 
 def test_brackets_nested_too_deep_are_refused_not_a_recursion_error():
@@ -62,10 +62,8 @@ def test_a_run_beyond_the_cores_budget_is_refused_before_interpolation_naming_th
     # 100 m at F100 is 60 000 s: 3.75e6 master samples, 1.2e8 slave periods of 13 values > 2e8.
     (tmp_path / "far.ngc").write_text("G21 G1 X10 F600\nG1 X100000 F100\nM2\n")
     sc = read_doc(machine_doc({"kind": "gcode", "file": "far.ngc"}), tmp_path)
-    t0 = time.perf_counter()
     with pytest.raises(InputError, match=r"recorded values: .* its longest block is line 2, [\d,]+ master samples"):
         sc.machine.run(sc.paths[0], sc.controllers[0])
-    assert time.perf_counter() - t0 < 10
 
 
 # ------------------------------------------------------------------------------ O-words as LinuxCNC

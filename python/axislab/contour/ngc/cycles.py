@@ -160,7 +160,8 @@ def run_cycle(it, code, w, index, word, refuse):
         if code == "G81":
             feed(aa, bb, cc)
             traverse(aa, bb, clear)
-        elif code == "G82":
+        elif code in ("G82", "G86"):
+            # G86 also stops the spindle at the bottom and restarts it: no axis moves for that.
             feed(aa, bb, cc)
             it.emit_dwell(p_word, "G4", index)
             traverse(aa, bb, clear)
@@ -177,10 +178,6 @@ def run_cycle(it, code, w, index, word, refuse):
         elif code == "G85":
             feed(aa, bb, cc)
             feed(aa, bb, r)
-            traverse(aa, bb, clear)
-        elif code == "G86":
-            feed(aa, bb, cc)
-            it.emit_dwell(p_word, "G4", index)
             traverse(aa, bb, clear)
         elif code == "G89":
             feed(aa, bb, cc)
