@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from axislab.contour import scenario as sc
+from axislab.contour.controllers import preset
 
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 
@@ -240,3 +241,36 @@ def test_no_candidate_reproduces_all_five(thesis_runs):
     # and the constant-jerk spline's errors are 16 and 36 times the published 5, feedforward's 3.3 times 45.
     window = table["Fig 4.6 window, slave path"]
     assert reproduces(window[0], 260) and min(v / p for v, p in zip(window[2:], (5, 45, 5))) > 3
+
+
+def test_no_constants_rescue_the_two_measures_that_come_nearest(thesis_runs):
+    # δ_static and the allowance are not in the thesis (docs/contour.md infers them from the times), so
+    # sweep them for the three state-line strategies that use δ = 10 BLU and allowance 1.25. The simple
+    # servo has neither: its 243.6 (Fig 4.6 window) and 508.1 (at the releases) hold whatever they are.
+    runs, _ = thesis_runs
+    s = sc.read(EXAMPLES / "ubc-corner-500rpm.toml")
+    machine, path = dataclasses.replace(s.machine, settle_time=0.0), s.paths[0]
+    window, release, at = {}, {}, {}
+    for key in ("velocity_spline", "constant_jerk", "velocity_feedforward"):
+        w, rel = [], []
+        for allowance in (0.8, 0.95, 1.0, 1.05, 1.25, 1.5):
+            for delta in (0.0, 5.0, 10.0, 15.0, 20.0):
+                run = machine.run(path, preset(key, allowance=allowance, delta_static=delta))
+                assert run.status == "ok"
+                w.append(against(run, "slave")[in_window(run)].max())
+                rel.append(against(run, "slave")[release_rows(run)].max())
+                at[key, allowance, delta] = run
+        window[key], release[key] = (min(w), max(w)), (min(rel), max(rel))
+    # In the Fig 4.6 window (the only measure that gives the simple servo's 260) the velocity spline
+    # never comes below 29.3 BLU, the constant-jerk spline below 49.6, feedforward below 79.6.
+    assert [window[k][0] for k in ("velocity_spline", "constant_jerk", "velocity_feedforward")] == \
+        pytest.approx([29.3, 49.6, 79.6], abs=0.051)
+    # At the master-sample releases the velocity spline can reach 5.7 BLU (allowance 0.95, δ 20 BLU,
+    # 0.2885 s) and feedforward spans 28.6-51.9 around the published 45; the constant-jerk spline
+    # comes no lower than 6.5 against 5.
+    assert release["velocity_spline"][0] == pytest.approx(5.65, abs=0.01)
+    assert at["velocity_spline", 0.95, 20.0].traverse_time == pytest.approx(0.2885, abs=1e-9)
+    assert release["velocity_feedforward"] == pytest.approx((28.6, 51.9), abs=0.051)
+    assert release["constant_jerk"][0] == pytest.approx(6.49, abs=0.01)
+    assert not reproduces(release["constant_jerk"][0], 5.0)
+    assert not reproduces(float(against(runs["simple servo"], "slave")[release_rows(runs["simple servo"])].max()), 260)
