@@ -169,6 +169,27 @@ EXPECTED = {
 }
 
 
+#: docs/contour.md's "fits" and "worst factor" columns, from the numbers above.
+FITS = {
+    "whole run, slave path (axislab's max_path_error)": (0, 35.7),
+    "whole run, master polyline": (0, 46.5),
+    "Fig 4.6 window, slave path": (1, 35.7),
+    "Fig 4.6 window, master polyline": (1, 46.5),
+    "listing's error R1 - theta, largest axis": (0, 40.2),
+    "same index: |R1 - theta| (vector)": (0, 48.1),
+    "same index, lag φss removed": (0, 60.4),
+    "same time, reference never held": (0, 736.0),
+    "master clock instants kΔt, slave path": (0, 32.0),
+    "master clock instants kΔt, master polyline": (0, 43.1),
+    "master samples as released, slave path": (1, 1.95),
+    "master samples as released, master polyline": (1, 11.5),
+    "apex only: apex to actual path, first corner": (0, 64.9),
+    "apex only: apex to actual path, both corners": (1, 64.9),
+    "apex only: slave path error as the apex is released, first corner": (0, 204.0),
+    "apex only: slave path error as the apex is released, both corners": (0, 30.3),
+}
+
+
 def reproduces(value, published):
     """Whether a candidate's error matches a published one: within 25 % or 1 BLU, whichever is wider
     (the table prints whole BLU, and the thesis's figures were likely read from plots)."""
@@ -228,6 +249,9 @@ def test_no_candidate_reproduces_all_five(thesis_runs):
     matched = {label: sum(reproduces(v, p) for v, p in zip(vals, PUBLISHED.values()))
                for label, vals in table.items()}
     assert max(matched.values()) == 1          # no measure gets more than one of the five
+    for label, (fits, factor) in FITS.items():
+        assert matched[label] == fits, label
+        assert worst_factor(table[label]) == pytest.approx(factor, rel=0.005), label
     # The best by the worst miss: the error when each master sample is released, against the slave
     # path. It gets the feedforward's 45 (43.1) and the size of the static criterion's 7 (4.7), but
     # the velocity spline and the constant-jerk spline come out 8.8 and 8.5 against 5 and the simple
