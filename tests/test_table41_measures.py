@@ -217,7 +217,7 @@ def test_the_independent_distance_is_the_runs_path_error(thesis_runs):
     for run in runs.values():
         assert np.allclose(against(run, "slave"), run.path_error, atol=1e-9)
         assert np.allclose(against(run, "master"), run.path_error_master, atol=1e-9)
-        assert all(r.status == "ok" for r in runs.values())
+    assert all(r.status == "ok" for r in runs.values())
 
 
 def test_the_sampling_instants_are_what_they_claim(thesis_runs):
