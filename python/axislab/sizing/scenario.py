@@ -28,6 +28,7 @@ Keys (every quantity a string with units, read by pint; unknown keys are errors)
     [catalogue]                            # optional
     file = "my-motors.csv"                 # relative to the TOML file; default: the shipped one
     skip_incomplete = false
+    families = ["..."]                     # rank only the motors of these families (default: all)
 
 ``"2.5 g"`` is read as 2.5 standard gravities: pint's ``g`` is the gram, which cannot be an
 acceleration, so no meaning is lost (``g0`` and ``g_n`` work too). Source of the method:
@@ -189,11 +190,15 @@ def parse(data, path=None):
         lim.done()
     else:
         limits = Limits()
-    file, skip = None, None
+    file, skip, families = None, None, None
     if top.has("catalogue"):
         ct = top.table("catalogue")
         file = ct.string("file") if ct.has("file") else None
         skip = ct.boolean("skip_incomplete") if ct.has("skip_incomplete") else None
+        families = ct.raw("families") if ct.has("families") else None
+        if families is not None and (not isinstance(families, list) or not families
+                                     or not all(isinstance(f, str) for f in families)):
+            raise ScenarioError("catalogue.families", families, "a non-empty list of family names (strings)")
         ct.done()
         if file is not None and path is not None and not os.path.isabs(file):
             file = os.path.join(os.path.dirname(os.path.abspath(path)), file)
@@ -201,8 +206,21 @@ def parse(data, path=None):
     if file is not None and not os.path.exists(file):
         raise ScenarioError("catalogue.file", file, "an existing CSV file")
     catalogue = load_catalogue(file, skip_incomplete=skip)
+    if families is not None:
+        catalogue = _only_families(catalogue, families)
     return SizingScenario(title, SizingSpec(load_, move, limits), options, kind, catalogue,
                           None if path is None else str(path))
+
+
+def _only_families(catalogue, families):
+    """The motors of ``catalogue`` whose family is one of ``families`` (each must name one)."""
+    known = sorted({m.family for m in catalogue})
+    for i, f in enumerate(families):
+        if f not in known:
+            raise ScenarioError(f"catalogue.families[{i}]", f, "a family of the catalogue: " + "; ".join(known))
+    # The skipped rows carry no family, so they are not reported for a selection.
+    return Catalogue([m for m in catalogue if m.family in families], (),
+                     f"{catalogue.path} (families: {'; '.join(families)})")
 
 
 def read(path):
