@@ -10,13 +10,15 @@ from __future__ import annotations
 import numpy as np
 
 from axislab import plot
+from axislab.sizing import hybrid_motor as hm
 from axislab.sizing import losses, ratio, requirements
 from axislab.sizing import velocity_limited as vl
 from axislab.sizing.spec import G
 
 __all__ = ["fig2_acceleration", "fig3_catalogue", "fig4_transmission_inertia", "fig5_payload",
            "fig6_generalised_impedance", "fig7_requirements", "fig8_fixed_ratio", "fig10_ratio_vs_distance",
-           "fig11_time_vs_distance", "fig12_velocity_limited", "ratio_choice_chart", "size_figures"]
+           "fig11_time_vs_distance", "fig12_velocity_limited", "hybrid_references", "ratio_choice_chart",
+           "size_figures"]
 
 _RSTAR = np.geomspace(0.1, 10, 400)
 
@@ -81,7 +83,7 @@ def ratio_choice_chart(results, n=8):
 
 
 def fig3_catalogue(catalogue, mass, accelerations_g=(0.5, 1, 2, 3, 5, 10, 20), *, top_speeds=None,
-                   w_max=None, highlight=()):
+                   w_max=None, highlight=(), references=()):
     """Fig 3: motors on the inertia-torque plane with lines of constant acceleration for ``mass`` (eq 6).
 
     At the optimal ratio ``T = 2 a sqrt(M) sqrt(J)``: straight lines of slope 1/2 on log axes, one
@@ -101,6 +103,9 @@ def fig3_catalogue(catalogue, mass, accelerations_g=(0.5, 1, 2, 3, 5, 10, 20), *
         Motor speed for eq 7's lines [rad/s].
     highlight : sequence of str
         Motor names to label.
+    references : sequence of (str, float, float)
+        ``(label, J, T)`` points that are not motors, drawn as crosses (section 3.1 compares the
+        particle brake's ``T/sqrt(J)`` with the motors': :func:`hybrid_references`).
 
     Examples
     --------
@@ -119,7 +124,11 @@ def fig3_catalogue(catalogue, mass, accelerations_g=(0.5, 1, 2, 3, 5, 10, 20), *
     for k, fam in enumerate(fams):
         sel = np.array([m.family == fam for m in motors])
         ax.plot(J[sel], T[sel], "o", color=f"C{k % 10}", label=fam or "(no family)", ms=5)
-    lo, hi = J.min() / 3, J.max() * 3
+    for label, Jr, Tr in references:
+        ax.plot([Jr], [Tr], "x", color="k", ms=6)
+        ax.annotate(label, (Jr, Tr), fontsize=7, xytext=(4, -9), textcoords="offset points")
+    Jall = np.concatenate([J, [r[1] for r in references]])
+    lo, hi = Jall.min() / 3, Jall.max() * 3
     Jl = np.geomspace(lo, hi, 50)
     for g in accelerations_g:
         Tl = 2 * g * G * np.sqrt(mass) * np.sqrt(Jl)
@@ -134,8 +143,10 @@ def fig3_catalogue(catalogue, mass, accelerations_g=(0.5, 1, 2, 3, 5, 10, 20), *
                         fontsize=7, color="0.4", xytext=(2, 2), textcoords="offset points")
     for m in motors:
         if m.name in highlight:
-            ax.annotate(m.name, (m.rotor_inertia, m.peak_torque), fontsize=7, xytext=(4, 4),
-                        textcoords="offset points")
+            # The air motor alone sits at half the hybrid's inertia with the same torque: label it on its left.
+            left = m.family == hm.AIR_MOTOR_FAMILY
+            ax.annotate(m.name, (m.rotor_inertia, m.peak_torque), fontsize=7, xytext=(-4 if left else 4, 4),
+                        textcoords="offset points", ha="right" if left else "left")
     ax.set_xlim(lo, hi)
     ax.legend(fontsize=6, loc="upper left")
     return fig
@@ -306,7 +317,10 @@ def fig12_velocity_limited(catalogue, mass, distance, times=None, highlight=()):
     J = np.array([m.rotor_inertia for m in motors])
     x, y = np.cbrt(1 / (T * w)), J * w / T
     k = np.cbrt(mass * distance ** 2 / 4)
-    ax.plot(x, y, "o", ms=4, color="C0")
+    # One colour per family, in Fig 3's order, so that a motor has the same colour on both charts.
+    for i, fam in enumerate(sorted({m.family for m in motors})):
+        sel = np.array([m.family == fam for m in motors])
+        ax.plot(x[sel], y[sel], "o", ms=4, color=f"C{i % 10}", label=fam or "(no family)")
     t_all = y + 3 * k * x
     if times is None:
         times = np.round(np.linspace(t_all.min(), t_all.max(), 5), 3)
@@ -325,8 +339,25 @@ def fig12_velocity_limited(catalogue, mass, distance, times=None, highlight=()):
             ax.annotate(m.name, (xi, yi), fontsize=7, xytext=(4, 4), textcoords="offset points")
     ax.set_xlim(0, xl[-1])
     ax.set_ylim(0, ymax)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6)
     return fig
+
+
+def hybrid_references():
+    """The particle brake of Pasch (1984) as Fig 3 points ``(label, J, T)``, one per reading.
+
+    The brake is no motor (it only takes torque away), so it is not in the catalogue; section 3.1
+    compares its ``T/sqrt(J)`` with the motors'. Its disc is half the shaft's inertia
+    (``J = 2 J_motor``); its torque is 13.78 N·m (model) or 23.05 N·m (``K_b``):
+    :func:`axislab.sizing.hybrid_motor.brake_torque`.
+
+    Examples
+    --------
+    >>> [(label, round(T, 2)) for label, J, T in hybrid_references()]
+    [('Pasch 1984 brake (model constants)', 13.78), ('Pasch 1984 brake (K_b reading)', 23.05)]
+    """
+    return [(f"Pasch 1984 brake ({'model constants' if r == 'model' else 'K_b reading'})", hm.SHAFT_INERTIA / 2,
+             hm.brake_torque(r)) for r in hm.READINGS]
 
 
 def size_figures(scenario, results, highlight=5):
@@ -360,10 +391,15 @@ def size_figures(scenario, results, highlight=5):
     """
     sp = scenario.spec
     top = [r.motor.name for r in results[:highlight]]
+    # The thesis's own actuator is always labelled when the catalogue has it (section 3.2's claim).
+    top += [m.name for m in scenario.catalogue if m.family in (hm.HYBRID_FAMILY, hm.AIR_MOTOR_FAMILY)
+            and m.name not in top]
+    refs = hybrid_references() if any(m.family == hm.HYBRID_FAMILY for m in scenario.catalogue) else ()
     speeds = [sp.move.speed] if sp.move.speed else None
     w = results[0].motor.max_speed if results else None
     return {
-        "fig3-catalogue": fig3_catalogue(scenario.catalogue, sp.load.mass, top_speeds=speeds, w_max=w, highlight=top),
+        "fig3-catalogue": fig3_catalogue(scenario.catalogue, sp.load.mass, top_speeds=speeds, w_max=w, highlight=top,
+                                         references=refs),
         "fig12-velocity-limited": fig12_velocity_limited(scenario.catalogue, sp.load.mass, sp.move.distance,
                                                          highlight=top),
         "ratio-choice": ratio_choice_chart(results),
