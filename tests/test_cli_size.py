@@ -66,7 +66,7 @@ def test_json_fields(main, capsys):
     data = json.loads(capsys.readouterr().out)
     assert sorted(data) == ["axislab", "command", "results", "scenario", "title"] and data["command"] == "size"
     motors = data["results"]
-    assert len(motors) == 18 and {m["mode"] for m in motors} == {"acceleration"}
+    assert len(motors) == 22 and {m["mode"] for m in motors} == {"acceleration"}
     top = motors[0]
     for k in ("rank", "motor", "status", "option", "lead_mm", "r_star", "acceleration_g", "move_time_s",
               "peak_torque_use_percent", "rms_torque_use_percent", "speed_use_percent", "inertia_ratio",
@@ -88,10 +88,10 @@ def test_top_keeps_the_first_motors(main, capsys):
     assert main(["size", str(EXAMPLE), "--json", "--top", "3"]) == 0
     assert [m["rank"] for m in json.loads(capsys.readouterr().out)["results"]] == [1, 2, 3]
     assert main(["size", str(EXAMPLE), "--top", "3"]) == 0
-    assert "(15 more motors not shown; --top 0 shows all)" in capsys.readouterr().out
+    assert "(19 more motors not shown; --top 0 shows all)" in capsys.readouterr().out
     # A --top larger than the catalogue (even one no int64 holds) keeps every motor.
     assert main(["size", str(EXAMPLE), "--json", "--top", str(10**30)]) == 0
-    assert len(json.loads(capsys.readouterr().out)["results"]) == 18
+    assert len(json.loads(capsys.readouterr().out)["results"]) == 22
 
 
 def test_no_feasible_motor_exits_3(main, capsys, tmp_path):

@@ -313,7 +313,8 @@ def test_fig12_region_boundary():
 
 def test_shipped_catalogue():
     cat = sz.load_catalogue()
-    assert len(cat) == 18 and len(cat.skipped) == 7
+    # 18 makers' motors and the four rows of Pasch's hybrid actuator (tests/test_sizing_hybrid.py)
+    assert len(cat) == 22 and len(cat.skipped) == 7
     assert {s.model for s in cat.skipped} == {"AM8111", "AM8112", "AM8113", "AM8121", "AM8122", "AM8131",
                                               "RE 40 148877"}
     m = {x.name: x for x in cat}["Siemens 1FT7044-AK7"]
@@ -635,9 +636,9 @@ def test_size_report_from_path_and_from_a_parsed_scenario():
     parsed = sz.size_report(sc.read(EXAMPLE))
     assert by_path.to_dict()["results"] == parsed.to_dict()["results"]
     assert by_path.command == "size" and by_path.status == "ok" and by_path.exit_code == 0
-    assert [r.rank for r in by_path.results] == list(range(1, 19))
+    assert [r.rank for r in by_path.results] == list(range(1, 23))
     top = sz.size_report(EXAMPLE, top=2)
-    assert [r.motor.name for r in top.results] == [r.motor.name for r in by_path.results[:2]] and top.not_shown == 16
+    assert [r.motor.name for r in top.results] == [r.motor.name for r in by_path.results[:2]] and top.not_shown == 20
     text = by_path.table()
     assert text.startswith("Largest axis") and "transmissions: lead 5 mm" in text
     assert sorted(top.figures()) == ["fig12-velocity-limited", "fig3-catalogue", "ratio-choice"]
