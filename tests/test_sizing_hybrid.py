@@ -236,3 +236,31 @@ def test_charts_place_the_hybrid():
     assert np.allclose(pts, want, rtol=2e-6)
     assert [round(T, 2) for _, _, T in hybrid_references()] == [13.78, 23.05]
     assert [J for _, J, _ in hybrid_references()] == pytest.approx([J_SHAFT / 2] * 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("reading,with_brake,g50", [
+    ("model", True, 1.03), ("model", False, 1.46), ("kb", True, 1.67), ("kb", False, 2.35)])
+def test_fig3_at_the_thesis_charts_50_lbm(reading, with_brake, g50):
+    # Fig 3 "a moving mass of 50 lbm (23 kg) was chosen": eq 5 there, from the thesis's numbers.
+    T = T_MODEL if reading == "model" else T_KB
+    J = J_SHAFT if with_brake else J_SHAFT / 2
+    M50 = (50 * U.lb).to("kg").magnitude
+    a = T / (2 * math.sqrt(J * M50))
+    assert a / G == pytest.approx(g50, abs=5e-3)
+    m = hm.hybrid_motor(reading, with_brake=with_brake)
+    assert sz.max_acceleration(m.peak_torque, m.rotor_inertia, M50) == pytest.approx(a, rel=1e-12)
+    assert m.figure_of_merit == pytest.approx(T / math.sqrt(J), rel=1e-12)
+
+
+def test_the_brake_against_the_servos():
+    fig = {m.name: m.peak_torque / math.sqrt(m.rotor_inertia) for m in sz.load_catalogue()}
+    brake = {r: hm.figures_of_merit(r)["brake"] for r in hm.READINGS}
+    big = {k: v for k, v in fig.items() if k.startswith(("Yaskawa SGM7A", "Siemens", "Maxon EC"))}
+    # every SGM7A, the 1FT7 and the EC-i beat the brake by 1.5 to 3.9 times
+    assert min(big.values()) / max(brake.values()) == pytest.approx(23 / math.sqrt(5.43e-4) / (17 * FT_LB / math.sqrt(J_SHAFT / 2)), rel=1e-9)
+    assert round(min(big.values()) / brake["kb"], 2) == 1.50 and round(max(big.values()) / brake["model"], 2) == 3.90
+    sgm7j = {k[len("Yaskawa "):]: v for k, v in fig.items() if k.startswith("Yaskawa SGM7J")}
+    assert [k for k, v in sgm7j.items() if v < brake["model"]] == ["SGM7J-A5A"]
+    assert sorted(k for k, v in sgm7j.items() if v > brake["kb"]) == ["SGM7J-06A", "SGM7J-08A"]
+    assert round(sgm7j["SGM7J-04A"]) == 640 and round(sgm7j["SGM7J-06A"]) == 748
+    assert round(fig["Siemens 1FT7044-AK7"]) == 987 and round(fig["Maxon EC-i 40 488607"]) == 992
