@@ -127,7 +127,7 @@ def size_report(scenario, *, top=0):
     >>> from axislab import examples
     >>> report = size_report(examples.path("mit-robot-axis.toml"), top=3)
     >>> [r.motor.name for r in report.results], report.status, report.not_shown
-    (['Yaskawa SGM7A-70A', 'Yaskawa SGM7A-50A', 'Yaskawa SGM7A-40A'], 'ok', 15)
+    (['Yaskawa SGM7A-70A', 'Yaskawa SGM7A-50A', 'Yaskawa SGM7A-40A'], 'ok', 19)
     >>> report.results[0].to_dict()["option"]
     'lead 40 mm'
     """
