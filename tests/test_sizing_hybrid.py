@@ -264,3 +264,14 @@ def test_the_brake_against_the_servos():
     assert sorted(k for k, v in sgm7j.items() if v > brake["kb"]) == ["SGM7J-06A", "SGM7J-08A"]
     assert round(sgm7j["SGM7J-04A"]) == 640 and round(sgm7j["SGM7J-06A"]) == 748
     assert round(fig["Siemens 1FT7044-AK7"]) == 987 and round(fig["Maxon EC-i 40 488607"]) == 992
+
+
+def test_model_reading_is_the_actuator_models_curve():
+    # docs/sizing.md and hybrid_motor say the "model" reading is the air-motor curve of the actuator
+    # model (AirMotor.pasch(), Fig 13's shape from 1.5 hp and section 5.2's slopes). If that model's
+    # constants change, this fails: the catalogue rows' "model constants" must then follow or be renamed.
+    from axislab.actuators.hybrid import AirMotor
+
+    m = AirMotor.pasch()
+    assert max(m.torques) == pytest.approx(hm.motor_torque("model"), rel=1e-9)
+    assert m.torques[0] == pytest.approx(T_MODEL - 0.02 * FT_LB * 30, rel=1e-6)
