@@ -270,8 +270,11 @@ def test_model_reading_is_the_actuator_models_curve():
     # docs/sizing.md and hybrid_motor say the "model" reading is the air-motor curve of the actuator
     # model (AirMotor.pasch(), Fig 13's shape from 1.5 hp and section 5.2's slopes). If that model's
     # constants change, this fails: the catalogue rows' "model constants" must then follow or be renamed.
-    from axislab.actuators.hybrid import AirMotor
+    from axislab.actuators.hybrid import AirMotor, HybridActuator
 
+    a = HybridActuator.pasch()
+    assert a.brake.full_torque() == pytest.approx(hm.brake_torque("model"), rel=1e-9)
+    assert a.inertia == pytest.approx(hm.SHAFT_INERTIA, rel=1e-12)
     m = AirMotor.pasch()
     assert max(m.torques) == pytest.approx(hm.motor_torque("model"), rel=1e-9)
     assert m.torques[0] == pytest.approx(T_MODEL - 0.02 * FT_LB * 30, rel=1e-6)
