@@ -250,6 +250,9 @@ def test_fig3_at_the_thesis_charts_50_lbm(reading, with_brake, g50):
     m = hm.hybrid_motor(reading, with_brake=with_brake)
     assert sz.max_acceleration(m.peak_torque, m.rotor_inertia, M50) == pytest.approx(a, rel=1e-12)
     assert m.figure_of_merit == pytest.approx(T / math.sqrt(J), rel=1e-12)
+    # docs/sizing.md's T/sqrt(J) column: 96.4, 136.4, 155.5, 219.9
+    assert round(T / math.sqrt(J), 1) == {("model", True): 96.4, ("model", False): 136.4,
+                                          ("kb", True): 155.5, ("kb", False): 219.9}[reading, with_brake]
 
 
 def test_the_brake_against_the_servos():
