@@ -7,6 +7,7 @@
   Figs 7-8);
 - :mod:`~axislab.sizing.velocity_limited`: speed-limited moves (eqs 21-27, Figs 9-12);
 - :mod:`~axislab.sizing.catalogue`: motor catalogues (the shipped one and user CSVs);
+- :mod:`~axislab.sizing.hybrid_motor`: the thesis's hybrid actuator as catalogue motors (sections 3.1-3.3);
 - :mod:`~axislab.sizing.transmission`: ball-screw leads, belt pulleys, the best available ratio;
 - :mod:`~axislab.sizing.spec`, :mod:`~axislab.sizing.checks`, :mod:`~axislab.sizing.rank`: an axis's
   requirements, the checks, and the ranking of a catalogue;

@@ -2,7 +2,9 @@
 
 The shipped ``axislab/data/motors.csv`` holds manufacturers' published figures (each row names its
 source). Fig 3 of ``Pasch (1984)`` ranks motors by ``T/sqrt(J_m)`` (eq 6); the catalogue
-holds what that and the checks of :mod:`axislab.sizing.checks` need.
+holds what that and the checks of :mod:`axislab.sizing.checks` need. Its last four rows are no maker's:
+they are the thesis's own hybrid air-motor / particle-brake actuator, built from the thesis's constants by
+:mod:`axislab.sizing.hybrid_motor` (and checked against it by ``tests/test_sizing_hybrid.py``).
 
 CSV format (``#`` starts a comment line; one header line; empty field = not known):
 
