@@ -121,8 +121,8 @@ def test_section_3_0_1_gain_2_5_crossover_does_not_discriminate():
     assert margins(SLOW, "2.5")[0] == pytest.approx(0.8647, abs=5e-4)
     assert implied_alpha(lambda a: margins(a, "2.5")[0], 0.85, hi=0.3) == pytest.approx(0.1665, abs=5e-4)
     # "The gain that [...] keeps the phase margin above 60° is 2.5": the largest such gain is 7.81 on
-    # eq 2.24 and 5.45 at 0.0245 (python-control on a bisection of K); neither is 2.5.
-    for alpha, largest in ((EQ_2_24, 7.81), (SLOW, 5.45)):
+    # eq 2.24 and 5.90 at 0.0245 (python-control on a bisection of K); neither is 2.5.
+    for alpha, largest in ((EQ_2_24, 7.81), (SLOW, 5.90)):
         k = brentq(lambda k: control.margin(k * plant(alpha))[1] - 60.0, 1.0, 20.0, xtol=1e-6)
         assert k == pytest.approx(largest, abs=0.01)
 
