@@ -148,3 +148,12 @@ def test_both_readings_at_once_need_two_changes():
         x = fsolve(residual, start, xtol=1e-8)
         assert np.abs(residual(x)) == pytest.approx([0, 0], abs=1e-3)
         assert x == pytest.approx(answer, rel=2e-3)
+
+
+def test_the_thesis_gives_frequencies_in_radians_per_sample():
+    # Figs 4.6-4.7's captions use the same unit, ω T at T = 0.1 ms: 0.5 Hz is 3.14e-4 rad, 7.95 Hz is
+    # 5e-3 rad, 2.75π × 1e-4 rad is 1.375 Hz; so Fig 4.5's 5.5175e-3 rad is 55.175 rad/s, 8.78 Hz.
+    assert 2 * np.pi * 0.5 * T_CARD == pytest.approx(3.14e-4, abs=2e-7)
+    assert 2 * np.pi * 7.95 * T_CARD == pytest.approx(5e-3, abs=1e-5)
+    assert 2.75 * np.pi * 1e-4 / (2 * np.pi * T_CARD) == pytest.approx(1.375)
+    assert 5.5175e-3 / (2 * np.pi * T_CARD) == pytest.approx(8.78, abs=0.005)
