@@ -103,10 +103,12 @@ def test_the_leads_67_degrees():
     # The text's lead (α = 3, Kp Kd = 11.54): 4.21 rad/s with 69.7° on eq 2.24, 66.7° at 0.0245.
     assert margins(EQ_2_24, "lead") == pytest.approx((4.211, 69.74), abs=5e-3)
     assert margins(SLOW, "lead") == pytest.approx((4.217, 66.71), abs=5e-3)
+    assert margins(INTEGRATOR, "lead") == pytest.approx((4.218, 66.37), abs=5e-3)
     assert implied_alpha(lambda a: margins(a, "lead")[1], 67.0) == pytest.approx(0.0460, abs=5e-4)
     # Eq 3.3 as printed gives 67° on eq 2.24 itself (67.6°), but at 2.76 rad/s, not "around 4".
     assert margins(EQ_2_24, "eq 3.3") == pytest.approx((2.756, 67.64), abs=5e-3)
     assert margins(SLOW, "eq 3.3") == pytest.approx((2.764, 63.03), abs=5e-3)
+    assert margins(INTEGRATOR, "eq 3.3") == pytest.approx((2.764, 62.52), abs=5e-3)
     # Fig 3.7, the lead-lag (eq 4.2's compensator): 71.6° on eq 2.24, 67.7° at 0.0245; 3.3 rad/s on both.
     assert margins(EQ_2_24, "eq 4.2") == pytest.approx((3.284, 71.58), abs=5e-3)
     assert margins(SLOW, "eq 4.2") == pytest.approx((3.292, 67.69), abs=5e-3)
@@ -121,8 +123,8 @@ def test_section_3_0_1_gain_2_5_crossover_does_not_discriminate():
     assert margins(SLOW, "2.5")[0] == pytest.approx(0.8647, abs=5e-4)
     assert implied_alpha(lambda a: margins(a, "2.5")[0], 0.85, hi=0.3) == pytest.approx(0.1665, abs=5e-4)
     # "The gain that [...] keeps the phase margin above 60° is 2.5": the largest such gain is 7.81 on
-    # eq 2.24 and 5.90 at 0.0245 (python-control on a bisection of K); neither is 2.5.
-    for alpha, largest in ((EQ_2_24, 7.81), (SLOW, 5.90)):
+    # eq 2.24, 5.90 at 0.0245 and 5.67 at α = 0 (python-control on a bisection of K); none is 2.5.
+    for alpha, largest in ((EQ_2_24, 7.81), (SLOW, 5.90), (INTEGRATOR, 5.67)):
         k = brentq(lambda k: control.margin(k * plant(alpha))[1] - 60.0, 1.0, 20.0, xtol=1e-6)
         assert k == pytest.approx(largest, abs=0.01)
 
@@ -160,6 +162,15 @@ def test_the_lead_lag_has_no_overshoot_only_on_eq_2_24():
     # 0.0245 (where its PI zero at -0.3 and a closed-loop pole at -0.332 form a slow doublet).
     assert step(EQ_2_24, "eq 4.2")[1] == pytest.approx(0.837, abs=0.01)
     assert step(SLOW, "eq 4.2")[1] == pytest.approx(6.05, abs=0.01)
+    assert step(INTEGRATOR, "eq 4.2")[1] == pytest.approx(6.75, abs=0.01)
+
+
+def test_the_large_errors_of_figs_3_1_and_3_3():
+    # "a very large steady-state error" (K = 1), "quite large" (K = 2.5): 40.5 % and 21.4 % on eq 2.24,
+    # 6.37 % and 2.65 % at 0.0245, none with a free integrator.
+    for alpha, k1, k25 in ((EQ_2_24, 40.49, 21.39), (SLOW, 6.37, 2.65), (INTEGRATOR, 0.0, 0.0)):
+        assert 100 * (1 - step(alpha, "1")[2]) == pytest.approx(k1, abs=0.01)
+        assert 100 * (1 - step(alpha, "2.5")[2]) == pytest.approx(k25, abs=0.01)
 
 
 def test_the_model_equations_fit_eq_2_24():
@@ -175,6 +186,7 @@ def test_the_model_equations_fit_eq_2_24():
     assert math.floor(math.exp(-SLOW * T) * 1e5) / 1e5 == pytest.approx(0.99999, abs=1e-12)
     assert round(math.exp(-(EQ_2_24 + 113) * T), 5) == pytest.approx(0.98874, abs=1e-12)
     assert round(math.exp(-(SLOW + 113) * T), 5) == pytest.approx(0.98876, abs=1e-12)
+    assert round(math.exp(-113 * T), 5) == pytest.approx(0.98876, abs=1e-12)
     # The α that round to 0.98874 are those in [0.188, 0.289].
     lo, hi = (-math.log(c) / T - 113 for c in (0.988745, 0.988735))
     assert (lo, hi) == pytest.approx((0.188, 0.289), abs=1e-3)
