@@ -205,4 +205,11 @@ def test_axislab_measures_the_same():
         assert (rows[name]["crossover_rad_s"], rows[name]["phase_margin_deg"]) == pytest.approx(
             margins(SLOW, key), rel=1e-6)
     assert rows["K = 1"]["rise_time_s"] == pytest.approx(step(SLOW, "1")[0], abs=5e-3)
-    assert any("doublet" in w for w in rows["eq 4.2's compensator"]["warnings"])
+    (warning,) = [w for w in rows["eq 4.2's compensator"]["warnings"] if "doublet" in w]
+    assert "s≈-0.3321" in warning and "tail 12.1 %" in warning
+
+
+def test_above_1_rad_s_the_slow_pole_hardly_changes_the_gain():
+    # Why crossovers above 1 rad/s do not tell 0.245 from 0.0245: |jω + 0.245| / |jω + 0.0245| < 1.03.
+    ratio = lambda w: abs(1j * w + EQ_2_24) / abs(1j * w + SLOW)  # noqa: E731
+    assert ratio(1.0) == pytest.approx(1.0293, abs=1e-4) and ratio(4.0) < ratio(1.0) < 1.03
