@@ -113,17 +113,23 @@ def test_what_moves_the_peak_to_55_rad_s(key, lo, hi, value, pm):
     assert m["pm"] == pytest.approx(pm, abs=0.01)
 
 
-@pytest.mark.parametrize("key, values", [
-    ("kd", (0.0, 5000.0, 25000.0)),                   # 42.32 .. 41.82 rad/s
-    ("T", (1e-6, 1e-4, 5e-4, 1e-3)),                  # 42.29 .. 37.10 rad/s
-    ("delay", (0.0, 1e-3, 2e-3, 4e-3, 6e-3)),         # 41.82 .. 43.55 rad/s, the margin falls to 4.5°
-    ("real", (0.3, 3.0, 10.0, 30.0)),                 # the real pole at 3 rad/s: 42.2 .. 33.0 rad/s
-    ("slow", (0.0, 0.0245, 0.245, 2.0)),              # the slow pole: 41.85 .. 41.3 rad/s
+@pytest.mark.parametrize("key, values, lowest, highest", [
+    ("kd", (0.0, 1000.0, 5000.0, 10000.0, 25000.0), 41.82, 42.32),
+    ("T", (1e-6, 1e-5, 1e-4, 5e-4, 1e-3), 37.10, 42.29),
+    ("delay", (0.0, 1e-3, 2e-3, 4e-3, 6e-3), 41.82, 43.55),      # the margin falls to 4.5° at 6 ms
+    ("real", (0.3, 1.0, 3.0, 10.0, 30.0), 32.99, 42.20),         # the real pole at 3 rad/s
+    ("slow", (0.0, 0.0245, 0.245, 1.0, 2.0), 41.57, 41.85),      # the slow pole
 ])
-def test_what_does_not(key, values):
-    peaks = [measure(**{key: v})["peak_w"] for v in values]
-    assert max(peaks) < 44.0 and min(peaks) > 30.0
-    assert all(measure(**{key: v})["pm"] > 0 for v in values)
+def test_what_does_not(key, values, lowest, highest):
+    runs = [measure(**{key: v}) for v in values]
+    peaks = [m["peak_w"] for m in runs]
+    assert (min(peaks), max(peaks)) == pytest.approx((lowest, highest), abs=0.01)
+    assert all(m["pm"] > 4.4 and m["crossovers"] == 1 for m in runs)
+
+
+def test_the_resonance_that_would_do_it_is_near_30_hz():
+    assert abs(POLE) / (2 * np.pi) == pytest.approx(42.30, abs=0.005)
+    assert abs(POLE * 0.7127) / (2 * np.pi) == pytest.approx(30.14, abs=0.005)
 
 
 def test_the_derivative_term_is_small_at_crossover():
