@@ -35,7 +35,7 @@ def test_eq_2_18s_roots_are_in_the_left_half_plane():
     zeros, poles = np.sort_complex(control.zeros(EQ_2_18)), np.sort_complex(control.poles(EQ_2_18))
     assert zeros == pytest.approx([-30 - 100j, -30 + 100j], abs=1e-9)
     assert poles == pytest.approx([-55 - 260j, -55 + 260j, -3], abs=1e-9)
-    # Section 4.3's z = 0.99418 ± 0.025854j is e^{sT} of s = -55 ± 260j: |z| = e^{-55 T} = 0.99451 < 1.
+    # Section 4.3's z = 0.99418 ± 0.025854j is e^{sT} of s = -55 ± 260j: |z| = e^{-55 T} = 0.99452 < 1.
     # The printed s = 55 + 260j maps outside the unit circle.
     z = np.exp((-55 + 260j) * T)
     assert (z.real, z.imag) == pytest.approx((0.99418, 0.025854), abs=5e-6)
