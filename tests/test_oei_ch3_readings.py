@@ -184,6 +184,9 @@ def test_the_model_equations_fit_eq_2_24():
     T = 1e-4
     assert math.floor(math.exp(-EQ_2_24 * T) * 1e5) / 1e5 == pytest.approx(0.99997, abs=1e-12)
     assert math.floor(math.exp(-SLOW * T) * 1e5) / 1e5 == pytest.approx(0.99999, abs=1e-12)
+    # 0.99997 <= e^{-αT} < 0.99998 holds for 0.2 < α <= 0.3; the 3 rad/s pole is the printed 0.9997.
+    assert (-math.log(0.99998) / T, -math.log(0.99997) / T) == pytest.approx((0.2, 0.3), abs=1e-4)
+    assert round(math.exp(-3 * T), 4) == pytest.approx(0.9997, abs=1e-12)
     assert round(math.exp(-(EQ_2_24 + 113) * T), 5) == pytest.approx(0.98874, abs=1e-12)
     assert round(math.exp(-(SLOW + 113) * T), 5) == pytest.approx(0.98876, abs=1e-12)
     assert round(math.exp(-113 * T), 5) == pytest.approx(0.98876, abs=1e-12)
