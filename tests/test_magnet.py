@@ -157,10 +157,11 @@ def test_continuous_duty_is_the_closed_form_and_runs_away():
 
 
 def test_thesis_iteration_reports_whether_it_converged():
+    # One root-finder iteration for each of μ6 and μ4 is too few; the iterations are counted over both.
     s = thesis_force(CORE, STEEL, 200, 1.0, GAP, iterations=1)
-    assert not s.converged and s.iterations == 1
+    assert not s.converged and s.iterations == 2
     s = thesis_force(CORE, STEEL, 200, 1.0, GAP)
-    assert s.converged and 1 < s.iterations < 200
+    assert s.converged and 2 < s.iterations < 400
 
 
 def test_magnet_report_rows_and_statuses():

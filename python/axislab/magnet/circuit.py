@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
-from scipy.integrate import quad
+from scipy.integrate import IntegrationWarning, quad
 from scipy.optimize import brentq
 
 from axislab.exceptions import InputError
@@ -176,7 +177,12 @@ def _flux(flux):
 
 def _disc_mmf(flux, curve, t, r_in, r_out):
     """∫ H(B(r)) dr across a disc of thickness ``t`` carrying ``flux`` radially."""
-    return quad(lambda r: float(curve.field(flux / (2 * math.pi * r * t))), r_in, r_out, limit=200)[0]
+    # A densely tabulated curve (Table 6.1's, thesis_tables) has a kink at every point: quad then warns
+    # of round-off at its default 1.5e-8 tolerance although the integral is good to about 1e-9
+    # (tests/test_oei_ch6_bh.py checks it against a 400001-point trapezoid).
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IntegrationWarning)
+        return quad(lambda r: float(curve.field(flux / (2 * math.pi * r * t))), r_in, r_out, limit=200)[0]
 
 
 def mmf(flux, core, curve, gap):
@@ -235,47 +241,215 @@ def circuit_force(core, curve, turns, current, gap):
                            "circuit", {})
 
 
-def thesis_force(core, curve, turns, current, gap, *, permeability="differential", iterations=200, tol=1e-6):
+#: The readings of the discs' radial reluctance (sections 2 and 5) that :func:`disc_reluctance` takes. The
+#: printed eq 6.33 (and Fig 6.12) has ``R2 = 1/(μ 2π t1)``, whose numerator is a length the thesis never
+#: names; each reading below is one way to make it a reluctance. ``r_m = (r2 + r3)/2`` is the ring's mean
+#: radius. docs/magnet.md sets each beside Table 6.3.
+DISC_READINGS = {
+    "log": "ln(r_m / (r1/2)) / (2π μ t): radial flow between the core's and the ring's mean radii (default)",
+    "log_rim": "ln(r_m / r1) / (2π μ t): radial flow from the core's rim to the ring's mean radius",
+    "log_full": "ln(r3 / r1) / (2π μ t): from the core's rim to the outer rim",
+    "log_window": "ln(r2 / r1) / (2π μ t): across the winding window only",
+    "printed_m": "1 m / (2π μ t), the printed 1/(μ 2π t1) with its 1 read in metres",
+    "printed_in": "1 in / (2π μ t), the printed 1/(μ 2π t1) with its 1 read in inches",
+    "rim_area": "(r_m − r1/2) / (2π r1 t μ): the radial path over the core's rim area",
+    "core_area": "(r_m − r1/2) / (μ A1): the radial path over the core's area",
+    "none": "0: the discs left out",
+}
+
+
+def disc_reluctance(core, mu, thickness, reading="log"):
+    """The radial reluctance [A/Wb] of one disc of ``thickness`` [m] at permeability ``mu`` (eq 6.33's R2, R5).
+
+    Parameters
+    ----------
+    core : PotCore
+    mu : float
+        The disc's permeability [H/m] (the thesis's ``μ2 = μ5``, Table 6.2).
+    thickness : float
+        ``t`` [m] (``core.top_thickness`` or ``core.bottom_thickness``).
+    reading : str
+        A key of :data:`DISC_READINGS`: how to read the printed ``R2 = 1/(μ 2π t1)``.
+
+    Examples
+    --------
+    >>> import math
+    >>> r = disc_reluctance(PotCore(), 1000 * 4e-7 * math.pi, 0.0254)
+    >>> round(r * 1000 * 4e-7 * math.pi * 2 * math.pi * 0.0254 / math.log(5), 12)   # ln(2.5 in / 0.5 in)
+    1.0
+    """
+    check_core(core)
+    mu = positive("mu", mu)
+    t = _within("thickness", positive("thickness", thickness), *LENGTH_RANGE, "m")
+    if reading not in DISC_READINGS:
+        raise InputError("disc", reading, "one of " + ", ".join(DISC_READINGS))
+    r1, r2, r3 = core.core_radius, core.core_radius + core.winding_width, core.outer_radius
+    r_m = 0.5 * (r2 + r3)
+    g = {"log": lambda: math.log(r_m / (0.5 * r1)) / (2 * math.pi * t),
+         "log_rim": lambda: math.log(r_m / r1) / (2 * math.pi * t),
+         "log_full": lambda: math.log(r3 / r1) / (2 * math.pi * t),
+         "log_window": lambda: math.log(r2 / r1) / (2 * math.pi * t),
+         "printed_m": lambda: 1.0 / (2 * math.pi * t),
+         "printed_in": lambda: INCH / (2 * math.pi * t),
+         "rim_area": lambda: (r_m - 0.5 * r1) / (2 * math.pi * r1 * t),
+         "core_area": lambda: (r_m - 0.5 * r1) / core.core_area,
+         "none": lambda: 0.0}[reading]()
+    return g / mu
+
+
+def gap_flux_densities(core, turns, current, gap, mu6, mu4):
+    """``(B6, B4)`` [T]: eqs 6.25-6.28, the core's and the ring's flux density at permeabilities ``μ6``, ``μ4``.
+
+    ``B6 = μ0 H1`` with ``H1`` from eq 6.27 (``μ = μ6``) and ``B4 = μ0 H3`` with ``H3`` from eq 6.28
+    (``μ = μ4``), as printed: ``H1 = N i / ((1 + A1/A2) x + μ0/μ (2 l + (1 + A1/A2) t2))``, with both
+    ``l`` and ``t2`` read as the depth (the thesis's "roughly 1 in").
+
+    Examples
+    --------
+    >>> import math
+    >>> mu0 = 4e-7 * math.pi
+    >>> b6, b4 = gap_flux_densities(PotCore(), 200, 0.5, 0.010 * INCH, 1705.8 * mu0, 567.9 * mu0)
+    >>> round(b6, 3), round(b4, 4)      # Table 6.1's first row puts the core at 0.357 T, the ring at 0.067 T
+    (0.357, 0.0668)
+    """
+    check_core(core)
+    n, i, x = _turns(turns), _current(current), _gap(gap)
+    mu6, mu4 = positive("mu6", mu6), positive("mu4", mu4)
+    a1, a2 = core.core_area, core.ring_area
+    length, t2 = core.depth, core.depth
+    h1 = n * i / ((1 + a1 / a2) * x + MU0 / mu6 * (2 * length + (1 + a1 / a2) * t2))
+    h3 = n * i / ((1 + a2 / a1) * x + MU0 / mu4 * (2 * length + (1 + a2 / a1) * t2))
+    return MU0 * h1, MU0 * h3
+
+
+def reluctance(core, gap, mu6, mu4, mu2, disc="log"):
+    """The circuit's reluctance [A/Wb], eq 6.33: ``R1 + ... + R6`` with ``μ6``, ``μ4`` and ``μ2 = μ5``.
+
+    ``x/(μ0 A1) + t2/(μ6 A1) + x/(μ0 A2) + t2/(μ4 A2)`` plus the two discs (:func:`disc_reluctance`,
+    ``reading=disc``).
+
+    Examples
+    --------
+    >>> r = reluctance(PotCore(), 0.010 * INCH, 1e9, 1e9, 1e9)     # iron of near-infinite permeability
+    >>> a = PotCore()
+    >>> round(r / (0.010 * INCH / (4e-7 * 3.141592653589793) * (1 / a.core_area + 1 / a.ring_area)), 6)
+    1.0
+    """
+    check_core(core)
+    x = _gap(gap)
+    mu6, mu4, mu2 = positive("mu6", mu6), positive("mu4", mu4), positive("mu2", mu2)
+    a1, a2, t2 = core.core_area, core.ring_area, core.depth
+    return (x / (MU0 * a1) + t2 / (mu6 * a1) + x / (MU0 * a2) + t2 / (mu4 * a2)
+            + disc_reluctance(core, mu2, core.top_thickness, disc)
+            + disc_reluctance(core, mu2, core.bottom_thickness, disc))
+
+
+def force_from_permeabilities(core, turns, current, gap, mu6, mu4, mu2=None, disc="log"):
+    """Eq 6.37 [N] at given permeabilities: ``f = ½ i² N²/(μ0 R²) (A1 + A2)/(A1 A2)``, ``R`` from eq 6.33.
+
+    This is the last step of the thesis's method on its own: give it Table 6.1's ``μ6``, ``μ4`` (and
+    ``μ2 = μ5`` of Table 6.2; by default their mean, as the thesis takes it) to set the result beside
+    Table 6.3.
+
+    Parameters
+    ----------
+    core : PotCore
+    turns : int
+    current : float
+        [A].
+    gap : float
+        [m].
+    mu6, mu4, mu2 : float
+        The core's, the ring's and the discs' permeabilities [H/m]; ``mu2`` ``None``: ``(μ6 + μ4)/2``.
+    disc : str
+        The reading of the discs' reluctance (:data:`DISC_READINGS`).
+
+    Examples
+    --------
+    >>> import math
+    >>> mu0 = 4e-7 * math.pi
+    >>> f = force_from_permeabilities(PotCore(), 200, 1.0, 0.010 * INCH, 1010.2 * mu0, 740.9 * mu0)
+    >>> round(f / LBF, 1)          # Table 6.1's 1 A row; Table 6.3 prints 94.6
+    93.4
+    """
+    n, i, x = _turns(turns), _current(current), _gap(gap)
+    mu6, mu4 = positive("mu6", mu6), positive("mu4", mu4)
+    mu2 = 0.5 * (mu6 + mu4) if mu2 is None else mu2
+    R = reluctance(core, x, mu6, mu4, mu2, disc)
+    a1, a2 = core.core_area, core.ring_area
+    return 0.5 * i * i * n * n / (MU0 * R * R) * (a1 + a2) / (a1 * a2)
+
+
+def thesis_force(core, curve, turns, current, gap, *, permeability="differential", disc="log", iterations=200,
+                 tol=1e-6):
     """The thesis's method (sections 6.3-6.4); returns a :class:`CircuitSolution` with ``μ2..μ6``.
 
-    ``μ6`` and ``μ4`` are iterated (damped fixed point) so that ``B6 = μ0 H1`` from eq 6.27 and
-    ``B4 = μ0 H3`` from eq 6.28 give back the guessed permeability on the curve (eqs 6.25-6.26).
-    ``μ2 = μ5`` is their mean (Table 6.2). The force is eq 6.37 with the reluctances of eq 6.33, the
-    discs' radial reluctance taken as ``ln(r_out/r_in)/(2π μ t)``.
+    ``μ6`` is the permeability at which the curve gives back the guess: ``μ(B6(μ6)) = μ6`` with
+    ``B6 = μ0 H1`` from eq 6.27 (:func:`gap_flux_densities`), and ``μ4`` likewise with ``B4 = μ0 H3``
+    from eq 6.28 (eqs 6.25-6.26). Section 6.3 iterates guesses until "the difference between the
+    guessed and the estimated permeabilities diminishes"; here each is a bracketed root (scipy's
+    ``brentq``) of ``ln μ(B(μ)) − ln μ``, which a plain or damped fixed-point iteration does not reach
+    where the curve is steep (Table 6.1's implied curve above 2.5 A). ``μ2 = μ5`` is their mean
+    (Table 6.2). The force is eq 6.37 with the reluctances of eq 6.33 (:func:`force_from_permeabilities`),
+    the discs' radial reluctance read as ``disc`` (default ``ln(r_out/r_in)/(2π μ t)``,
+    :data:`DISC_READINGS`).
+
+    Parameters
+    ----------
+    core : PotCore
+    curve : BHCurve
+    turns : int
+    current : float
+        [A].
+    gap : float
+        [m].
+    permeability : str
+        ``"differential"`` (the curve's slope, the thesis's reading) or ``"secant"`` (``B/H``).
+    disc : str
+        A key of :data:`DISC_READINGS`.
+    iterations : int
+        The root finder's iterations allowed per section; ``converged`` is False when either ran out.
+    tol : float
+        The tolerance on ``ln μ`` (a relative tolerance on ``μ``).
+
+    Examples
+    --------
+    >>> from axislab.magnet.bh import load_curves
+    >>> s = thesis_force(PotCore(), load_curves()["Oei 1996 Table 6.1"], 200, 1.75, 0.010 * INCH)
+    >>> round(s.permeabilities["mu4"] / MU0)        # Table 6.1: 3869.8
+    3870
     """
     n, i, x = _check(core, curve, turns, current, gap)
     if permeability not in ("differential", "secant"):
         raise InputError("permeability", permeability, "'differential' (the thesis's) or 'secant'")
+    if disc not in DISC_READINGS:
+        raise InputError("disc", disc, "one of " + ", ".join(DISC_READINGS))
     iterations = whole("iterations", iterations, 1, 100_000)
     tol = positive("tol", tol)
-    ni_zero = n * i == 0
     mu_of = curve.differential_permeability if permeability == "differential" else curve.secant_permeability
     a1, a2 = core.core_area, core.ring_area
-    length, t2 = core.depth, core.depth
-
-    def fields(mu6, mu4):
-        # eq 6.27 and 6.28 (as printed, with "l" the discs' path and t2 the core's length).
-        h1 = n * i / ((1 + a1 / a2) * x + MU0 / mu6 * (2 * length + (1 + a1 / a2) * t2))
-        h3 = n * i / ((1 + a2 / a1) * x + MU0 / mu4 * (2 * length + (1 + a2 / a1) * t2))
-        return MU0 * h1, MU0 * h3
-
     mu6 = mu4 = float(curve.initial_permeability())
-    done, used = ni_zero, 0
-    while not done and used < iterations:
-        used += 1
-        b6, b4 = fields(mu6, mu4)
-        new6, new4 = float(mu_of(b6)), float(mu_of(b4))
-        # Damped in the logarithm: the permeability spans decades near saturation.
-        mu6n, mu4n = math.sqrt(mu6 * new6), math.sqrt(mu4 * new4)
-        done = abs(mu6n / mu6 - 1) < tol and abs(mu4n / mu4 - 1) < tol
-        mu6, mu4 = mu6n, mu4n
+    done, used = True, 0
+    if n * i > 0:
+        # No section is more permeable than the curve's steepest secant (PCHIP keeps within 3x of it).
+        b, h = curve.B, curve.H
+        top = 10 * max(max((b[k + 1] - b[k]) / (h[k + 1] - h[k]) for k in range(len(b) - 1)), MU0)
+        roots = []
+        for k in (0, 1):
+            def mismatch(u, k=k):
+                m = math.exp(u)
+                return math.log(float(mu_of(gap_flux_densities(core, n, i, x, m, m)[k]))) - u
+            lo, hi = math.log(MU0), math.log(top)
+            if mismatch(lo) <= 0:       # saturated at the guess μ0 already
+                roots.append((MU0, True, 1))
+                continue
+            u, r = brentq(mismatch, lo, hi, xtol=tol, rtol=1e-15, maxiter=iterations, full_output=True,
+                          disp=False)
+            roots.append((math.exp(u), r.converged, r.iterations))
+        (mu6, ok6, it6), (mu4, ok4, it4) = roots
+        done, used = ok6 and ok4, it6 + it4
     mu2 = 0.5 * (mu6 + mu4)
-    r_in, r_out = core.radial_path
-    disc = math.log(r_out / r_in) / (2 * math.pi * mu2)
-    R = (x / (MU0 * a1) + t2 / (mu6 * a1) + disc / core.top_thickness + x / (MU0 * a2) + t2 / (mu4 * a2)
-         + disc / core.bottom_thickness)
-    # eq 6.37: f = ½ i² N²/(μ0 R²) (A1 + A2)/(A1 A2).
-    f = 0.5 * i * i * n * n / (MU0 * R * R) * (a1 + a2) / (a1 * a2)
-    phi = n * i / R
+    f = force_from_permeabilities(core, n, i, x, mu6, mu4, mu2, disc)
+    phi = n * i / reluctance(core, x, mu6, mu4, mu2, disc)
     return CircuitSolution(i, phi, f, phi / a1, phi / a2, f"thesis ({permeability})",
                            {"mu6": mu6, "mu4": mu4, "mu2": mu2, "mu5": mu2}, converged=done, iterations=used)
