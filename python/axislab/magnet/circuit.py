@@ -9,8 +9,8 @@ the two discs, which carry the flux radially.
 Three forces:
 
 - :func:`ideal_force`: eq 6.24, infinitely permeable iron: ``f = ½ i² μ0 N² A1 / ((1 + A1/A2) x²)``;
-- :func:`thesis_force`: the thesis's method. Iterate the core's and the ring's permeabilities
-  ``μ6``, ``μ4`` on eqs 6.27-6.28 against the B-H curve (6.25-6.26), take ``μ2 = μ5`` as their mean
+- :func:`thesis_force`: the thesis's method. Find the core's and the ring's permeabilities
+  ``μ6``, ``μ4`` from eqs 6.27-6.28 and the B-H curve (6.25-6.26), take ``μ2 = μ5`` as their mean
   (Table 6.2), sum the reluctances (6.33) and use eq 6.37. Like the thesis, it reads ``μ`` as the
   curve's *slope* by default (``permeability="differential"``); ``"secant"`` uses ``B/H``, which is what
   ``B = μH`` in eqs 6.25-6.31 requires;
@@ -18,6 +18,12 @@ Three forces:
   Ampère's law ``N i = Σ H_j(B_j) l_j`` with each section's ``H`` from the B-H curve (and the discs'
   radial path integrated, ``B(r) = Φ/(2π r t)``) by a scipy root finder. The force is then
   ``f = Φ²/(2 μ0) (1/A1 + 1/A2)``, the same expression as eq 6.37 written in the flux.
+
+Every force is the magnitude of the pull that closes the gap. With the gap ``x`` as the coordinate the
+force on the top disc is ``f = −∂W/∂x`` at constant flux linkage (from eq 6.6, ``dW = i dλ − f dx``)
+``= ½ i² dL/dx``, negative since ``dL/dx < 0`` (eq 6.23): it pulls towards ``x = 0``. Eq 6.5 prints
+``f = dW/dx`` and eq 6.14's middle line ``−λ²/(2 L) dL/dx`` (for ``−λ²/(2 L²) dL/dx``); eqs 6.24 and
+6.37 print the magnitude (docs/magnet.md).
 """
 
 from __future__ import annotations

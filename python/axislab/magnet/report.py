@@ -22,6 +22,7 @@ import numpy as np
 
 from axislab.exceptions import InputError, ScenarioError
 from axislab.magnet import scenario as sc
+from axislab.magnet.bh import MU0
 from axislab.magnet.circuit import INCH, LBF, circuit_force, ideal_force, thesis_force
 from axislab.magnet.coil import continuous_duty
 from axislab.magnet.design import DesignSearch, check_search, search
@@ -33,6 +34,9 @@ ROW_COLUMNS = [
     ("ideal (6.24) [lbf]", "ideal_force_lbf", fixed(1)),
     ("thesis method [lbf]", "thesis_force_lbf", fixed(1)),
     ("circuit [lbf]", "circuit_force_lbf", fixed(1)),
+    ("μ6/μ0", "mu6_relative", fixed(1)),
+    ("μ4/μ0", "mu4_relative", fixed(1)),
+    ("μ2/μ0", "mu2_relative", fixed(1)),
     ("B core [T]", "core_flux_density_t", fixed(3)),
     ("power [W]", "power_w", fixed(2)),
     ("J [A/mm²]", "current_density_a_mm2", fixed(2)),
@@ -80,14 +84,16 @@ class ForceAtCurrent(Result):
     def to_dict(self):
         """``name``, ``status``, ``current_a``; the forces ``ideal_force_n``/``_lbf`` (eq 6.24),
         ``thesis_force_n``/``_lbf`` (eqs 6.25-6.37, slope μ), ``circuit_force_n``/``_lbf`` (the
-        non-linear circuit); the circuit's ``core_flux_density_t`` and ``ring_flux_density_t``; the
-        coil's ``resistance_ohm``, ``voltage_v``, ``power_w``, ``current_density_a_mm2`` and
+        non-linear circuit); the thesis's method's relative permeabilities ``mu6_relative``,
+        ``mu4_relative`` and ``mu2_relative`` (``μ/μ0``, as Tables 6.1-6.2 print them); the circuit's
+        ``core_flux_density_t`` and ``ring_flux_density_t``; the coil's ``resistance_ohm``, ``voltage_v``, ``power_w``, ``current_density_a_mm2`` and
         ``temperature_rise_k`` (``None`` for a thermal runaway); ``thesis_iterations``."""
         d = self.duty
         return {"name": self.name, "status": self.status, "current_a": self.current,
                 "ideal_force_n": self.ideal, "ideal_force_lbf": self.ideal / LBF,
                 "thesis_force_n": self.thesis.force, "thesis_force_lbf": self.thesis.force / LBF,
                 "circuit_force_n": self.circuit.force, "circuit_force_lbf": self.circuit.force / LBF,
+                **{f"{k}_relative": self.thesis.permeabilities[k] / MU0 for k in ("mu6", "mu4", "mu2")},
                 "core_flux_density_t": self.circuit.core_flux_density,
                 "ring_flux_density_t": self.circuit.ring_flux_density, "resistance_ohm": d.resistance,
                 "voltage_v": d.voltage, "power_w": d.power, "current_density_a_mm2": d.current_density / 1e6,
