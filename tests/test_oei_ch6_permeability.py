@@ -176,8 +176,8 @@ def test_secant_reading_of_table_6_1_has_no_curve():
 
 
 def test_implied_curve_reproduces_tables_6_1_and_6_2():
-    curve = load_curves()[CURVE_NAME]
-    assert curve is implied_curve()
+    curve = implied_curve()
+    assert curve.name == CURVE_NAME
     for i, (mu6, mu4, mu2, _) in TABLES.items():
         s = thesis_force(PotCore(), curve, N, i, X)
         p = s.permeabilities

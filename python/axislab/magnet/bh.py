@@ -1,7 +1,7 @@
 """B-H curves of soft steels, interpolated monotonically (Oei 1996, section 6.3).
 
-Shipped: 1018, 1010 and M-19 steel (``axislab/data/bh-curves.csv``, from FEMM 4.2's material library)
-and the curve Oei's Table 6.1 implies (:mod:`axislab.magnet.thesis_tables`);
+Shipped: 1018, 1010 and M-19 steel (``axislab/data/bh-curves.csv``, from FEMM 4.2's material library;
+the curve Oei's Table 6.1 implies is in :mod:`axislab.magnet.thesis_tables`);
 users add their own CSV with the columns ``material, B_T, H_Apm``. ``H(B)`` is a monotone cubic
 (PCHIP) through the points, so it never overshoots between them; beyond the last point the iron is
 saturated and ``dB/dH`` is ``μ0``.
@@ -136,8 +136,8 @@ def _read(text, source):
 def load_curves(path=None):
     """The B-H curves of a CSV file (the shipped ones by default) as ``{material: BHCurve}``.
 
-    The shipped ones are the CSV's 1018, 1010 and M-19 steel and ``"Oei 1996 Table 6.1"``, the curve
-    that Table 6.1's permeabilities imply (:func:`axislab.magnet.thesis_tables.implied_curve`).
+    The shipped ones are 1018, 1010 and M-19 steel. The curve Oei's Table 6.1 implies is
+    :func:`axislab.magnet.thesis_tables.implied_curve` (a scenario names it ``"Oei 1996 Table 6.1"``).
 
     The file (columns ``material, B_T, H_Apm``; ``#`` lines and blank lines skipped) is UTF-8, with or
     without a byte-order mark (read by :func:`axislab.textfile.read_text`). An empty file, a column
@@ -147,13 +147,11 @@ def load_curves(path=None):
     Examples
     --------
     >>> sorted(load_curves())
-    ['1010 steel', '1018 steel', 'M-19 steel', 'Oei 1996 Table 6.1']
+    ['1010 steel', '1018 steel', 'M-19 steel']
     """
     if path is None:
-        from axislab.magnet.thesis_tables import CURVE_NAME, implied_curve
-
         text = importlib.resources.files("axislab").joinpath("data/bh-curves.csv").read_text(encoding="utf-8")
-        return {**_read(text, "axislab/data/bh-curves.csv"), CURVE_NAME: implied_curve()}
+        return _read(text, "axislab/data/bh-curves.csv")
     import os
 
     from axislab.textfile import read_text

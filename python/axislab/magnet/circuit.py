@@ -420,8 +420,8 @@ def thesis_force(core, curve, turns, current, gap, *, permeability="differential
 
     Examples
     --------
-    >>> from axislab.magnet.bh import load_curves
-    >>> s = thesis_force(PotCore(), load_curves()["Oei 1996 Table 6.1"], 200, 1.75, 0.010 * INCH)
+    >>> from axislab.magnet.thesis_tables import implied_curve
+    >>> s = thesis_force(PotCore(), implied_curve(), 200, 1.75, 0.010 * INCH)
     >>> round(s.permeabilities["mu4"] / MU0)        # Table 6.1: 3869.8
     3870
     """

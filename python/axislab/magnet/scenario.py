@@ -12,6 +12,7 @@ from axislab.exceptions import InputError, ScenarioError
 from axislab.magnet.bh import BHCurve, load_curves
 from axislab.magnet.circuit import GAP_RANGE, MAX_CURRENT, PotCore, _within
 from axislab.magnet.coil import Coil
+from axislab.magnet.thesis_tables import CURVE_NAME, implied_curve
 from axislab._validate import non_negative, positive
 from axislab.scenario import Table, build, check_top_keys, load
 
@@ -92,6 +93,8 @@ def read(path):
     if source:
         source = os.path.join(os.path.dirname(os.path.abspath(path)), source)
     curves = load_curves(source)
+    if not source:     # the shipped curves and the one Table 6.1 implies
+        curves[CURVE_NAME] = implied_curve()
     name = m.string("curve", "1018 steel" if "1018 steel" in curves else next(iter(curves)),
                     choices=tuple(curves))
     m.done()

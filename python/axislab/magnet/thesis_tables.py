@@ -32,7 +32,8 @@ import math
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
-from axislab.magnet.bh import MU0, BHCurve
+from axislab.magnet.bh import MU0, BHCurve, _read
+from axislab.magnet.circuit import PotCore, gap_flux_densities
 from axislab.units import INCH
 
 #: The name the implied curve has in :func:`~axislab.magnet.bh.load_curves`.
@@ -86,8 +87,6 @@ def implied_points(core=None, turns=200, gap=0.010 * INCH):
     >>> [(round(b, 3), round(m / MU0), s, i) for b, m, s, i in p[7:10]]
     [(0.35, 2250, 'ring', 2.25), (0.357, 1706, 'core', 0.5), (0.385, 1886, 'ring', 2.5)]
     """
-    from axislab.magnet.circuit import PotCore, gap_flux_densities
-
     core = PotCore() if core is None else core
     out = []
     for r in thesis_tables():
@@ -127,8 +126,6 @@ def implied_curve():
     >>> round(float(c.differential_permeability(implied_points()[0][0]) / MU0), 1)   # the ring at 0.5 A
     567.9
     """
-    from axislab.magnet.bh import _read
-
     pts = implied_points()
     nb = [p[0] for p in pts]
     nm = [p[1] for p in pts]
