@@ -2,8 +2,8 @@
 
 Oei (1996), ``Oei (1996)`` ch. 7.1: a 0.020" plastic fibre in hypodermic tubing is the
 probe's aperture; its tip sits 0.012" from the casing; a phototransistor (β ≈ 100, ``Rc`` = 470 kΩ on
-15 V, transconductance ``β Rc = 4.7e8`` V/A) turns the light into 0 to 15 V; the casing moves on an x-z
-stage past the probe.
+15 V, so ``β Rc = 4.7e7`` V/A, which the thesis misprints as 4.7e8) turns the light into 0 to 15 V; the
+casing moves on an x-z stage past the probe.
 
 Model (``docs/locate.md``):
 
