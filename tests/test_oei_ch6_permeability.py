@@ -66,6 +66,14 @@ WORST = {"log": 0.235, "log_rim": 0.290, "log_full": 0.275, "log_window": 0.308,
          "printed_in": 0.365, "rim_area": 0.206, "core_area": 0.292, "none": 0.368}
 
 
+# docs/magnet.md's table: the force [lbf] at 0.5, 1, 1.75 and 3 A per reading, to 0.1 lbf.
+CELLS = {"log": (25.8, 93.4, 317.0, 650.1), "log_rim": (28.2, 104.1, 331.0, 712.1),
+         "log_full": (27.5, 101.1, 327.3, 695.0), "log_window": (29.0, 107.9, 335.8, 734.0),
+         "printed_m": (27.9, 102.7, 329.3, 704.2), "printed_in": (31.7, 120.6, 350.5, 805.8),
+         "rim_area": (24.7, 88.2, 309.5, 618.6), "core_area": (19.7, 67.0, 274.8, 488.5),
+         "none": (31.8, 121.1, 351.1, 808.8)}
+
+
 def thesis_method_from_tables(reading):
     out = {}
     for i, (mu6, mu4, mu2, _) in TABLES.items():
@@ -81,6 +89,7 @@ def test_every_reading_of_the_disc_reluctance_misses_table_6_3_by_more_than_20_p
         errors = {i: forces[i] / TABLES[i][3] - 1 for i in CURRENTS}
         assert max(abs(e) for e in errors.values()) == pytest.approx(worst, abs=0.001), reading
         assert max(abs(e) for e in errors.values()) > 0.20, reading
+        assert [round(forces[i], 1) for i in (0.5, 1.0, 1.75, 3.0)] == list(CELLS[reading]), reading
         # axislab's eq 6.33/6.37 with that reading gives the same forces.
         for i, (mu6, mu4, mu2, _) in TABLES.items():
             f = force_from_permeabilities(PotCore(), N, i, X, mu6, mu4, mu2, disc=reading) / LBF
@@ -88,6 +97,13 @@ def test_every_reading_of_the_disc_reluctance_misses_table_6_3_by_more_than_20_p
     # The default reading (axislab's) at 1 A and at 1.75 A, where Table 6.1's μ4 peaks (3869.8 μ0).
     log = thesis_method_from_tables("log")
     assert log[1.0] == pytest.approx(93.4, abs=0.05) and log[1.75] == pytest.approx(317.0, abs=0.05)
+    # The bulge at Table 6.1's μ4 peak: +23 % at 1.75 A against +2 % at 0.75 A.
+    assert round(log[1.75] / TABLES[1.75][3] - 1, 2) == 0.23 and round(log[0.75] / TABLES[0.75][3] - 1, 2) == 0.02
+    # Table 6.3 has no bulge: its force over i² falls from 96.4 to 68.1 lbf/A², never rising by more
+    # than its rounding (0.05 lbf / i²: 0.09 lbf/A² at 0.75 A).
+    per_i2 = [TABLES[i][3] / i**2 for i in CURRENTS]
+    assert (round(per_i2[0], 1), round(per_i2[-1], 1)) == (96.4, 68.1)
+    assert all(b - a < 0.05 / i**2 for a, b, i in zip(per_i2, per_i2[1:], CURRENTS))
 
 
 def test_no_disc_factor_at_all_brings_the_tables_within_15_percent_of_table_6_3():
@@ -143,6 +159,17 @@ def test_axislab_permeabilities_on_1018_beside_tables_6_1_and_6_2():
     close6 = [i for i in CURRENTS if abs(ratios[i][0] - 1) < 0.10]
     close4 = [i for i in CURRENTS if abs(ratios[i][1] - 1) < 0.15]
     assert close6 == [0.75, 1.0, 1.25, 1.5] and close4 == [1.0]
+
+
+def test_1018_thesis_method_lies_within_10_percent_of_table_6_3_by_coincidence():
+    # docs/magnet.md: closer to Table 6.3 (10.2 % at worst, 2.5 A) than the thesis's own μ come (23.5 %),
+    # with permeabilities that differ from Table 6.1 by up to 4.3x; 1018's slope peaks near 1204 μ0.
+    steel = load_curves()["1018 steel"]
+    errors = {i: thesis_force(PotCore(), steel, N, i, X).force / LBF / TABLES[i][3] - 1 for i in CURRENTS}
+    worst = max(errors, key=lambda i: abs(errors[i]))
+    assert worst == 2.5 and abs(errors[worst]) == pytest.approx(0.102, abs=0.001)
+    b = np.linspace(0, 2.4, 24001)
+    assert float(np.max(steel.differential_permeability(b))) / MU0 == pytest.approx(1204, abs=2)
 
 
 def test_table_6_1_puts_the_core_at_0_5_A_below_the_ring_at_2_5_A():
@@ -209,6 +236,29 @@ def test_implied_curve_with_the_thesis_method_is_the_tables_own_force():
         f = thesis_force(PotCore(), curve, N, i, X).force / LBF
         assert f == pytest.approx(own[i], rel=1e-3), i
     assert own[1.75] / TABLES[1.75][3] - 1 == pytest.approx(0.235, abs=0.001)
+
+
+def test_circuit_on_the_implied_curve_beside_table_6_3():
+    curve = implied_curve()
+    errors = {i: circuit_force(PotCore(), curve, N, i, X).force / LBF / TABLES[i][3] - 1 for i in CURRENTS}
+    worst = max(errors, key=lambda i: abs(errors[i]))
+    assert worst == 0.5 and errors[worst] == pytest.approx(-0.162, abs=0.001)
+    # Below the first point the slope continues on a straight line: about 470 μ0 at B = 0.
+    assert float(curve.differential_permeability(0.0)) / MU0 == pytest.approx(470, abs=5)
+
+
+def test_a_damped_fixed_point_iteration_fails_where_the_implied_curve_is_steep():
+    # Why thesis_force brackets the root: the damped iteration μ <- sqrt(μ μ(B6(μ))) (axislab's earlier
+    # one) still wanders after 200 steps at 3 A, where the core's slope falls 20 % between 1.257 and
+    # 1.262 T; the bracketed root converges.
+    curve = implied_curve()
+    mu = float(curve.initial_permeability())
+    for _ in range(200):
+        new = math.sqrt(mu * float(curve.differential_permeability(b6_b4(3.0, mu, mu)[0])))
+        step, mu = abs(new / mu - 1), new
+    assert step > 1e-3
+    s = thesis_force(PotCore(), curve, N, 3.0, X)
+    assert s.converged and s.permeabilities["mu6"] == pytest.approx(TABLES[3.0][0], rel=5e-4)
 
 
 def test_implied_points_are_eqs_6_25_to_6_28_at_table_6_1():

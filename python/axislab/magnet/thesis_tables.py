@@ -10,7 +10,7 @@ does not give). :func:`implied_curve` integrates ``dH = dB/μ(B)`` through them:
 - ``μ(B)`` is a monotone cubic (PCHIP) through the points, smooth at each, so the curve's slope there
   is the tabulated value whichever side it is read from;
 - below the lowest point (0.067 T, the ring at 0.5 A, 567.9 μ0) it continues on the straight line of
-  its slope there, down to about 440 μ0 at B = 0;
+  its slope there, down to about 470 μ0 at B = 0;
 - above the highest (1.323 T, the core at 3 A) the curve takes the shipped 1018 curve's increments of
   ``H``, so it saturates as mild steel does. The tables say nothing about the curve there.
 
