@@ -100,3 +100,23 @@ def test_help_says_what_is_not_ok(capsys):
         main(["magnet", "--help"])
     text = capsys.readouterr().out
     assert "exit 3" in text and "not ok" in text
+
+
+def test_the_thesis_curve_example_gives_back_table_6_1(capsys):
+    # examples/clamp-magnet-thesis-curve.toml selects the curve Table 6.1 implies: the thesis's method's
+    # μ/μ0 columns are Table 6.1's (1705.8, 567.9 at 0.5 A; 633.4, 3869.8 at 1.75 A) within 0.05 %.
+    path = EXAMPLE.with_name("clamp-magnet-thesis-curve.toml")
+    assert main(["magnet", str(path), "--json"]) == 0
+    rows = {r["current_a"]: r for r in json.loads(capsys.readouterr().out)["results"]}
+    assert rows[0.5]["mu6_relative"] == pytest.approx(1705.8, rel=5e-4)
+    assert rows[0.5]["mu4_relative"] == pytest.approx(567.9, rel=5e-4)
+    assert rows[1.75]["mu6_relative"] == pytest.approx(633.4, rel=5e-4)
+    assert rows[1.75]["mu4_relative"] == pytest.approx(3869.8, rel=5e-4)
+
+
+def test_an_unknown_curve_names_the_choices(tmp_path, capsys):
+    f = tmp_path / "m.toml"
+    f.write_text(GOOD.replace('curve = "1018 steel"', 'curve = "Oei 1996"'))
+    assert main(["magnet", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "material.curve" in err and "Oei 1996 Table 6.1" in err
