@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import IntegrationWarning
 from scipy.interpolate import PchipInterpolator
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq, minimize, minimize_scalar
 
 from axislab.magnet import magnet_report
 from axislab.magnet.bh import load_curves
@@ -118,8 +118,22 @@ def test_no_disc_factor_at_all_brings_the_tables_within_15_percent_of_table_6_3(
             for k in (2, 0, 1)}
     assert best[2].fun == pytest.approx(0.156, abs=0.001) and best[2].x == pytest.approx(33.7, abs=0.2)
     assert best[0].fun == pytest.approx(0.180, abs=0.001) and best[1].fun == pytest.approx(0.251, abs=0.001)
-    # The best G is 1.67 times the default reading's 2 ln(5)/(2π t) for the two discs.
+    # The best G is 1.67 times the default reading's 2 ln(5)/(2π t) for the two discs: discs 0.60 in thick.
     assert best[2].x / (2 * READINGS["log"]) == pytest.approx(1.67, abs=0.01)
+    assert 2 * math.log(5) / (2 * math.pi * best[2].x) / INCH == pytest.approx(0.60, abs=0.01)
+
+    # Free the core's and the ring's length t2 as well (R6 = t2/(μ6 A1), R4 = t2/(μ4 A2)): the best pair
+    # (about 1.8 in and G = 6.4 m⁻¹) still leaves 10.5 %.
+    def worst2(p):
+        t2, g = abs(p[0]), abs(p[1])
+        return max(abs(eq_6_37_lbf(i, X / (MU0 * A1) + X / (MU0 * A2) + t2 / (v[0] * A1) + t2 / (v[1] * A2)
+                                   + g / v[2]) / v[3] - 1) for i, v in TABLES.items())
+
+    fits = [minimize(worst2, x0, method="Nelder-Mead", options={"xatol": 1e-9, "fatol": 1e-11, "maxiter": 20000})
+            for x0 in ([T, 30.0], [2 * T, 10.0], [0.4 * T, 40.0], [4 * T, 1.0])]
+    fit = min(fits, key=lambda r: r.fun)
+    assert fit.fun == pytest.approx(0.105, abs=0.002) and abs(fit.x[0]) / INCH == pytest.approx(1.8, abs=0.1)
+    assert abs(fit.x[1]) == pytest.approx(6.4, abs=0.3)
 
 
 def _independent_1018_permeabilities(i):
