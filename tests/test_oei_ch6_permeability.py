@@ -263,16 +263,17 @@ def test_circuit_on_the_implied_curve_beside_table_6_3():
 
 def test_a_damped_fixed_point_iteration_fails_where_the_implied_curve_is_steep():
     # Why thesis_force brackets the root: the damped iteration μ <- sqrt(μ μ(B6(μ))) (axislab's earlier
-    # one) still wanders after 200 steps at 3 A, where the core's slope falls 20 % between 1.257 and
-    # 1.262 T; the bracketed root converges.
+    # one, tolerance 1e-6) has not settled after 200 steps from 2.5 A on, where the core's slope falls
+    # 20 % between 1.257 and 1.262 T; the bracketed root converges.
     curve = implied_curve()
-    mu = float(curve.initial_permeability())
-    for _ in range(200):
-        new = math.sqrt(mu * float(curve.differential_permeability(b6_b4(3.0, mu, mu)[0])))
-        step, mu = abs(new / mu - 1), new
-    assert step > 1e-3
-    s = thesis_force(PotCore(), curve, N, 3.0, X)
-    assert s.converged and s.permeabilities["mu6"] == pytest.approx(TABLES[3.0][0], rel=5e-4)
+    for i in (2.5, 2.75, 3.0):
+        mu = float(curve.initial_permeability())
+        for _ in range(200):
+            new = math.sqrt(mu * float(curve.differential_permeability(b6_b4(i, mu, mu)[0])))
+            step, mu = abs(new / mu - 1), new
+        assert step > 1e-5, i
+        s = thesis_force(PotCore(), curve, N, i, X)
+        assert s.converged and s.permeabilities["mu6"] == pytest.approx(TABLES[i][0], rel=5e-4), i
 
 
 def test_implied_points_are_eqs_6_25_to_6_28_at_table_6_1():
