@@ -1,6 +1,7 @@
 """B-H curves of soft steels, interpolated monotonically (Oei 1996, section 6.3).
 
-Shipped: 1018, 1010 and M-19 steel (``axislab/data/bh-curves.csv``, from FEMM 4.2's material library);
+Shipped: 1018, 1010 and M-19 steel (``axislab/data/bh-curves.csv``, from FEMM 4.2's material library;
+the curve Oei's Table 6.1 implies is in :mod:`axislab.magnet.thesis_tables`);
 users add their own CSV with the columns ``material, B_T, H_Apm``. ``H(B)`` is a monotone cubic
 (PCHIP) through the points, so it never overshoots between them; beyond the last point the iron is
 saturated and ``dB/dH`` is ``μ0``.
@@ -134,6 +135,9 @@ def _read(text, source):
 
 def load_curves(path=None):
     """The B-H curves of a CSV file (the shipped ones by default) as ``{material: BHCurve}``.
+
+    The shipped ones are 1018, 1010 and M-19 steel. The curve Oei's Table 6.1 implies is
+    :func:`axislab.magnet.thesis_tables.implied_curve` (a scenario names it ``"Oei 1996 Table 6.1"``).
 
     The file (columns ``material, B_T, H_Apm``; ``#`` lines and blank lines skipped) is UTF-8, with or
     without a byte-order mark (read by :func:`axislab.textfile.read_text`). An empty file, a column
