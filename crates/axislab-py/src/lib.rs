@@ -563,11 +563,26 @@ struct PaschSpec {
 #[pyo3(signature = (plant, controller_spec, reference, disturbance))]
 fn hybrid_actuator<'py>(
     py: Python<'py>,
-    plant: HybridSpec,
+    plant: Bound<'py, PyDict>,
     controller_spec: PaschSpec,
     reference: PyReadonlyArray1<'py, f64>,
     disturbance: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    // The coil's sections, drive limit and particle lag are optional keys: without them, the pure lag
+    // and the drive bounded at full braking of the earlier model.
+    let coil_sections: Vec<(f64, f64)> = match plant.get_item("coil_sections")? {
+        Some(v) => v.extract()?,
+        None => Vec::new(),
+    };
+    let coil_drive_limit: Option<f64> = match plant.get_item("coil_drive_limit")? {
+        Some(v) => v.extract()?,
+        None => None,
+    };
+    let particle_time_constant: f64 = match plant.get_item("particle_time_constant")? {
+        Some(v) => v.extract()?,
+        None => 0.0,
+    };
+    let plant: HybridSpec = plant.extract()?;
     let curve = Table::new("motor curve", plant.motor_curve_speed.0, plant.motor_curve_torque.0).map_err(to_py)?;
     let params = HybridParams {
         inertia: plant.inertia.0,
@@ -582,6 +597,9 @@ fn hybrid_actuator<'py>(
         brake_max_current: plant.brake_max_current.0,
         brake_min_current: plant.brake_min_current.0,
         coil_time_constant: plant.coil_time_constant.0,
+        coil_sections,
+        coil_drive_limit: coil_drive_limit.unwrap_or(plant.brake_max_current.0),
+        particle_time_constant,
         velocity_per_count: plant.velocity_per_count.0,
         velocity_loop_gain: plant.velocity_loop_gain.0,
         velocity_loop_damping: plant.velocity_loop_damping.0,

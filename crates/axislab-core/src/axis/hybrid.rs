@@ -13,7 +13,13 @@
 //!   shaft stays stopped while the brake can hold it (Fig 22's note);
 //! - the transform `i_brake = i_off - i_cmd`; the coil's drive is limited to `±i_max` (full braking)
 //!   and its current held at or above zero by the series diode (minimum braking) (Fig 23);
-//! - the brake coil's current lag behind its amplifier (the ≈1 Hz break of Fig 15);
+//! - the amplifier's voltage limit: its drive, in amperes of steady coil current (`V_max / R`), is
+//!   bounded by `±coil_drive_limit`, so the coil current slews at most at `(V_max - R i)/L`;
+//! - the brake coil's current behind its amplifier voltage: a cascade of lag-lead sections
+//!   `(1 + s/z)/(1 + s/p)` whose phase follows Fig 16 (a 1 Hz break, at most about -50° near
+//!   20 Hz, then lead: the core's eddy currents), or the pure 1 Hz lag of Fig 15 (`coil_time_constant`);
+//! - the particles' lag behind the coil current (Fig 17), a first-order lag on the brake's magnetic
+//!   state before the torque curve;
 //! - the analog inner velocity loop of Fig 18: `i_cmd = K_s (v_ref - dir·ω) - K_a dir·dω/dt` (velocity
 //!   stiffness and acceleration feedback pots), with `v_ref` from the D/A.
 //!
@@ -21,6 +27,9 @@
 //! discontinuity of Fig 24 at ω = 0 follows from the friction law, not from a special case.
 
 use super::table::Table;
+
+/// The most lag-lead sections the coil's admittance may have.
+pub const MAX_COIL_SECTIONS: usize = 4;
 use crate::ensure;
 use crate::error::{finite, non_negative, positive, Result};
 
@@ -49,8 +58,18 @@ pub struct HybridParams {
     pub brake_max_current: f64,
     /// The lowest coil current [A]: 0 with the series diode of Pasch (1984), Fig 23; negative only in a linear model.
     pub brake_min_current: f64,
-    /// Time constant of the brake coil's current [s] (0: the current follows at once).
+    /// Time constant of the brake coil's current [s] (0: the current follows at once); used only when
+    /// `coil_sections` is empty (the pure lag of Pasch 1984, Fig 15).
     pub coil_time_constant: f64,
+    /// The coil's admittance, current over drive, as lag-lead sections `(pole, zero)` [rad/s] in
+    /// cascade, each `(1 + s/zero)/(1 + s/pole)` (`zero = ∞`: a pure lag); at most
+    /// [`MAX_COIL_SECTIONS`]. Empty: the pure lag `coil_time_constant`.
+    pub coil_sections: Vec<(f64, f64)>,
+    /// The amplifier's voltage limit over the coil's resistance, `V_max / R` [A]: the drive's bound,
+    /// both signs (Pasch 1984, ch. 5 constants and section 6.2). At least `brake_max_current`.
+    pub coil_drive_limit: f64,
+    /// Time constant of the particles' response to the coil current [s] (Pasch 1984, Fig 17; 0: none).
+    pub particle_time_constant: f64,
     /// Velocity command per D/A count about the bias [rad/s].
     pub velocity_per_count: f64,
     /// Gain of the analog velocity loop [A per rad/s].
@@ -83,6 +102,24 @@ impl HybridParams {
             "a finite current <= 0 (0: the diode)"
         );
         non_negative("coil time constant", self.coil_time_constant)?;
+        ensure!(
+            self.coil_sections.len() <= MAX_COIL_SECTIONS,
+            "coil sections",
+            self.coil_sections.len() as f64,
+            format!("at most {MAX_COIL_SECTIONS} lag-lead sections")
+        );
+        for &(pole, zero) in &self.coil_sections {
+            positive("coil section pole", pole)?;
+            // A zero below its pole would be a lead-lag: the current would overshoot its drive.
+            ensure!(zero >= pole, "coil section zero", zero, format!("a zero >= its pole {pole} rad/s (inf: a pure lag)"));
+        }
+        ensure!(
+            self.coil_drive_limit.is_finite() && self.coil_drive_limit >= self.brake_max_current,
+            "coil drive limit",
+            self.coil_drive_limit,
+            format!("a finite current >= the full-braking current {}", self.brake_max_current)
+        );
+        non_negative("particle time constant", self.particle_time_constant)?;
         finite("velocity per count", self.velocity_per_count)?;
         non_negative("velocity loop gain", self.velocity_loop_gain)?;
         finite("velocity loop damping", self.velocity_loop_damping)?;
@@ -133,6 +170,10 @@ pub struct HybridState {
     pub coil_current: f64,
     /// The play operator's output on the coil current [A] (the brake's magnetic state).
     pub brake_state: f64,
+    /// The particles' state: the magnetic state after the particle lag [A], which sets the torque.
+    pub particle_state: f64,
+    /// Each coil section's lagged drive [A] (the section's first-order state).
+    pub coil_sections: [f64; MAX_COIL_SECTIONS],
     /// The valve.
     pub valve: Valve,
     /// Whether the brake holds the shaft stopped.
@@ -142,8 +183,9 @@ pub struct HybridState {
 impl HybridState {
     /// Whether every state is a finite number.
     pub fn is_finite(&self) -> bool {
-        [self.angle, self.speed, self.acceleration, self.pressure, self.coil_current, self.brake_state]
+        [self.angle, self.speed, self.acceleration, self.pressure, self.coil_current, self.brake_state, self.particle_state]
             .iter()
+            .chain(self.coil_sections.iter())
             .all(|v| v.is_finite())
     }
 
@@ -156,6 +198,8 @@ impl HybridState {
             pressure: 0.0,
             coil_current: current,
             brake_state: current,
+            particle_state: current,
+            coil_sections: [current; MAX_COIL_SECTIONS],
             valve: Valve { position: 0, command: 0, since: f64::INFINITY },
             stuck: true,
         }
@@ -188,7 +232,29 @@ impl HybridParams {
     #[inline]
     pub fn coil_target(&self, v_ref: f64, dir: f64, s: &HybridState) -> f64 {
         let i_cmd = self.velocity_loop_gain * (v_ref - dir * s.speed) - self.velocity_loop_damping * dir * s.acceleration;
-        (self.brake_offset_current - i_cmd).clamp(-self.brake_max_current, self.brake_max_current)
+        (self.brake_offset_current - i_cmd).clamp(-self.coil_drive_limit, self.coil_drive_limit)
+    }
+
+    /// Step the coil's current behind its drive `drive` [A of steady current] by `dt`, exactly for a
+    /// drive held over the step (each section's first-order state relaxes to its input).
+    #[inline]
+    fn coil_step(&self, s: &mut HybridState, drive: f64, dt: f64) -> f64 {
+        if self.coil_sections.is_empty() {
+            return if self.coil_time_constant > 0.0 {
+                drive + (s.coil_current - drive) * (-dt / self.coil_time_constant).exp()
+            } else {
+                drive
+            };
+        }
+        let mut u = drive;
+        for (k, &(pole, zero)) in self.coil_sections.iter().enumerate() {
+            // (1 + s/z)/(1 + s/p) = p/z + (1 - p/z)/(1 + s/p): a direct part and a lagged part.
+            let w = u + (s.coil_sections[k] - u) * (-pole * dt).exp();
+            s.coil_sections[k] = w;
+            let direct = pole / zero;
+            u = direct * u + (1.0 - direct) * w;
+        }
+        u
     }
 
     /// Advance the state by `dt` (semi-implicit Euler; `dt` small against the coil and valve times).
@@ -212,17 +278,24 @@ impl HybridParams {
         };
         // Coil current lags its drive (a negative drive empties the coil fast, down to the diode's
         // zero); the brake's magnetic state follows the current through the play operator.
-        let target_i = u.coil_target.clamp(-self.brake_max_current, self.brake_max_current);
-        let next = if self.coil_time_constant > 0.0 {
-            target_i + (s.coil_current - target_i) * (-dt / self.coil_time_constant).exp()
-        } else {
-            target_i
-        };
-        s.coil_current = next.clamp(self.brake_min_current, self.brake_max_current);
-        let half = 0.5 * self.brake_hysteresis;
+        // The amplifier's voltage limit bounds the drive (in amperes of steady current, V_max / R).
+        let target_i = u.coil_target.clamp(-self.coil_drive_limit, self.coil_drive_limit);
+        let next = self.coil_step(s, target_i, dt);
+        if next < self.brake_min_current {
+            // The diode blocks: the coil carries no less than its minimum, and the sections (the core's
+            // eddy currents) are at rest there.
+            s.coil_sections = [self.brake_min_current; MAX_COIL_SECTIONS];
+        }
         // max/min rather than clamp: no panic should a diverging run hand in a NaN current.
+        s.coil_current = next.max(self.brake_min_current).min(self.coil_drive_limit);
+        let half = 0.5 * self.brake_hysteresis;
         s.brake_state = s.brake_state.max(s.coil_current - half).min(s.coil_current + half);
-        let brake = self.brake_torque(s.brake_state);
+        s.particle_state = if self.particle_time_constant > 0.0 {
+            s.brake_state + (s.particle_state - s.brake_state) * (-dt / self.particle_time_constant).exp()
+        } else {
+            s.brake_state
+        };
+        let brake = self.brake_torque(s.particle_state);
 
         let dir = if s.pressure >= 0.0 { 1.0 } else { -1.0 };
         let motor = dir * self.motor_torque(dir * s.speed, s.pressure.abs());
@@ -280,6 +353,9 @@ impl HybridParams {
             brake_max_current: 2.0,
             brake_min_current: 0.0,
             coil_time_constant: 0.0,
+            coil_sections: Vec::new(),
+            coil_drive_limit: 2.0,
+            particle_time_constant: 0.0,
             velocity_per_count: 1.56,
             velocity_loop_gain: 0.01,
             velocity_loop_damping: 0.0,
@@ -359,5 +435,93 @@ mod tests {
         let acc = (s.speed - before) / 1e-5;
         let expected = (4.0 + 14.3 * 1.0f64.tanh()) / 2.44e-3;
         assert!((acc - expected).abs() / expected < 1e-9);
+    }
+
+    /// The coil current after `n` steps of a constant drive from rest at `start`.
+    fn coil_after(p: &HybridParams, start: f64, drive: f64, n: usize, dt: f64) -> f64 {
+        let mut s = HybridState::at_rest(start);
+        let u = HybridInput { coil_target: drive, valve: 0, disturbance: 0.0 };
+        for _ in 0..n {
+            p.step(&mut s, &u, dt);
+        }
+        s.coil_current
+    }
+
+    #[test]
+    fn one_pure_lag_section_is_the_old_coil_time_constant() {
+        // The legacy coil (Fig 15's 1 Hz lag) and the same lag as a section with its zero at infinity.
+        let tau = 1.0 / (2.0 * std::f64::consts::PI);
+        let old = HybridParams { coil_time_constant: tau, ..params() };
+        let new = HybridParams { coil_sections: vec![(1.0 / tau, f64::INFINITY)], ..params() };
+        for n in [1, 10, 100, 1000] {
+            assert_eq!(coil_after(&old, 2.0, 0.5, n, 1e-4), coil_after(&new, 2.0, 0.5, n, 1e-4));
+        }
+        // Closed form of the lag: 0.5 + 1.5 e^{-t/τ}.
+        let t = 1000.0 * 1e-4;
+        assert!((coil_after(&old, 2.0, 0.5, 1000, 1e-4) - (0.5 + 1.5 * (-t / tau).exp())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lag_lead_section_steps_by_its_closed_form() {
+        // (1 + s/z)/(1 + s/p) to a step of 1 from 0: p/z at once, then 1 - (1 - p/z) e^{-p t}.
+        let (pole, zero) = (2.0 * std::f64::consts::PI * 0.87, 2.0 * std::f64::consts::PI * 2.38);
+        let p = HybridParams { coil_sections: vec![(pole, zero)], brake_min_current: -2.0, ..params() };
+        for n in [1usize, 50, 500, 5000] {
+            let t = n as f64 * 1e-4;
+            let expected = 1.0 - (1.0 - pole / zero) * (-pole * t).exp();
+            assert!((coil_after(&p, 0.0, 1.0, n, 1e-4) - expected).abs() < 1e-12, "{n}");
+        }
+    }
+
+    #[test]
+    fn diode_stops_the_sections_at_zero_current() {
+        // A negative drive empties the coil down to the diode's zero and no further; the eddy sections
+        // are then at rest, so a later positive drive starts from zero.
+        let s2 = 2.0 * std::f64::consts::PI;
+        let p = HybridParams { coil_sections: vec![(s2 * 0.87, s2 * 2.38), (s2 * 9.37, s2 * 57.5)], ..params() };
+        assert_eq!(coil_after(&p, 2.0, -2.0, 20000, 1e-4), 0.0);
+    }
+
+    #[test]
+    fn drive_limit_sets_the_discharge_rate() {
+        // L di/dt = V - R i: from 2 A toward -V_max/R the pure lag reaches the diode's zero after
+        // τ ln((2 + D)/D).
+        let tau = 0.1;
+        for d in [2.0, 2.0 * 15.0 / 11.0, 2.0 * 30.0 / 11.0] {
+            let p = HybridParams { coil_time_constant: tau, coil_drive_limit: d, ..params() };
+            let dt = 1e-5;
+            let n = ((tau * ((2.0 + d) / d).ln()) / dt).round() as usize;
+            let before = coil_after(&p, 2.0, -100.0, n - 2, dt);
+            let after = coil_after(&p, 2.0, -100.0, n + 2, dt);
+            assert!(before > 0.0 && after == 0.0, "{d}: {before} {after}");
+        }
+    }
+
+    #[test]
+    fn particle_lag_delays_the_torque() {
+        // Fig 17's particle lag: a step of the magnetic state reaches the torque through e^{-t/τp}.
+        let tp = 0.011;
+        let p = HybridParams { particle_time_constant: tp, brake_saturation_current: None, brake_max_torque: 10.0, ..params() };
+        let mut s = HybridState::at_rest(0.0);
+        let u = HybridInput { coil_target: 1.0, valve: 0, disturbance: 0.0 };
+        let mut torque = 0.0;
+        let dt = 1e-4;
+        for _ in 0..110 {
+            torque = p.step(&mut s, &u, dt).brake;
+        }
+        let expected = 10.0 * (1.0 - (-110.0 * dt / tp).exp());
+        assert!((torque - expected).abs() < 1e-9, "{torque} {expected}");
+    }
+
+    #[test]
+    fn bad_coil_constants_are_refused() {
+        let p = HybridParams { coil_sections: vec![(10.0, 5.0)], ..params() };
+        assert!(p.validate().is_err());
+        let p = HybridParams { coil_drive_limit: 1.0, ..params() };
+        assert!(p.validate().is_err());
+        let p = HybridParams { particle_time_constant: -1.0, ..params() };
+        assert!(p.validate().is_err());
+        let p = HybridParams { coil_sections: vec![(1.0, f64::INFINITY); MAX_COIL_SECTIONS + 1], ..params() };
+        assert!(p.validate().is_err());
     }
 }
