@@ -54,7 +54,9 @@ def test_brake_and_offset_current(pasch):
 def test_analog_loop_linearises_to_the_measured_velocity_servo(pasch):
     # Ch. 4, Figs 19-20: 3 Hz and ζ = 0.2; D/A gain Ke = 1.56 rad/s per count (ch. 5 constants).
     tf = pasch.velocity_servo()
-    wn, z = control.damp(tf)[0][0], control.damp(tf)[1][0]
+    # The slowest pair is the servo's; the eddy coil and the particle lag add a faster one.
+    wns, zs, _ = control.damp(tf)
+    wn, z = wns[np.argmin(wns)], zs[np.argmin(wns)]
     assert wn == pytest.approx(2 * math.pi * 3.0)
     assert z == pytest.approx(0.2)
     assert control.dcgain(tf) == pytest.approx(1.56)

@@ -10,9 +10,11 @@ Where the thesis gives a number, it is used: the inertia ``J = 1.8e-3 slug ft²`
 constants), which is the slope of the motor's torque-speed curve and changes by an order of magnitude
 and in sign at 30 rad/s ≈ 300 RPM, as Fig 13 shows; the 1.5 hp rating of the Gast motor (section
 3.2); a brake of about three times the motor's peak torque (section 3.3); the valve's 16 ms switch time;
-the brake coil's ≈1 Hz break (Fig 15); and the velocity servo's 3 Hz and ζ = 0.2 (ch. 4). What it
-does not give (the hysteresis width, the brake's saturation current, the pressure build-up time) is
-assumed, named as such in :meth:`HybridActuator.pasch`, and can be changed.
+the brake coil's ≈1 Hz break (Fig 15) and its phase, at most about -50° near 20 Hz and lead above (Fig 16);
+the particles' lag, -150° of velocity phase at 25 Hz (Fig 17); the amplifier's 15 V (section 6.2)
+against the brake's 11 V of K_b (ch. 5 constants); and the velocity servo's 3 Hz and ζ = 0.2 (ch. 4).
+What it does not give (the hysteresis width, the brake's saturation current, the pressure build-up
+time) is assumed, named as such in :meth:`HybridActuator.pasch`, and can be changed.
 """
 
 from __future__ import annotations
@@ -28,6 +30,21 @@ from axislab.exceptions import InputError
 FT_LB = 1.3558179483314004          # N·m per ft·lb
 SLUG_FT2 = 1.3558179483314004       # kg·m² per slug·ft²
 HP = 745.6998715822702              # W per horsepower
+
+#: The coil's admittance corners for a 1 Hz break [Hz]: pole, zero, pole, zero, in cascade as
+#: ``(1 + s/z1)(1 + s/z2)/((1 + s/p1)(1 + s/p2))`` (Pasch 1984, Fig 16). Fixed by Fig 16's three
+#: readings (the -3 dB break at 1 Hz; the largest lag, -50°, at 20 Hz, where the phase is stationary)
+#: with the corners placed symmetrically about 20 Hz (``p1 z2 = z1 p2``), as a uniform ladder of eddy
+#: current loops in the core would place them. They scale with the break (``1/(2π coil_time_constant)``).
+EDDY_CORNERS_HZ = (0.9648, 4.7339, 13.146, 64.465)
+#: The particles' lag [s]: Fig 17's -150° of velocity phase at 25 Hz, less the -90° of the integration
+#: from torque to speed, is a first-order lag of -60° there: ``τp = tan 60° / (2π 25 Hz)``.
+PARTICLE_TIME_CONSTANT = math.tan(math.radians(60.0)) / (2 * math.pi * 25.0)
+#: K_b = 17 ft lb / 11 V (ch. 5 constants): the brake's rated voltage, taken as full braking [V].
+RATED_VOLTAGE = 11.0
+#: The amplifier's largest output voltage in the experiments (section 6.2) [V]; ch. 5 lists 30 V.
+AMPLIFIER_VOLTAGE = 15.0
+COIL_MODELS = ("eddy", "lag")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -112,9 +129,30 @@ class ParticleBrake:
     max_current : float
         Full-braking current [A] (Fig 23's negative saturation).
     coil_time_constant : float
-        The coil's current lag [s] (Fig 15's break near 1 Hz).
+        The coil's break [s], ``1/(2π f_b)`` (Fig 15's break near 1 Hz).
     diode : bool
         The series diode of Fig 23 keeps the current at or above zero; ``False`` only for a linear model.
+    coil_model : {"eddy", "lag"}
+        ``"eddy"``: the admittance of :data:`EDDY_CORNERS_HZ` scaled to the break, whose phase follows
+        Fig 16 (-50° at 20 Hz, then lead); ``"lag"``: the pure first-order lag of the earlier model
+        (-87° at 20 Hz).
+    particle_time_constant : float
+        The particles' lag behind the coil current [s] (Fig 17; 0: none).
+    amplifier_voltage, rated_voltage : float
+        The amplifier's largest output [V] and the coil voltage of full braking (``max_current``) [V]:
+        the drive is bounded at ``max_current · amplifier_voltage / rated_voltage`` (``V_max / R``), so
+        the current slews at most at ``(V_max − R i)/L``. Equal voltages: the drive stops at full
+        braking, as in the earlier model.
+
+    Examples
+    --------
+    >>> b = ParticleBrake(14.3)
+    >>> round(b.drive_limit(), 3), round(b.particle_time_constant * 1e3, 2)
+    (2.727, 11.03)
+    >>> import control
+    >>> f = 20.0
+    >>> round(float(np.degrees(np.angle(control.evalfr(b.coil_admittance(), 2j * np.pi * f)))), 1)
+    -50.0
     """
 
     max_torque: float
@@ -123,6 +161,10 @@ class ParticleBrake:
     max_current: float = 2.0
     coil_time_constant: float = 1 / (2 * math.pi)
     diode: bool = True
+    coil_model: str = "eddy"
+    particle_time_constant: float = PARTICLE_TIME_CONSTANT
+    amplifier_voltage: float = AMPLIFIER_VOLTAGE
+    rated_voltage: float = RATED_VOLTAGE
 
     def __post_init__(self):
         object.__setattr__(self, "max_torque", positive("brake.max_torque", self.max_torque))
@@ -130,9 +172,49 @@ class ParticleBrake:
             object.__setattr__(self, "saturation_current",
                                positive("brake.saturation_current", self.saturation_current))
         for key, check in (("hysteresis", non_negative), ("max_current", positive),
-                           ("coil_time_constant", non_negative)):
+                           ("coil_time_constant", non_negative), ("particle_time_constant", non_negative),
+                           ("amplifier_voltage", positive), ("rated_voltage", positive)):
             object.__setattr__(self, key, check(f"brake.{key}", getattr(self, key)))
         object.__setattr__(self, "diode", flag("brake.diode", self.diode))
+        if self.coil_model not in COIL_MODELS:
+            raise InputError("brake.coil_model", self.coil_model, " or ".join(repr(m) for m in COIL_MODELS))
+        if self.coil_model == "eddy" and self.coil_time_constant == 0:
+            raise InputError("brake.coil_time_constant", 0.0, "a break time constant > 0 for the eddy coil")
+        if self.amplifier_voltage < self.rated_voltage:
+            raise InputError("brake.amplifier_voltage", self.amplifier_voltage,
+                             f"at least the rated voltage {self.rated_voltage:g} V (the amplifier must reach full braking)")
+
+    def drive_limit(self):
+        """The amplifier's bound on the coil drive, ``V_max / R`` in amperes of steady current [A]."""
+        return self.max_current * self.amplifier_voltage / self.rated_voltage
+
+    def coil_sections(self):
+        """The coil's admittance as ``[(pole, zero), ...]`` [rad/s], each ``(1 + s/zero)/(1 + s/pole)``
+        (``zero = inf``: a pure lag); empty when the current follows its drive at once."""
+        if self.coil_time_constant == 0:
+            return []
+        if self.coil_model == "lag":
+            return [(1.0 / self.coil_time_constant, math.inf)]
+        scale = 1.0 / self.coil_time_constant      # 2π × the break in Hz, per Hz of EDDY_CORNERS_HZ
+        p1, z1, p2, z2 = (scale * f for f in EDDY_CORNERS_HZ)
+        return [(p1, z1), (p2, z2)]
+
+    def coil_admittance(self):
+        """Coil current over drive (both in amperes of steady current), a python-control transfer
+        function (Fig 15-16)."""
+        import control
+
+        g = control.tf([1.0], [1.0])
+        for pole, zero in self.coil_sections():
+            num = [1.0] if math.isinf(zero) else [1.0 / zero, 1.0]
+            g = g * control.tf(num, [1.0 / pole, 1.0])
+        return g
+
+    def particle_lag(self):
+        """Torque over coil current about a working point, normalised: ``1/(τp s + 1)`` (Fig 17)."""
+        import control
+
+        return control.tf([1.0], [self.particle_time_constant, 1.0])
 
     def torque(self, current):
         """Torque magnitude at ``current`` (no hysteresis) [N·m]."""
@@ -231,8 +313,10 @@ class HybridActuator:
         slope = self.motor.slope_at_rest()
         top = 1e4
         motor = AirMotor((0.0, top), (stall, stall + slope * top))
+        # Fig 26's velocity servo is second order: the coil is the pure lag of its break, no particle lag.
         brake = ParticleBrake(max_torque=k, saturation_current=None, hysteresis=0.0, max_current=1e9,
-                              coil_time_constant=self.brake.coil_time_constant, diode=False)
+                              coil_time_constant=self.brake.coil_time_constant, diode=False, coil_model="lag",
+                              particle_time_constant=0.0, amplifier_voltage=1.0, rated_voltage=1.0)
         return dataclasses.replace(self, motor=motor, brake=brake, valve_delay=0.0, pressure_time_constant=0.0,
                                    brake_coulomb=False)
 
@@ -244,32 +328,63 @@ class HybridActuator:
         """``(K_s, K_a, v_per_count)`` of the analog loop so that its linearisation at rest is
         ``ωn² / (s² + 2ζωn s + ωn²)`` times ``velocity_per_count``.
 
-        With motor slope ``g = dT/dω``, brake slope ``k = dT/di`` at ``i_off``, coil lag ``τ`` and
-        inertia ``J``, the loop's characteristic polynomial is
-        ``J τ s² + (J - g τ + k K_a) s + (k K_s - g)``.
+        With motor slope ``g = dT/dω``, brake slope ``k = dT/di`` at ``i_off``, inertia ``J``, and the
+        coil's admittance times the particle lag ``Y(s) P(s) = N(s)/D(s)`` (:meth:`ParticleBrake.coil_admittance`,
+        :meth:`ParticleBrake.particle_lag`), the loop's characteristic polynomial is
+        ``(J s − g) D(s) + k N(s) (K_s + K_a s)``. ``K_s`` and ``K_a`` put a root at
+        ``s* = ωn (−ζ + j √(1 − ζ²))``: ``K_s + K_a s* = −(J s* − g) D(s*)/(k N(s*))``, one complex
+        equation for two real gains. For the pure lag ``D = τ s + 1``, ``N = 1`` this is
+        ``J τ s² + (J − g τ + k K_a) s + (k K_s − g)``, second order with exactly the roots asked;
+        with the eddy coil and the particle lag the other roots lie further out
+        (:meth:`velocity_servo` has them all).
         """
-        J, tau = self.inertia, self.brake.coil_time_constant
+        J = self.inertia
         g = self.motor.slope_at_rest() - self.damping
         k = self.brake.slope(self.offset_current())
         wn, z = self.natural_frequency, self.damping_ratio
-        if tau == 0:
-            # No coil lag: first-order loop; the damping pot sets the time constant instead.
+        num, den = self._brake_path()
+        if len(den) == 1:
+            # No coil or particle lag: first-order loop; the damping pot sets the time constant instead.
             ks = (wn * J + g) / k
             return ks, 0.0, self.velocity_per_count * (k * ks - g) / (k * ks)
-        ks = (wn**2 * J * tau + g) / k
-        ka = (2 * z * wn * J * tau - J + g * tau) / k
+        if len(den) == 2 and len(num) == 1:
+            # The pure lag: the closed form of the second-order polynomial (the earlier model's numbers).
+            tau = den[0]
+            ks = (wn**2 * J * tau + g) / k
+            ka = (2 * z * wn * J * tau - J + g * tau) / k
+            dc = k * ks / (k * ks - g)
+            return ks, ka, self.velocity_per_count / dc
+        s = wn * complex(-z, math.sqrt(max(0.0, 1.0 - z * z)))
+        c = -(J * s - g) * np.polyval(den, s) / (k * np.polyval(num, s))
+        ka = c.imag / s.imag
+        ks = c.real - ka * s.real
         dc = k * ks / (k * ks - g)
         return ks, ka, self.velocity_per_count / dc
+
+    def _brake_path(self):
+        """``(N, D)``: numerator and denominator polynomials of coil admittance × particle lag."""
+        g = self.brake.coil_admittance()
+        if self.brake.particle_time_constant > 0:
+            g = g * self.brake.particle_lag()
+        num, den = (np.atleast_1d(np.squeeze(np.asarray(x, float))) for x in (g.num[0][0], g.den[0][0]))
+        return num / den[-1], den / den[-1]
 
     def velocity_servo(self):
         """The linearised analog loop, D/A count → speed [rad/s], as a python-control transfer function."""
         import control
 
-        J, tau = self.inertia, self.brake.coil_time_constant
+        J = self.inertia
         g = self.motor.slope_at_rest() - self.damping
         k = self.brake.slope(self.offset_current())
         ks, ka, v = self.analog_loop()
-        return control.tf([k * ks * v], [J * tau, J - g * tau + k * ka, k * ks - g])
+        num, den = self._brake_path()
+        if len(den) == 2 and len(num) == 1:
+            tau = den[0]
+            return control.tf([k * ks * v], [J * tau, J - g * tau + k * ka, k * ks - g])
+        char = np.polyadd(np.polymul([J, -g], den), k * np.polymul(num, [ka, ks]))
+        # Drop leading zeros (no coil lag: first order).
+        char = np.trim_zeros(char, "f")
+        return control.tf(k * ks * v * num, char)
 
     def operating_region(self, speeds):
         """Fig 24: the net torque range at each speed with the air on in the + direction.
@@ -296,6 +411,9 @@ class HybridActuator:
             "brake_max_current": self.brake.max_current,
             "brake_min_current": 0.0 if self.brake.diode else -self.brake.max_current,
             "coil_time_constant": self.brake.coil_time_constant,
+            "coil_sections": [(float(p), float(z)) for p, z in self.brake.coil_sections()],
+            "coil_drive_limit": self.brake.drive_limit(),
+            "particle_time_constant": self.brake.particle_time_constant,
             "velocity_per_count": v, "velocity_loop_gain": ks, "velocity_loop_damping": ka,
             "brake_coulomb": bool(self.brake_coulomb),
         }

@@ -10,7 +10,7 @@ import dataclasses
 
 from axislab.actuators import _checks as ck
 from axislab.actuators.controller import DigitalController
-from axislab.actuators.hybrid import HP, AirMotor, HybridActuator, ParticleBrake
+from axislab.actuators.hybrid import COIL_MODELS, HP, AirMotor, HybridActuator, ParticleBrake
 from axislab.exceptions import ScenarioError
 from axislab.scenario import Table, build, check_top_keys, load
 from axislab.units import angular_frequency
@@ -75,6 +75,13 @@ def _brake(t, motor):
                                             non_negative=True))
     if t.has("saturation_current"):
         kw["saturation_current"] = t.quantity("saturation_current", "A", positive=True)
+    # The plant's coil, particle lag and amplifier (Pasch 1984, Figs 15-17, ch. 5 constants, section 6.2).
+    if t.has("coil_model"):
+        kw["coil_model"] = t.string("coil_model", choices=COIL_MODELS)
+    for key, unit in (("particle_time_constant", "s"), ("amplifier_voltage", "V"), ("rated_voltage", "V")):
+        if t.has(key):
+            kw[key] = t.quantity(key, unit, positive=key != "particle_time_constant",
+                                 non_negative=key == "particle_time_constant")
     t.done()
     return ParticleBrake(**kw)
 
