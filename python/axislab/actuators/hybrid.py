@@ -104,6 +104,14 @@ class AirMotor:
         """Torque at ``speed`` [rad/s] (array or scalar), linear between points, held beyond."""
         return np.interp(speed, self.speeds, self.torques)
 
+    def no_load_speed(self):
+        """The speed where the torque first reaches zero [rad/s] (linear between points)."""
+        s, t = np.asarray(self.speeds), np.asarray(self.torques)
+        k = int(np.argmax(t <= 0)) if np.any(t <= 0) else None
+        if k is None:
+            return float(s[-1])
+        return float(s[k - 1] + (s[k] - s[k - 1]) * t[k - 1] / (t[k - 1] - t[k]))
+
     def slope_at_rest(self):
         """dT/dω just above zero speed [N·m·s/rad] (negative damping when positive)."""
         return (self.torques[1] - self.torques[0]) / (self.speeds[1] - self.speeds[0])
@@ -386,17 +394,64 @@ class HybridActuator:
         char = np.trim_zeros(char, "f")
         return control.tf(k * ks * v * num, char)
 
-    def operating_region(self, speeds):
+    def operating_region(self, speeds, command_limit=None):
         """Fig 24: the net torque range at each speed with the air on in the + direction.
 
         Moving forward the brake subtracts between 0 and its full torque from the motor's; backdriven
-        (negative speed) it adds, so the range jumps at zero speed. Returns ``(low, high)`` arrays [N·m].
+        (negative speed) it adds, so the range jumps at zero speed. With ``command_limit`` ``c`` [A] the
+        command stays in ``-c <= i_cmd <= c`` (section 4.1's ``-i_off <= i_cmd <= i_off``), so the
+        brake current in ``[i_off - c, i_off + c]`` (within the diode and full braking). Returns
+        ``(low, high)`` arrays [N·m].
         """
         w = np.asarray(speeds, float)
         tm = self.motor.torque(np.maximum(w, 0.0))
-        tb = self.brake.full_torque()
+        if command_limit is None:
+            t_min, tb = 0.0, self.brake.full_torque()
+        else:
+            c = non_negative("command_limit", command_limit)
+            i_off = self.offset_current()
+            i_lo, i_hi = max(0.0, i_off - c), min(self.brake.max_current, i_off + c)
+            t_min, tb = float(self.brake.torque(i_lo)), float(self.brake.torque(i_hi))
+        if command_limit is not None:
+            low = np.where(w >= 0, tm - tb, tm + t_min)
+            high = np.where(w >= 0, tm - t_min, tm + tb)
+            return low, high
         low = np.where(w >= 0, tm - tb, tm)
         high = np.where(w >= 0, tm, tm + tb)
+        return low, high
+
+    def dc_motor_region(self, speeds, stall=None, no_load_speed=None, current_limited=False):
+        """Fig 25: the range of a voltage-controlled DC permanent-magnet motor, between its torque-speed
+        lines at ``+V1`` and ``-V1``: ``T_s (1 - ω/ω0)`` and ``-T_s (1 + ω/ω0)``.
+
+        Parameters
+        ----------
+        speeds : array_like
+            [rad/s].
+        stall, no_load_speed : float, optional
+            ``T_s`` [N·m] and ``ω0`` [rad/s]; by default the air motor's stall torque and no-load speed
+            (section 4.1 compares the two at equal stall torques).
+        current_limited : bool
+            Cut the corners at ``|T| <= T_s`` (the current limit of section 4.1).
+
+        Returns
+        -------
+        low, high : ndarray
+            [N·m].
+
+        Examples
+        --------
+        >>> a = HybridActuator.pasch()
+        >>> low, high = a.dc_motor_region([0.0], stall=4.0, no_load_speed=100.0)
+        >>> float(low[0]), float(high[0])
+        (-4.0, 4.0)
+        """
+        w = np.asarray(speeds, float)
+        ts = positive("stall", self.motor.torques[0] if stall is None else stall)
+        w0 = positive("no_load_speed", self.motor.no_load_speed() if no_load_speed is None else no_load_speed)
+        high, low = ts * (1 - w / w0), -ts * (1 + w / w0)
+        if flag("current_limited", current_limited):
+            high, low = np.clip(high, -ts, ts), np.clip(low, -ts, ts)
         return low, high
 
     def core_spec(self):

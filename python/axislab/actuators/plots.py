@@ -73,7 +73,8 @@ def study_figure(study):
 
 
 def operating_region_figure(actuator):
-    """Fig 24 of Pasch (1984): the net torque range against speed with the air on in the + direction.
+    """Figs 24-25 of Pasch (1984): the net torque range against speed with the air on in the + direction,
+    beside the region of a voltage-controlled DC motor of the same stall torque and no-load speed.
 
     Examples
     --------
@@ -83,15 +84,24 @@ def operating_region_figure(actuator):
     """
     fig = plot.figure(7.0, 4.5)
     ax = fig.add_subplot()
-    w = np.linspace(-0.3, 1.05, 600) * actuator.motor.speeds[-2]
+    w0 = actuator.motor.no_load_speed()
+    w = np.linspace(-0.3, 1.05, 600) * w0
     low, high = actuator.operating_region(w)
-    ax.fill_between(w, low, high, alpha=0.3, label="operating region, air on (+)")
+    ax.fill_between(w, low, high, alpha=0.3, label="hybrid, air on (+) (Fig 24)")
     ax.plot(w, actuator.motor.torque(np.maximum(w, 0)), label="air motor")
+    # Fig 25 beside it: a DC motor of the same stall torque and no-load speed, between ±V1, and its
+    # corners cut by the current limit |T| <= T_stall (section 4.1).
+    dlow, dhigh = actuator.dc_motor_region(w)
+    ax.plot(w, dhigh, "--", color="C3", lw=1, label="DC motor at ±V1 (Fig 25)")
+    ax.plot(w, dlow, "--", color="C3", lw=1)
+    clow, chigh = actuator.dc_motor_region(w, current_limited=True)
+    ax.fill_between(w, clow, chigh, facecolor="none", edgecolor="C3", hatch="//", lw=0,
+                    label="DC motor, current-limited")
     ax.axvline(0, color="0.3", lw=0.8)
     ax.axhline(0, color="0.3", lw=0.8)
     ax.set_xlabel("speed [rad/s]")
     ax.set_ylabel("net torque [N·m]")
-    ax.set_title("Hybrid actuator torque-speed region (Pasch 1984, Fig 24)")
+    ax.set_title("Hybrid actuator against a DC motor (Pasch 1984, Figs 24-25)")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     return fig

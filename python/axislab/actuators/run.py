@@ -152,9 +152,12 @@ class ActuatorRun(Result):
         ``steady_state_error_counts``, ``final_error_counts`` (set point minus the last position),
         ``final_position_counts``, ``peak_speed_rad_s``, ``peak_coil_current_a``, ``reverses`` (the
         speed changes sign against the move), ``dac_saturated_percent`` (of the samples),
-        ``hold_band_counts``, and the controller's gains ``gain_k``, ``gain_kv_s``, ``gain_ka_s2``
-        (eqs 50-52; ``None`` without a controller).
+        ``hold_band_counts``, the controller's gains ``gain_k``, ``gain_kv_s``, ``gain_ka_s2``
+        (eqs 50-52; ``None`` without a controller), and ``brake_energy_j``, the heat the brake
+        dissipates over the run (:func:`axislab.actuators.brake_energy.brake_energy`).
         """
+        from axislab.actuators.brake_energy import brake_energy
+
         g = self.gains() or (None, None, None)
         period = self.controller.period if self.controller is not None else None
         last = float(self.position[-1]) if len(self.position) else None
@@ -168,6 +171,7 @@ class ActuatorRun(Result):
             "peak_coil_current_a": float(np.max(np.abs(self.coil_current))) if len(self.coil_current) else None,
             "reverses": self.velocity_reverses(), "dac_saturated_percent": 100.0 * self.dac_saturated(),
             "hold_band_counts": self.hold_band, "gain_k": g[0], "gain_kv_s": g[1], "gain_ka_s2": g[2],
+            "brake_energy_j": brake_energy(self),
         }
 
     def table(self):

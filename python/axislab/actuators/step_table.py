@@ -14,6 +14,7 @@ STEP_COLUMNS = [
     ("rise [s]", "rise_time_s", general(4)), ("overshoot [%]", "overshoot_percent", general(3)),
     ("settle [s]", "settling_time_s", general(4)), ("final error [counts]", "final_error_counts", general(3)),
     ("reverses", "reverses", yes_no), ("D/A saturated", "dac_saturated_percent", lambda x: percent(x / 100)),
+    ("brake heat [J]", "brake_energy_j", general(3)),
 ]
 
 
