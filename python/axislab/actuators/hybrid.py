@@ -32,11 +32,13 @@ SLUG_FT2 = 1.3558179483314004       # kg·m² per slug·ft²
 HP = 745.6998715822702              # W per horsepower
 
 #: The coil's admittance corners for a 1 Hz break [Hz]: pole, zero, pole, zero, in cascade as
-#: ``(1 + s/z1)(1 + s/z2)/((1 + s/p1)(1 + s/p2))`` (Pasch 1984, Fig 16). Fixed by Fig 16's three
-#: readings (the -3 dB break at 1 Hz; the largest lag, -50°, at 20 Hz, where the phase is stationary)
-#: with the corners placed symmetrically about 20 Hz (``p1 z2 = z1 p2``), as a uniform ladder of eddy
-#: current loops in the core would place them. They scale with the break (``1/(2π coil_time_constant)``).
-EDDY_CORNERS_HZ = (0.9648, 4.7339, 13.146, 64.465)
+#: ``(1 + s/z1)(1 + s/z2)/((1 + s/p1)(1 + s/p2))`` (Pasch 1984, Fig 16): the driving-point admittance
+#: of a coil coupled to two shorted eddy-current loops in its core (poles and zeros interlace). Fixed by
+#: Fig 16's three readings (the -3 dB break at 1 Hz; the largest lag, -50°, at 20 Hz, where the phase
+#: is stationary) and one assumption, the thesis giving no number above 20 Hz: the high-frequency
+#: admittance ``p1 p2/(z1 z2)`` is -25 dB of the DC one. They scale with the break
+#: (``1/(2π coil_time_constant)``).
+EDDY_CORNERS_HZ = (0.8942, 2.6786, 9.7849, 58.0898)
 #: The particles' lag [s]: Fig 17's -150° of velocity phase at 25 Hz, less the -90° of the integration
 #: from torque to speed, is a first-order lag of -60° there: ``τp = tan 60° / (2π 25 Hz)``.
 PARTICLE_TIME_CONSTANT = math.tan(math.radians(60.0)) / (2 * math.pi * 25.0)
