@@ -187,7 +187,9 @@ def test_reversal_waits_for_the_valve_and_the_pressure(pasch):
     # Section 3.2 and 7.1: reversing needs the valve to switch (16 ms) and the pressure to build up the
     # other way; until then the shaft cannot be driven back.
     ctrl = DigitalController(hold_band=3)
-    ref = np.concatenate([np.full(200, 50.0), np.full(200, 0.0)])
+    # 0.6 s back: with the eddy coil the D/A's sample-to-sample chatter reaches the coil current
+    # through its high-frequency admittance, and the way back takes 0.5 s (0.15 s with the pure lag).
+    ref = np.concatenate([np.full(200, 50.0), np.full(300, 0.0)])
     run = simulate(pasch, ctrl, ref)
     k_switch = 200 * 20                                     # plant step at which the set point drops
     after = run.position[k_switch:]
@@ -256,7 +258,9 @@ def test_study_protocol_and_names(pasch):
 def test_report_and_its_figures():
     from axislab.actuators.scenario import parse
 
-    report = actuator_report(parse({"controller": {"hold_band": 3}, "step": [{"size": 50}, {"size": -50}],
+    # A 2-count hold band: with 3 the -50-count step holds at -46.7 (its encoder reading, floored, is
+    # -47: inside the band), 3.3 counts from the set point, and is judged not settled.
+    report = actuator_report(parse({"controller": {"hold_band": 2}, "step": [{"size": 50}, {"size": -50}],
                                     "studies": ["sample_periods"]}))
     assert [r.name for r in report.results] == ["50 counts, nonlinear", "-50 counts, nonlinear", "sample_periods"]
     assert report.status == "ok" and report.exit_code == 0
