@@ -72,6 +72,23 @@ def test_eddy_coil_follows_fig_16(pasch):
     assert phase_deg(old, 20.0)[0] == pytest.approx(-math.degrees(math.atan(20.0)), abs=1e-6)
 
 
+def test_inter_winding_capacitance_cannot_make_fig_16():
+    # Section 3.3 blames the lead on inter-winding capacitance. Across the 1 Hz coil, R Y = 1/(1 + jωτ)
+    # + jω C R reaches -50° at 20 Hz only for C R = 0.373 ms (37 μF on a 10 Ω coil), and then at a
+    # resonance: -82° at 15 Hz, +72° at 22 Hz. Fig 16's -50° is a broad largest lag, not a resonance.
+    from scipy.optimize import brentq
+
+    tau = 1 / (2 * math.pi)
+
+    def ph(f, cr):
+        w = 2 * math.pi * f
+        return math.degrees(np.angle(1 / (1 + 1j * w * tau) + 1j * w * cr))
+
+    cr = brentq(lambda c: ph(20.0, c) + 50.0, 1e-6, 1e-2)
+    assert cr == pytest.approx(3.73e-4, rel=1e-3)
+    assert ph(15.0, cr) == pytest.approx(-81.9, abs=0.1) and ph(22.0, cr) == pytest.approx(71.7, abs=0.1)
+
+
 def test_eddy_coil_is_an_rl_ladder(pasch):
     # Poles and zeros interlace on the negative real axis, lowest a pole: the driving-point admittance
     # of a coil coupled to shorted eddy-current loops (no capacitance needed for the lead).
