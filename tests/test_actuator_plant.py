@@ -65,6 +65,9 @@ def test_eddy_coil_follows_fig_16(pasch):
     # The assumption that closes the fit: the high-frequency admittance is -25 dB of the DC one.
     p1, z1, p2, z2 = np.ravel(pasch.brake.coil_sections())
     assert 20 * np.log10(p1 * p2 / (z1 * z2)) == pytest.approx(-25.0, abs=0.01)
+    # docs/actuator.md's phases: 1 Hz -32.6°, 5 Hz -40.2°, 10 Hz -45.7°, 100 Hz -25.6°, 1 kHz -2.9°.
+    assert phase_deg(y, [1e-3, 1.0, 5.0, 10.0, 100.0, 1000.0])[1:] == pytest.approx(
+        [-32.6, -40.2, -45.7, -25.6, -2.9], abs=0.05)
     # Lead above 20 Hz: the phase climbs back toward 0.
     assert phase_deg(y, 100.0)[0] > -30.0 and phase_deg(y, 1000.0)[0] > -5.0
     # The earlier pure lag has -atan(20) = -87.1° at 20 Hz: 37° more than Fig 16 measured.
@@ -149,6 +152,8 @@ def test_analog_loop_keeps_figs_19_20_with_the_eddy_coil_and_particles(pasch):
     assert abs(slow) == pytest.approx(2 * math.pi * 3.0, rel=1e-9)
     assert -slow.real / abs(slow) == pytest.approx(0.2, rel=1e-9)
     assert control.dcgain(tf) == pytest.approx(1.56, rel=1e-9)
+    ks, ka, _ = pasch.analog_loop()
+    assert ks == pytest.approx(0.01066, abs=5e-6) and ka == pytest.approx(5.18e-5, abs=5e-8)
     # The other two poles are real and more than twice as fast (41 and 99 rad/s), so the servo stays
     # "much like a second order plant" (ch. 4).
     others = np.sort(np.abs(poles[np.abs(poles.imag) < 1e-9]))
@@ -334,3 +339,69 @@ def test_scenario_selects_the_old_coil():
     assert act.brake.drive_limit() == act.brake.max_current
     with pytest.raises(ScenarioError, match="coil_model"):
         scenario.parse({"actuator": {"brake": {"coil_model": "cubic"}}, "step": [{"size": 50}]})
+
+
+# --- What the new plant changes on examples/hybrid-actuator.toml ------------------------------------
+
+def example_steps(act):
+    """The example's steps (hold band 3, 500 Hz): 50 counts, from hold (0.5 s), 800 counts."""
+    ctrl = DigitalController(hold_band=3)
+    return {"50": simulate(act, ctrl, [50.0] * 150).to_dict(),
+            "hold": simulate(act, ctrl, [50.0] * 250, start_holding=True).to_dict(),
+            "800": simulate(act, ctrl, [800.0] * 150).to_dict()}
+
+
+def test_example_steps_before_and_after(pasch):
+    # docs/actuator.md, "What this does to the example": new plant against the earlier one.
+    new, old = example_steps(pasch), example_steps(legacy(pasch))
+    assert new["50"]["final_error_counts"] == pytest.approx(1.78, abs=0.01)
+    assert old["50"]["final_error_counts"] == pytest.approx(-0.35, abs=0.01)
+    assert new["50"]["settling_time_s"] == pytest.approx(0.1047, abs=1e-4)
+    assert old["50"]["settling_time_s"] == pytest.approx(0.063, abs=1e-4)
+    assert new["50"]["overshoot_percent"] == 0.0
+    assert new["hold"]["settling_time_s"] == pytest.approx(0.4132, abs=1e-4)
+    assert old["hold"]["settling_time_s"] == pytest.approx(0.4471, abs=1e-4)
+    assert new["hold"]["overshoot_percent"] == 0.0
+    # 10.41 % of 50 counts: the 5.2-count overshoot.
+    assert old["hold"]["overshoot_percent"] * 0.5 == pytest.approx(5.2, abs=0.01)
+    assert new["800"]["overshoot_percent"] == pytest.approx(0.15, abs=0.01)
+    assert old["800"]["overshoot_percent"] == 0.0
+    assert new["800"]["settling_time_s"] == pytest.approx(0.1134, abs=1e-4)
+    assert old["800"]["settling_time_s"] == pytest.approx(0.1101, abs=1e-4)
+    # The brake's heat: 0.30 J on 50 counts, 5.5 J on 800.
+    assert new["50"]["brake_energy_j"] == pytest.approx(0.30, abs=0.01)
+    assert new["800"]["brake_energy_j"] == pytest.approx(5.5, abs=0.1)
+
+
+def test_return_after_a_move_is_slower_with_the_eddy_coil(pasch):
+    # 50 counts out, then back to 0: within 4 counts 0.41 s after the set point drops (0.27 s with the
+    # pure lag).
+    ref = np.concatenate([np.full(200, 50.0), np.full(300, 0.0)])
+    times = []
+    for act in (pasch, legacy(pasch)):
+        run = simulate(act, DigitalController(hold_band=3), ref)
+        after = run.position[200 * 20:]
+        times.append(np.flatnonzero(np.abs(after) <= 4)[0] * (run.time[1] - run.time[0]))
+    assert times == pytest.approx([0.407, 0.266], abs=1e-3)
+
+
+def test_border_and_disturbance_studies_on_the_new_plant(pasch):
+    # docs/actuator.md, Figs 35, 38 and 44-46 with the eddy coil and the particle lag.
+    from axislab.actuators import studies
+
+    rows = {}
+    for h in (0.0, 0.03):
+        act = dataclasses.replace(pasch, brake=dataclasses.replace(pasch.brake, hysteresis=h))
+        for border in ("no_reversal", "three_real"):
+            f = studies.border_study(border, actuator=act).findings
+            rows[border, h] = (f["least_sensitive"]["A"], f["least_sensitive"]["rms_difference_percent"],
+                               f["equal_roots_rms_difference_percent"])
+    assert rows["no_reversal", 0.0] == pytest.approx((2.40, 2.9, 6.0), abs=0.05)
+    assert rows["three_real", 0.0] == pytest.approx((4.27, 3.2, 6.0), abs=0.05)
+    assert rows["no_reversal", 0.03] == pytest.approx((2.25, 1.3, 3.0), abs=0.05)
+    assert rows["three_real", 0.03] == pytest.approx((3.0, 3.0, 3.0), abs=0.05)
+    d = studies.disturbance_study(actuator=pasch)
+    final = {k: [r["final_error_counts"] for r in d[k].rows] for k in ("torque", "offset", "size")}
+    assert final["torque"] == pytest.approx([1.78, 2.29, 1.33, 0.75, 0.61], abs=0.005)
+    assert final["offset"] == pytest.approx([0.29, 1.52, 1.78, 2.24], abs=0.005)
+    assert max(abs(x) for x in final["size"]) == pytest.approx(3.86, abs=0.005)
