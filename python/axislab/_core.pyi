@@ -113,7 +113,10 @@ def hybrid_actuator(
     (appendix iii): ``reference`` [encoder counts] and ``disturbance`` [N m], one per controller sample;
     returns position, speed, coil_current, brake_torque, motor_torque, pressure (per plant step), dac,
     holding, valve (per sample) and status (``ok`` or ``diverged`` with ``status_sample``). At most
-    :data:`MAX_RUN_VALUES` values (``6 * samples * substeps + 3 * samples``)."""
+    :data:`MAX_RUN_VALUES` values (``6 * samples * substeps + 3 * samples``). ``plant`` may add
+    ``coil_sections`` (``[(pole, zero), ...]`` rad/s, lag-lead factors of the coil's admittance),
+    ``coil_drive_limit`` (``V_max / R`` [A]) and ``particle_time_constant`` [s]; without them the coil
+    is the pure lag ``coil_time_constant`` and the drive stops at ``brake_max_current``."""
 
 def profile_step(
     distance: float, period: float, samples: int

@@ -257,8 +257,8 @@ class HybridActuator:
     """The air motor, the brake, the valve and the analog velocity loop on one shaft.
 
     The analog loop of Fig 18 is ``i_cmd = K_s (v_ref - ω) - K_a dω/dt``, ``i_brake = i_off - i_cmd``
-    (Fig 23). Its gains are chosen so that, linearised at rest, command-to-speed is the second-order
-    block the thesis measured (Figs 19-20: ``natural_frequency``, ``damping_ratio``) with DC gain
+    (Fig 23). Its gains are chosen so that, linearised at rest, command-to-speed has the second-order
+    pair the thesis measured (Figs 19-20: ``natural_frequency``, ``damping_ratio``) with DC gain
     ``velocity_per_count`` rad/s per D/A count. ``i_off`` makes the brake balance the motor's stall
     torque (section 4.1).
 
@@ -267,9 +267,10 @@ class HybridActuator:
     >>> a = HybridActuator.pasch()
     >>> ks, ka, v = a.analog_loop()
     >>> tf = a.velocity_servo()              # linearised D/A count → speed
-    >>> p = np.sort_complex(tf.poles())
-    >>> round(float(abs(p[0])) / (2 * math.pi), 3), round(float(-p[0].real / abs(p[0])), 3)
-    (3.0, 0.2)
+    >>> p = tf.poles()
+    >>> slow = p[np.argmin(np.abs(p))]                # the servo's pair; the coil and particles add two
+    >>> len(p), round(float(abs(slow)) / (2 * math.pi), 3), round(float(-slow.real / abs(slow)), 3)
+    (4, 3.0, 0.2)
     """
 
     inertia: float
