@@ -303,6 +303,10 @@ def test_ka_and_kb_are_not_in_the_thesis_gains(pasch):
     K = 64.0**3 / (636 * 1.56 * (2 * math.pi * 3.0) ** 2)
     assert K == pytest.approx(0.7436, abs=1e-4)
     # What K_a K_b would be, a D/A wired to the amplifier: 0.2465 N m per count, 62.9 N m at 255.
+    assert 30.0 / 255 == pytest.approx(0.1176, abs=1e-4)
+    # docs/actuator.md: `max_torque = "17 ft*lbf"` selects K_b's brake.
+    kb = scenario.parse({"actuator": {"brake": {"max_torque": "17 ft*lbf"}}, "step": [{"size": 50}]}).actuator
+    assert kb.brake.max_torque == pytest.approx(17 * FT_LB)
     ka_kb = 30.0 / 255 * 17 * FT_LB / 11
     assert ka_kb == pytest.approx(0.2465, abs=1e-4) and 255 * ka_kb == pytest.approx(62.9, abs=0.1)
     # Ke's full scale, 127 counts x 1.56 rad/s, is 1892 RPM: "approximately 2000Rpm" (ch. 4).
@@ -327,6 +331,7 @@ def test_tau_20ms_is_not_the_coil_lag(pasch):
     # And its start-from-hold delay is 64 ms, not the 27 ms of 214 ms x 20/159: the loop's gains
     # change with τ.
     assert start_delay(a20) == pytest.approx(0.0640, abs=2e-4)
+    assert 0.2143 * 0.02 / legacy(pasch).brake.coil_time_constant == pytest.approx(0.027, abs=5e-4)
 
 
 # --- Scenario keys --------------------------------------------------------------------------------
