@@ -378,6 +378,12 @@ def test_example_steps_before_and_after(pasch):
     assert new["800"]["brake_energy_j"] == pytest.approx(5.5, abs=0.1)
 
 
+def test_linear_model_is_the_same_with_either_coil(pasch):
+    # Fig 26's loop has a second-order velocity servo: linear() takes the pure lag of the coil's break
+    # whatever the coil model, so the linear studies (Figs 39-40) do not change.
+    assert pasch.linear().core_spec() == legacy(pasch).linear().core_spec()
+
+
 def test_return_after_a_move_is_slower_with_the_eddy_coil(pasch):
     # 50 counts out, then back to 0: within 4 counts 0.41 s after the set point drops (0.27 s with the
     # pure lag).
