@@ -188,7 +188,7 @@ def test_reversal_waits_for_the_valve_and_the_pressure(pasch):
     # other way; until then the shaft cannot be driven back.
     ctrl = DigitalController(hold_band=3)
     # 0.6 s back: with the eddy coil the D/A's sample-to-sample chatter reaches the coil current
-    # through its high-frequency admittance, and the way back takes 0.41 s (0.27 s with the pure lag;
+    # through its high-frequency admittance, and the way back takes 0.40 s (0.27 s with the pure lag;
     # tests/test_actuator_plant.py).
     ref = np.concatenate([np.full(200, 50.0), np.full(300, 0.0)])
     run = simulate(pasch, ctrl, ref)

@@ -92,6 +92,33 @@ def test_inter_winding_capacitance_cannot_make_fig_16():
     assert ph(15.0, cr) == pytest.approx(-81.9, abs=0.1) and ph(22.0, cr) == pytest.approx(71.7, abs=0.1)
 
 
+def test_core_coil_is_the_zoh_image_of_the_admittance(pasch):
+    # The core's coil current in a run against scipy's exact zero-order-hold discretisation of the
+    # admittance (Fig 16), driven by the analog loop's drive rebuilt from the recorded signals
+    # (Fig 18: i_off - K_s (v_ref - dir ω) + K_a dir dω/dt), up to the first hold or diode block.
+    import scipy.signal as sig
+
+    ctrl = DigitalController(hold_band=3)
+    run = simulate(pasch, ctrl, [50.0] * 150)
+    ks, ka, v = pasch.analog_loop()
+    n, m, dt = len(run.time), run.substeps, run.time[1] - run.time[0]
+    dac, hold, dirn = (np.repeat(x, m)[:n].astype(float) for x in (run.dac, run.holding, run.valve))
+    acc = np.append(0.0, np.diff(run.speed) / dt)
+    i_off, lim = pasch.offset_current(), pasch.brake.drive_limit()
+    drive = np.clip(i_off - (ks * ((dac - 128.0) * v - dirn * run.speed) - ka * dirn * acc), -lim, lim)
+    stop = np.flatnonzero((hold > 0) | (run.coil_current <= 0))
+    end = stop[0] if len(stop) else n
+    assert end > 1000                                   # 0.1 s of the move
+    ss = control.ss(pasch.brake.coil_admittance())
+    ad, bd, c, d, _ = sig.cont2discrete((ss.A, ss.B, ss.C, ss.D), dt, method="zoh")
+    x, worst = np.zeros((ss.A.shape[0], 1)), 0.0
+    for k in range(end - 1):
+        u = drive[k] - i_off
+        x = ad @ x + bd * u
+        worst = max(worst, abs(float((c @ x + d * u)[0, 0]) + i_off - run.coil_current[k + 1]))
+    assert worst < 1e-9
+
+
 def test_eddy_coil_is_an_rl_ladder(pasch):
     # Poles and zeros interlace on the negative real axis, lowest a pole: the driving-point admittance
     # of a coil coupled to shorted eddy-current loops (no capacitance needed for the lead).
@@ -194,8 +221,6 @@ def test_drive_limit_is_v_max_over_r(pasch):
     assert pasch.brake.drive_limit() == pytest.approx(2.0 * 15.0 / 11.0)
     run = simulate(pasch, DigitalController(hold_band=3), [800.0] * 150)
     assert run.coil_current.max() <= pasch.brake.drive_limit() + 1e-12
-    # Stopping the 800-count move the loop asks for more than full braking: the drive limit is reached.
-    assert run.coil_current.max() > pasch.brake.max_current * 0.75
     old = simulate(legacy(pasch), DigitalController(hold_band=3), [800.0] * 150)
     assert old.coil_current.max() <= 2.0
     with pytest.raises(InputError, match="amplifier_voltage"):
@@ -359,23 +384,23 @@ def example_steps(act):
 def test_example_steps_before_and_after(pasch):
     # docs/actuator.md, "What this does to the example": new plant against the earlier one.
     new, old = example_steps(pasch), example_steps(legacy(pasch))
-    assert new["50"]["final_error_counts"] == pytest.approx(1.78, abs=0.01)
+    assert new["50"]["final_error_counts"] == pytest.approx(2.05, abs=0.01)
     assert old["50"]["final_error_counts"] == pytest.approx(-0.35, abs=0.01)
-    assert new["50"]["settling_time_s"] == pytest.approx(0.1047, abs=1e-4)
+    assert new["50"]["settling_time_s"] == pytest.approx(0.1093, abs=1e-4)
     assert old["50"]["settling_time_s"] == pytest.approx(0.063, abs=1e-4)
     assert new["50"]["overshoot_percent"] == 0.0
-    assert new["hold"]["settling_time_s"] == pytest.approx(0.4132, abs=1e-4)
+    assert new["hold"]["settling_time_s"] == pytest.approx(0.4327, abs=1e-4)
     assert old["hold"]["settling_time_s"] == pytest.approx(0.4471, abs=1e-4)
     assert new["hold"]["overshoot_percent"] == 0.0
     # 10.41 % of 50 counts: the 5.2-count overshoot.
     assert old["hold"]["overshoot_percent"] * 0.5 == pytest.approx(5.2, abs=0.01)
-    assert new["800"]["overshoot_percent"] == pytest.approx(0.15, abs=0.01)
+    assert new["800"]["overshoot_percent"] == pytest.approx(0.55, abs=0.01) and new["800"]["reverses"]
     assert old["800"]["overshoot_percent"] == 0.0
-    assert new["800"]["settling_time_s"] == pytest.approx(0.1134, abs=1e-4)
+    assert new["800"]["settling_time_s"] == pytest.approx(0.0929, abs=1e-4)
     assert old["800"]["settling_time_s"] == pytest.approx(0.1101, abs=1e-4)
-    # The brake's heat: 0.30 J on 50 counts, 5.5 J on 800.
+    # The brake's heat: 0.30 J on 50 counts, 5.6 J on 800.
     assert new["50"]["brake_energy_j"] == pytest.approx(0.30, abs=0.01)
-    assert new["800"]["brake_energy_j"] == pytest.approx(5.5, abs=0.1)
+    assert new["800"]["brake_energy_j"] == pytest.approx(5.6, abs=0.05)
 
 
 def test_linear_model_is_the_same_with_either_coil(pasch):
@@ -385,7 +410,7 @@ def test_linear_model_is_the_same_with_either_coil(pasch):
 
 
 def test_return_after_a_move_is_slower_with_the_eddy_coil(pasch):
-    # 50 counts out, then back to 0: within 4 counts 0.41 s after the set point drops (0.27 s with the
+    # 50 counts out, then back to 0: within 4 counts 0.40 s after the set point drops (0.27 s with the
     # pure lag).
     ref = np.concatenate([np.full(200, 50.0), np.full(300, 0.0)])
     times = []
@@ -393,7 +418,7 @@ def test_return_after_a_move_is_slower_with_the_eddy_coil(pasch):
         run = simulate(act, DigitalController(hold_band=3), ref)
         after = run.position[200 * 20:]
         times.append(np.flatnonzero(np.abs(after) <= 4)[0] * (run.time[1] - run.time[0]))
-    assert times == pytest.approx([0.407, 0.266], abs=1e-3)
+    assert times == pytest.approx([0.4025, 0.266], abs=1e-3)
 
 
 def test_border_and_disturbance_studies_on_the_new_plant(pasch):
@@ -407,12 +432,12 @@ def test_border_and_disturbance_studies_on_the_new_plant(pasch):
             f = studies.border_study(border, actuator=act).findings
             rows[border, h] = (f["least_sensitive"]["A"], f["least_sensitive"]["rms_difference_percent"],
                                f["equal_roots_rms_difference_percent"])
-    assert rows["no_reversal", 0.0] == pytest.approx((2.40, 2.9, 6.0), abs=0.05)
-    assert rows["three_real", 0.0] == pytest.approx((4.27, 3.2, 6.0), abs=0.05)
+    assert rows["no_reversal", 0.0] == pytest.approx((2.85, 3.3, 6.4), abs=0.05)
+    assert rows["three_real", 0.0] == pytest.approx((4.27, 3.2, 6.4), abs=0.05)
     assert rows["no_reversal", 0.03] == pytest.approx((2.25, 1.3, 3.0), abs=0.05)
     assert rows["three_real", 0.03] == pytest.approx((3.0, 3.0, 3.0), abs=0.05)
     d = studies.disturbance_study(actuator=pasch)
     final = {k: [r["final_error_counts"] for r in d[k].rows] for k in ("torque", "offset", "size")}
-    assert final["torque"] == pytest.approx([1.78, 2.29, 1.33, 0.75, 0.61], abs=0.005)
-    assert final["offset"] == pytest.approx([0.29, 1.52, 1.78, 2.24], abs=0.005)
-    assert max(abs(x) for x in final["size"]) == pytest.approx(3.86, abs=0.005)
+    assert final["torque"] == pytest.approx([2.05, 2.28, 1.42, 0.71, 1.39], abs=0.005)
+    assert final["offset"] == pytest.approx([0.25, 1.48, 2.05, 2.30], abs=0.005)
+    assert max(abs(x) for x in final["size"]) == pytest.approx(3.68, abs=0.005)

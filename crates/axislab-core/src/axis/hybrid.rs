@@ -108,8 +108,12 @@ impl HybridParams {
             self.coil_sections.len() as f64,
             format!("at most {MAX_COIL_SECTIONS} lag-lead sections")
         );
-        for &(pole, zero) in &self.coil_sections {
+        for (k, &(pole, zero)) in self.coil_sections.iter().enumerate() {
             positive("coil section pole", pole)?;
+            // Distinct poles: the exact step divides by their differences.
+            for &(other, _) in &self.coil_sections[..k] {
+                ensure!((pole - other).abs() > 1e-9 * pole.max(other), "coil section pole", pole, format!("a pole distinct from {other} rad/s"));
+            }
             // A zero below its pole would be a lead-lag: the current would overshoot its drive.
             ensure!(zero >= pole, "coil section zero", zero, format!("a zero >= its pole {pole} rad/s (inf: a pure lag)"));
         }
@@ -246,15 +250,32 @@ impl HybridParams {
                 drive
             };
         }
-        let mut u = drive;
+        // Over the step each section's input is the drive plus exponentials e^{-p_j t} of the poles
+        // before it; (1 + s/z)/(1 + s/p) = r + (1 - r)/(1 + s/p) with r = p/z, and its lag driven by
+        // a e^{-q t} answers a p/(p - q) e^{-q t} plus its own free e^{-p t}. Exact for a held drive.
+        let mut amp = [0.0; MAX_COIL_SECTIONS];
+        let mut poles = [0.0; MAX_COIL_SECTIONS];
         for (k, &(pole, zero)) in self.coil_sections.iter().enumerate() {
-            // (1 + s/z)/(1 + s/p) = p/z + (1 - p/z)/(1 + s/p): a direct part and a lagged part.
-            let w = u + (s.coil_sections[k] - u) * (-pole * dt).exp();
+            let mut forced = [0.0; MAX_COIL_SECTIONS];
+            let mut free = s.coil_sections[k] - drive;
+            for j in 0..k {
+                forced[j] = amp[j] * pole / (pole - poles[j]);
+                free -= forced[j];
+            }
+            let mut w = drive + free * (-pole * dt).exp();
+            for j in 0..k {
+                w += forced[j] * (-poles[j] * dt).exp();
+            }
             s.coil_sections[k] = w;
-            let direct = pole / zero;
-            u = direct * u + (1.0 - direct) * w;
+            let r = pole / zero;
+            for j in 0..k {
+                amp[j] = r * amp[j] + (1.0 - r) * forced[j];
+            }
+            amp[k] = (1.0 - r) * free;
+            poles[k] = pole;
         }
-        u
+        let n = self.coil_sections.len();
+        drive + (0..n).map(|j| amp[j] * (-poles[j] * dt).exp()).sum::<f64>()
     }
 
     /// Advance the state by `dt` (semi-implicit Euler; `dt` small against the coil and valve times).
@@ -474,6 +495,23 @@ mod tests {
     }
 
     #[test]
+    fn two_sections_step_by_their_closed_form() {
+        // Y(s) = (1 + s/z1)(1 + s/z2)/((1 + s/p1)(1 + s/p2)) to a unit step from rest: residues at -p1, -p2.
+        let tp = 2.0 * std::f64::consts::PI;
+        let (p1, z1, p2, z2) = (tp * 0.8942, tp * 2.6786, tp * 9.7849, tp * 58.0898);
+        let p = HybridParams { coil_sections: vec![(p1, z1), (p2, z2)], brake_min_current: -2.0, ..params() };
+        let a1 = -p2 * (1.0 - p1 / z1) * (1.0 - p1 / z2) / (p2 - p1);
+        let a2 = -p1 * (1.0 - p2 / z1) * (1.0 - p2 / z2) / (p1 - p2);
+        for n in [1usize, 7, 100, 3000] {
+            let t = n as f64 * 1e-4;
+            let expected = 1.0 + a1 * (-p1 * t).exp() + a2 * (-p2 * t).exp();
+            assert!((coil_after(&p, 0.0, 1.0, n, 1e-4) - expected).abs() < 1e-12, "{n}");
+        }
+        // At once (t = 0+) the current jumps to the high-frequency admittance p1 p2/(z1 z2).
+        assert!(((1.0 + a1 + a2) - p1 * p2 / (z1 * z2)).abs() < 1e-12);
+    }
+
+    #[test]
     fn diode_stops_the_sections_at_zero_current() {
         // A negative drive empties the coil down to the diode's zero and no further; the eddy sections
         // are then at rest, so a later positive drive starts from zero.
@@ -522,6 +560,8 @@ mod tests {
         let p = HybridParams { particle_time_constant: -1.0, ..params() };
         assert!(p.validate().is_err());
         let p = HybridParams { coil_sections: vec![(1.0, f64::INFINITY); MAX_COIL_SECTIONS + 1], ..params() };
+        assert!(p.validate().is_err());
+        let p = HybridParams { coil_sections: vec![(1.0, 2.0), (1.0, 3.0)], ..params() };
         assert!(p.validate().is_err());
     }
 }
