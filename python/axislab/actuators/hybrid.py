@@ -374,11 +374,15 @@ class HybridActuator:
 
     def _brake_path(self):
         """``(N, D)``: numerator and denominator polynomials of coil admittance × particle lag."""
-        g = self.brake.coil_admittance()
+        # Coefficient convolutions rather than python-control: simulate() calls this on every run.
+        num, den = np.array([1.0]), np.array([1.0])
+        for pole, zero in self.brake.coil_sections():
+            if not math.isinf(zero):
+                num = np.convolve(num, [1.0 / zero, 1.0])
+            den = np.convolve(den, [1.0 / pole, 1.0])
         if self.brake.particle_time_constant > 0:
-            g = g * self.brake.particle_lag()
-        num, den = (np.atleast_1d(np.squeeze(np.asarray(x, float))) for x in (g.num[0][0], g.den[0][0]))
-        return num / den[-1], den / den[-1]
+            den = np.convolve(den, [self.brake.particle_time_constant, 1.0])
+        return num, den
 
     def velocity_servo(self):
         """The linearised analog loop, D/A count → speed [rad/s], as a python-control transfer function."""

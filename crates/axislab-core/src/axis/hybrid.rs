@@ -255,16 +255,18 @@ impl HybridParams {
         // a e^{-q t} answers a p/(p - q) e^{-q t} plus its own free e^{-p t}. Exact for a held drive.
         let mut amp = [0.0; MAX_COIL_SECTIONS];
         let mut poles = [0.0; MAX_COIL_SECTIONS];
+        let mut decay = [0.0; MAX_COIL_SECTIONS];
         for (k, &(pole, zero)) in self.coil_sections.iter().enumerate() {
+            decay[k] = (-pole * dt).exp();
             let mut forced = [0.0; MAX_COIL_SECTIONS];
             let mut free = s.coil_sections[k] - drive;
             for j in 0..k {
                 forced[j] = amp[j] * pole / (pole - poles[j]);
                 free -= forced[j];
             }
-            let mut w = drive + free * (-pole * dt).exp();
+            let mut w = drive + free * decay[k];
             for j in 0..k {
-                w += forced[j] * (-poles[j] * dt).exp();
+                w += forced[j] * decay[j];
             }
             s.coil_sections[k] = w;
             let r = pole / zero;
@@ -275,7 +277,7 @@ impl HybridParams {
             poles[k] = pole;
         }
         let n = self.coil_sections.len();
-        drive + (0..n).map(|j| amp[j] * (-poles[j] * dt).exp()).sum::<f64>()
+        drive + (0..n).map(|j| amp[j] * decay[j]).sum::<f64>()
     }
 
     /// Advance the state by `dt` (semi-implicit Euler; `dt` small against the coil and valve times).
