@@ -2,14 +2,33 @@
 //!
 //! Every controller period (2 ms at 500 Hz in the thesis) the routine of appendix iii reads the
 //! encoder, forms the feedback `G0 X0 - G1 X1 + G2 X2` (eq ii3 as the listing computes it), subtracts
-//! it from the set point, multiplies by the proportional gain whose sign follows the direction of
-//! motion (section 6.1), adds the D/A bias of 128 and clips to the 8-bit D/A's 0..255. Inside an error
-//! band about the set point it holds position instead: air off and a holding current on the brake.
-//! Between samples the analog velocity loop and the plant run at `substeps` per period.
+//! it from the set point, multiplies by the proportional gain, adds the D/A bias of 128 and clips to
+//! the 8-bit D/A's 0..255. The listing has no sign logic; section 6.1 says "the sign of the proportional
+//! gain changes depending upon the direction of motion of the device. This is to compensate for the
+//! dependence of brake torque on direction of rotation", and the routine "enables the appropriate
+//! solenoid driver". One direction therefore sets the gain's sign, the valve and the analog loop's
+//! sense; [`GainSign`] says how it is chosen. Inside an error band about the set point the controller
+//! holds position instead: air off and a holding current on the brake. Between samples the analog
+//! velocity loop and the plant run at `substeps` per period.
 
 use crate::axis::hybrid::{HybridInput, HybridParams, HybridState};
 use crate::budget;
 use crate::error::{all_finite, at_least, finite, invalid, non_negative, positive, Result};
+
+/// How the controller chooses the direction that sets the gain's sign, the valve and the analog loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainSign {
+    /// The direction of motion (Pasch 1984, section 6.1): the sign of the encoder's last difference
+    /// `X0 - X1`; when the encoder did not move over the last sample, the direction to the set point
+    /// (the direction the shaft will start in).
+    Motion,
+    /// The direction to the set point, `sign(r - X0)`, every sample. It differs from [`GainSign::Motion`]
+    /// exactly while the shaft overshoots: it reverses valve, gain and brake as the set point is crossed.
+    SetPoint,
+    /// Never changes: the first sample's direction to the set point. The linearised loop of Pasch (1984),
+    /// Fig 26, has no direction (no valve to reverse, a brake that is a torque source of either sign).
+    Fixed,
+}
 
 /// The digital controller's constants.
 #[derive(Debug, Clone, Copy)]
@@ -31,6 +50,65 @@ pub struct PaschController {
     /// `true`: the encoder reads whole counts and the D/A takes whole steps, as on the machine;
     /// `false`: both exact, for the linearised model with only the D/A's range left.
     pub quantize: bool,
+    /// How the direction of the gain, the valve and the analog loop is chosen.
+    pub gain_sign: GainSign,
+}
+
+/// What the controller commands for one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// D/A output, 0..255.
+    pub dac: f64,
+    /// Valve command: +1, -1, or 0 (air off, holding).
+    pub valve: i8,
+    /// Whether the controller holds position (inside the hold band).
+    pub holding: bool,
+    /// The direction (+1 or -1) the analog loop works in.
+    pub direction: f64,
+}
+
+/// The routine of appendix iii with its memory (`X1`, `X2` and the direction).
+#[derive(Debug, Clone)]
+pub struct PaschLoop {
+    ctrl: PaschController,
+    x1: f64,
+    x2: f64,
+    direction: f64,
+    started: bool,
+}
+
+impl PaschLoop {
+    /// A controller at rest at position 0.
+    pub fn new(ctrl: PaschController) -> Self {
+        Self { ctrl, x1: 0.0, x2: 0.0, direction: 1.0, started: false }
+    }
+
+    /// One sample: set point `r` and encoder reading `x0` [counts] → the command held until the next
+    /// (Pasch 1984, appendix iii; eq ii3 as the listing computes it; section 6.1's sign and hold mode).
+    pub fn sample(&mut self, r: f64, x0: f64) -> Command {
+        let c = &self.ctrl;
+        let error = r - x0;
+        let toward = if error >= 0.0 { 1.0 } else { -1.0 };
+        let moved = x0 - self.x1;
+        self.direction = match c.gain_sign {
+            GainSign::SetPoint => toward,
+            GainSign::Fixed if self.started => self.direction,
+            GainSign::Fixed => toward,
+            GainSign::Motion if moved != 0.0 && self.started => moved.signum(),
+            GainSign::Motion => toward,
+        };
+        self.started = true;
+        let holding = c.hold_band > 0.0 && error.abs() <= c.hold_band;
+        let f = c.g[0] * x0 - c.g[1] * self.x1 + c.g[2] * self.x2;
+        self.x2 = self.x1;
+        self.x1 = x0;
+        if holding {
+            return Command { dac: c.bias, valve: 0, holding, direction: self.direction };
+        }
+        let v = (self.direction * c.gain * (r - f) + c.bias).clamp(0.0, 255.0);
+        let dac = if c.quantize { v.round() } else { v };
+        Command { dac, valve: self.direction as i8, holding, direction: self.direction }
+    }
 }
 
 /// Sampling and limits of a run.
@@ -142,8 +220,7 @@ pub fn run(
         s.valve = crate::axis::hybrid::Valve { position: d0, command: d0, since: f64::INFINITY };
         s.pressure = d0 as f64;
     }
-    let (mut x1, mut x2) = (0.0, 0.0);
-    let mut dir = 1.0_f64;
+    let mut control = PaschLoop::new(*ctrl);
     for (k, (&r, &d)) in reference.iter().zip(disturbance).enumerate() {
         // The encoder: whole counts.
         let x0 = if ctrl.quantize { (s.angle * ctrl.counts_per_radian).floor() } else { s.angle * ctrl.counts_per_radian };
@@ -152,20 +229,7 @@ pub fn run(
             out.status = Some(ActuatorStatus::Diverged { sample: k });
             break;
         }
-        let error = r - x0;
-        let holding = ctrl.hold_band > 0.0 && error.abs() <= ctrl.hold_band;
-        let f = ctrl.g[0] * x0 - ctrl.g[1] * x1 + ctrl.g[2] * x2;
-        x2 = x1;
-        x1 = x0;
-        let (dac, valve) = if holding {
-            (ctrl.bias, 0_i8)
-        } else {
-            // The air drives toward the set point; the gain's sign follows that direction.
-            dir = if error >= 0.0 { 1.0 } else { -1.0 };
-            let v = (dir * ctrl.gain * (r - f) + ctrl.bias).clamp(0.0, 255.0);
-            let v = if ctrl.quantize { v.round() } else { v };
-            (v, dir as i8)
-        };
+        let Command { dac, valve, holding, direction: dir } = control.sample(r, x0);
         out.dac.push(dac);
         out.holding.push(holding);
         out.valve.push(valve);
@@ -213,6 +277,10 @@ mod tests {
             counts_per_radian: 636.0,
             quantize: true,
             start_holding: true,
+            // A proportional gain alone (no velocity feedback) relies on the air reversing as soon as the
+            // set point is passed; by the direction of motion only the lagging brake stops the overshoot
+            // and this undamped loop's oscillation grows.
+            gain_sign: GainSign::SetPoint,
         };
         let cfg = ActuatorConfig { period: 2e-3, substeps: 20, speed_limit: 1e4 };
         let r = vec![50.0; 500];
@@ -222,5 +290,45 @@ mod tests {
         assert!((last - 50.0).abs() <= 3.0, "{last}");
         assert!(*run.holding.last().unwrap());
         assert!(run.dac.iter().all(|&d| (0.0..=255.0).contains(&d)));
+    }
+
+    fn controller(gain_sign: GainSign) -> PaschController {
+        PaschController {
+            gain: 1.0,
+            g: [1.0, 0.0, 0.0],
+            bias: 128.0,
+            hold_band: 0.0,
+            hold_current: 2.0,
+            counts_per_radian: 636.0,
+            quantize: false,
+            start_holding: false,
+            gain_sign,
+        }
+    }
+
+    #[test]
+    fn the_gain_sign_rules_differ_exactly_at_overshoot() {
+        // Section 6.1: the sign follows the direction of motion. Moving up past the set point 10:
+        // by motion the direction stays +1; by set point it turns to -1; fixed keeps the first sample's.
+        for (rule, expected) in [(GainSign::Motion, 1.0), (GainSign::SetPoint, -1.0), (GainSign::Fixed, 1.0)] {
+            let mut c = PaschLoop::new(controller(rule));
+            assert_eq!(c.sample(10.0, 0.0).direction, 1.0);
+            assert_eq!(c.sample(10.0, 5.0).direction, 1.0);
+            let over = c.sample(10.0, 12.0);
+            assert_eq!(over.direction, expected, "{rule:?}");
+            assert_eq!(over.valve, expected as i8);
+            // u = dir * YG * (r - G0 X0) + bias = dir * (10 - 12) + 128.
+            assert_eq!(over.dac, expected * -2.0 + 128.0);
+        }
+        // Stopped past the set point, the direction of motion is the way to the set point.
+        let mut c = PaschLoop::new(controller(GainSign::Motion));
+        c.sample(10.0, 0.0);
+        c.sample(10.0, 12.0);
+        assert_eq!(c.sample(10.0, 12.0).direction, -1.0);
+        // Fixed never reverses, whatever the shaft does.
+        let mut c = PaschLoop::new(controller(GainSign::Fixed));
+        for x in [0.0, 12.0, 12.0, 20.0, -5.0] {
+            assert_eq!(c.sample(10.0, x).direction, 1.0);
+        }
     }
 }

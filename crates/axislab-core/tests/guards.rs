@@ -1,7 +1,7 @@
 //! The core's guards: budgets refused before anything is allocated (axislab_core::budget), bad arrays
 //! named by their first bad index, and no NaN or infinity out of any call that accepts finite input.
 
-use axislab_core::actuator::{self, ActuatorConfig, PaschController};
+use axislab_core::actuator::{self, ActuatorConfig, GainSign, PaschController};
 use axislab_core::axis::{HybridParams, THESIS_AXIS, THESIS_DAC, THESIS_ENCODER};
 use axislab_core::budget::{MAX_ORDER, MAX_RUN_VALUES, MAX_SAMPLES, MAX_SUBSTEPS};
 use axislab_core::control::DiscreteTf;
@@ -72,6 +72,7 @@ fn pasch() -> PaschController {
         counts_per_radian: 636.0,
         quantize: true,
         start_holding: true,
+        gain_sign: GainSign::Motion,
     }
 }
 

@@ -8,7 +8,7 @@
 
 use std::borrow::Cow;
 
-use axislab_core::actuator::{self, ActuatorConfig, ActuatorStatus, PaschController};
+use axislab_core::actuator::{self, ActuatorConfig, ActuatorStatus, GainSign, PaschController};
 use axislab_core::axis::{table::Table, Dac, DcServoParams, Disturbance, DisturbanceVariable, Encoder, HybridParams};
 use axislab_core::budget;
 use axislab_core::control::{DifferenceFeedback, DiscreteTf, PidCard, PidGains};
@@ -552,6 +552,7 @@ struct PaschSpec {
     counts_per_radian: Real,
     quantize: bool,
     start_holding: bool,
+    gain_sign: String,
     period: Real,
     substeps: Int,
     speed_limit: Real,
@@ -588,6 +589,14 @@ fn hybrid_actuator<'py>(
         brake_coulomb: plant.brake_coulomb,
     };
     let c = &controller_spec;
+    let gain_sign = match c.gain_sign.as_str() {
+        "motion" => GainSign::Motion,
+        "set_point" => GainSign::SetPoint,
+        "fixed" => GainSign::Fixed,
+        other => {
+            return Err(to_py(invalid("gain sign", other, "'motion', 'set_point' or 'fixed'")));
+        }
+    };
     let ctrl = PaschController {
         gain: c.gain.0,
         g: [c.g0.0, c.g1.0, c.g2.0],
@@ -597,6 +606,7 @@ fn hybrid_actuator<'py>(
         counts_per_radian: c.counts_per_radian.0,
         quantize: c.quantize,
         start_holding: c.start_holding,
+        gain_sign,
     };
     let cfg = ActuatorConfig {
         period: c.period.0,

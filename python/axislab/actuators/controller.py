@@ -2,7 +2,8 @@
 
 Full state feedback ``1 + Kv s + Ka s²`` realised by backward differences (eq ii3) at 500 Hz, gains from
 the root choice ``s³ + Aωs² + Bω²s + ω³`` through eqs 50-52 (A = B = 3 by default, the thesis's
-choice for robustness), a proportional gain whose sign follows the direction of motion, a position-hold
+choice for robustness), a proportional gain whose sign follows the direction of motion (section 6.1; or,
+as an option, the direction to the set point), a position-hold
 mode inside an error band (air off, holding current on the brake) and an 8-bit D/A with bias 128.
 """
 
@@ -13,6 +14,10 @@ import dataclasses
 from axislab.actuators._checks import flag, non_negative, positive
 from axislab.design import sample_rate
 from axislab.exceptions import InputError
+
+
+#: How the controller chooses its direction (``DigitalController.gain_sign``).
+GAIN_SIGNS = ("motion", "set_point", "fixed")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,6 +41,13 @@ class DigitalController:
     quantize : bool
         Whole encoder counts and whole D/A steps (the machine); ``False`` for the linearised model,
         which keeps only the D/A's 0..255 range.
+    gain_sign : {"motion", "set_point", "fixed"}
+        The direction that sets the proportional gain's sign, the valve and the analog loop's sense.
+        ``"motion"`` (section 6.1: "the sign of the proportional gain changes depending upon the
+        direction of motion of the device"): the sign of the encoder's last difference, and the
+        direction to the set point while the encoder does not move. ``"set_point"``: the direction to
+        the set point every sample (it reverses valve, gain and brake as soon as the shaft overshoots).
+        ``"fixed"``: the first sample's direction, never changed (the linearised loop of Fig 26).
 
     Examples
     --------
@@ -53,6 +65,7 @@ class DigitalController:
     hold_current: float | None = None
     bias: float = 128.0
     quantize: bool = True
+    gain_sign: str = "motion"
 
     def __post_init__(self):
         for key in ("A", "B", "omega", "period"):
@@ -65,6 +78,8 @@ class DigitalController:
             raise InputError("bias", bias, "a D/A bias within the 8-bit range 0..255")
         object.__setattr__(self, "bias", bias)
         object.__setattr__(self, "quantize", flag("quantize", self.quantize))
+        if self.gain_sign not in GAIN_SIGNS:
+            raise InputError("gain_sign", self.gain_sign, "one of " + ", ".join(repr(g) for g in GAIN_SIGNS))
 
     def gains(self, actuator):
         """``(K, Kv, Ka)``: eq 50 (corrected: ω³ = K Kc Ke ωn²) and eqs 51-52 for ``actuator``'s
@@ -83,5 +98,6 @@ class DigitalController:
         hold = actuator.brake.max_current if self.hold_current is None else self.hold_current
         return {"gain": K, "g0": c0, "g1": -c1, "g2": c2, "bias": self.bias, "hold_band": self.hold_band,
                 "hold_current": hold, "counts_per_radian": actuator.counts_per_radian,
-                "quantize": bool(self.quantize), "start_holding": bool(start_holding), "period": self.period,
+                "quantize": bool(self.quantize), "start_holding": bool(start_holding), "gain_sign": self.gain_sign,
+                "period": self.period,
                 "substeps": int(substeps), "speed_limit": float(speed_limit)}
