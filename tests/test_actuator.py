@@ -68,7 +68,8 @@ def test_linear_actuator_in_the_core_is_eq_48(pasch):
     # The whole non-linear plant with its non-linearities switched off, under appendix iii's controller,
     # against the textbook loop of Fig 26 (velocity servo and integrator, difference-equation feedback)
     # run through the other core path: the two agree to a few hundredths of a count on a 50-count step.
-    ctrl = DigitalController(quantize=False)
+    # The linearised controller keeps one direction (Fig 26 has no valve or brake to reverse).
+    ctrl = DigitalController().linearised()
     run = simulate(pasch.linear(), ctrl, [50.0] * 250)
     ideal = ThirdOrderLoop(period=2e-3, substeps=20, natural_frequency=pasch.natural_frequency).step(
         3.0, 3.0, size=50.0, duration=0.5)

@@ -81,6 +81,19 @@ class DigitalController:
         if self.gain_sign not in GAIN_SIGNS:
             raise InputError("gain_sign", self.gain_sign, "one of " + ", ".join(repr(g) for g in GAIN_SIGNS))
 
+    def linearised(self):
+        """The controller as the linearised loop of Fig 26 runs it: exact encoder and D/A (only the D/A's
+        0..255 range is left), no hold mode and a direction that never changes (``gain_sign="fixed"``),
+        so that neither the valve nor the brake reverses as the set point is crossed.
+
+        Examples
+        --------
+        >>> c = DigitalController(hold_band=3).linearised()
+        >>> c.quantize, c.hold_band, c.gain_sign
+        (False, 0.0, 'fixed')
+        """
+        return dataclasses.replace(self, quantize=False, hold_band=0.0, gain_sign="fixed")
+
     def gains(self, actuator):
         """``(K, Kv, Ka)``: eq 50 (corrected: ω³ = K Kc Ke ωn²) and eqs 51-52 for ``actuator``'s
         linearised loop (Kc counts/rad, Ke rad/s per D/A count, the velocity servo's ωn and ζ)."""

@@ -50,8 +50,9 @@ def gains_line(actuator, controller):
 def run_step(step, actuator, controller):
     """Run one ``[[step]]`` (a :class:`~axislab.actuators.scenario.StepSpec`) of an actuator scenario.
 
-    On the ``linear`` model the actuator is :meth:`HybridActuator.linear` and the controller has no
-    hold mode (the linear brake is a torque source) and exact counts.
+    On the ``linear`` model the actuator is :meth:`HybridActuator.linear` and the controller is
+    :meth:`DigitalController.linearised`: no hold mode (the linear brake is a torque source), exact
+    counts and a fixed direction (Fig 26's loop reverses neither valve nor brake).
 
     Returns
     -------
@@ -75,7 +76,7 @@ def run_step(step, actuator, controller):
         raise TypeError("run_step takes a HybridActuator and a DigitalController")
     linear = step.model == "linear"
     act = actuator.linear() if linear else actuator
-    ctrl = dataclasses.replace(controller, quantize=False, hold_band=0.0) if linear else controller
+    ctrl = controller.linearised() if linear else controller
     duration = ck.positive("duration", step.duration)
     ck.plant_steps(f"{step.name}: duration", max(2.0, duration / ctrl.period), STEP_SUBSTEPS, what=f"{duration:g} s")
     n = max(2, int(round(duration / ctrl.period)))
@@ -88,9 +89,10 @@ def run_study(name, actuator, controller):
     """Run the study ``name`` of an actuator scenario's ``studies`` list for its actuator.
 
     ``no_reversal_border`` and ``three_real_border`` (:func:`~axislab.actuators.studies.border_study`,
-    Figs 34-38), ``sample_periods`` (Fig 39), ``step_sizes`` (Fig 40) and ``disturbance`` (Figs 44-46,
-    three studies). The border and disturbance studies use the controller's hold band (3 counts if it
-    has none).
+    Figs 34-38), ``sample_periods`` (Fig 39), ``step_sizes`` (Fig 40), ``disturbance`` (Figs 44-46,
+    three studies), ``gain_sign`` (section 6.1's two rules side by side) and ``dwell`` (the start from
+    hold and the reversal of section 7.1). The border, disturbance, gain-sign and dwell studies use the
+    controller's hold band (3 counts if it has none).
 
     Returns
     -------
@@ -102,7 +104,7 @@ def run_study(name, actuator, controller):
     >>> run_study("fig99", HybridActuator.pasch(), DigitalController())
     Traceback (most recent call last):
     ...
-    axislab.exceptions.InputError: study = 'fig99': expected one of no_reversal_border, three_real_border, sample_periods, step_sizes, disturbance
+    axislab.exceptions.InputError: study = 'fig99': expected one of no_reversal_border, three_real_border, sample_periods, step_sizes, disturbance, gain_sign, dwell
     """
     from axislab.actuators.scenario import STUDIES
 
@@ -116,6 +118,12 @@ def run_study(name, actuator, controller):
         return [st.sample_period_study(actuator=actuator)]
     if name == "step_sizes":
         return [st.step_size_study(actuator=actuator)]
+    from axislab.actuators import direction
+
+    if name == "gain_sign":
+        return [direction.gain_sign_study(actuator=actuator, controller=dataclasses.replace(controller, hold_band=band))]
+    if name == "dwell":
+        return [direction.dwell_study(actuator=actuator, controller=dataclasses.replace(controller, hold_band=band))]
     return list(st.disturbance_study(actuator=actuator, hold_band=band).values())
 
 

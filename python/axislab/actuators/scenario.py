@@ -16,7 +16,10 @@ from axislab.scenario import Table, build, check_top_keys, load
 from axislab.units import angular_frequency
 
 TOP_KEYS = {"title", "actuator", "controller", "step", "studies"}
-STUDIES = ("no_reversal_border", "three_real_border", "sample_periods", "step_sizes", "disturbance")
+STUDIES = ("no_reversal_border", "three_real_border", "sample_periods", "step_sizes", "disturbance", "gain_sign",
+           "dwell")
+#: The values of ``[controller] gain_sign``: section 6.1's rule (the default) and the direction to the set point.
+SCENARIO_GAIN_SIGNS = ("motion", "set_point")
 #: Plant steps per controller sample of a ``[[step]]`` run.
 STEP_SUBSTEPS = 20
 
@@ -109,6 +112,9 @@ def _controller(t):
         kw["hold_current"] = t.quantity("hold_current", "A", non_negative=True)
     if t.has("quantize"):
         kw["quantize"] = t.boolean("quantize")
+    if t.has("gain_sign"):
+        # "fixed" is the linear model's (Fig 26 has no direction); a scenario chooses between the two rules.
+        kw["gain_sign"] = t.string("gain_sign", choices=SCENARIO_GAIN_SIGNS)
     t.done()
     return DigitalController(**kw)
 

@@ -15,8 +15,12 @@ with one row per member run. A study is a measurement, so it is ``ok`` even wher
 overshoot or do not settle (that is what Figs 39-40 show); it is ``diverged`` only if a member run
 diverged, because its numbers then mean nothing. Each member row carries the run's own ``status``.
 
-"Linear" is :meth:`HybridActuator.linear` with exact encoder and D/A (its response matches the ideal
-eq 48 loop); "non-linear" is the full actuator: the motor curve of Fig 13, the brake's saturation and
+"Linear" is :meth:`HybridActuator.linear` under :meth:`DigitalController.linearised`: exact encoder and
+D/A and a direction that never changes, so that neither valve nor brake reverses when the set point is
+crossed (the loop of Fig 26, eq 48; before issue 13 the linear runs still reversed them, which is what
+blew Fig 40's large steps up to 70 % and 106 % overshoot). Its plant is integrated at
+:data:`LINEAR_PLANT_STEP` (10 µs) in Figs 39-40, where overshoots of a few tenths of a per cent are
+measured; "non-linear" is the full actuator: the motor curve of Fig 13, the brake's saturation and
 optional hysteresis, stiction at rest, the diode, the valve's delay, whole encoder counts and D/A steps,
 and the hold band.
 """
@@ -42,6 +46,14 @@ __all__ = ["ActuatorStudy", "border_study", "least_sensitive", "sample_period_st
 
 #: The most member runs one study makes.
 MAX_MEMBERS = 1000
+#: The plant step of the linear runs of Figs 39-40 [s]: the core's semi-implicit Euler step converges
+#: to the exact loop as it shrinks (at 0.1 ms Fig 40's 3200-count overshoot is 4.07 % against 4.32 %
+#: for the exact loop; at 10 µs, 4.30 %).
+LINEAR_PLANT_STEP = 1e-5
+
+
+def _linear_substeps(period):
+    return max(1, int(round(period / LINEAR_PLANT_STEP)))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -203,7 +215,7 @@ def border_study(border="no_reversal", *, actuator=None, n=20, size=50.0, durati
     for A, B in _border_points(border, n):
         ctrl = DigitalController(A=A, B=B)
         ref = _steps(size, duration, ctrl.period)
-        lin = simulate(lin_act, dataclasses.replace(ctrl, quantize=False), ref)
+        lin = simulate(lin_act, ctrl.linearised(), ref)
         nl = simulate(actuator, dataclasses.replace(ctrl, hold_band=hold_band), ref)
         li, ni = lin.step_measures(), nl.step_measures()
         rows.append({"member": f"A={A:.2f}", "A": A, "B": B, "size_counts": size,
@@ -254,8 +266,8 @@ def sample_period_study(periods=(1e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3, 3.5e-3, 4e-3)
     size, duration = _size("size", size), ck.positive("duration", duration)
     rows, runs = [], []
     for T in periods:
-        ctrl = DigitalController(A=A, B=B, period=T, quantize=False)
-        substeps = max(4, int(round(min(T, 1.0) / 1e-4)))
+        ctrl = DigitalController(A=A, B=B, period=T).linearised()
+        substeps = max(4, _linear_substeps(min(T, 1.0)))
         run = simulate(actuator, ctrl, _steps(size, duration, T, substeps, key="periods"), substeps=substeps)
         rows.append({"member": f"T={T * 1e3:g} ms", "period_s": T, "size_counts": size, **_response(run)})
         runs.append(run)
@@ -280,16 +292,17 @@ def step_size_study(sizes=(50, 100, 200, 400, 800, 1600, 3200, 6400), *, actuato
     True
     """
     act = _actuator(actuator).linear()
-    ctrl = DigitalController(A=A, B=B, quantize=False)
+    ctrl = DigitalController(A=A, B=B).linearised()
+    substeps = _linear_substeps(ctrl.period)
     sizes = _members("sizes", sizes, ck.positive)
     if any(b <= a for a, b in zip(sizes, sizes[1:])):
         raise InputError("sizes", sizes, "step sizes > 0 in increasing order")
     duration = ck.positive("duration", duration)
     tolerance = ck.non_negative("tolerance_percent", tolerance_percent)
-    _steps(sizes[0], duration, ctrl.period)
+    _steps(sizes[0], duration, ctrl.period, substeps)
 
     def run(size):
-        return simulate(act, ctrl, _steps(size, duration, ctrl.period))
+        return simulate(act, ctrl, _steps(size, duration, ctrl.period, substeps), substeps=substeps)
 
     def overshoots(r):
         # A diverged run has no overshoot to measure: it counts as overshooting (the study is then
