@@ -44,8 +44,15 @@ def test_example_json_is_the_library_report(capsys):
     assert lin["gain_k"] == pytest.approx(0.7436, rel=1e-3)
     studies = {r["study"]: r for r in got["results"] if "study" in r}
     assert set(studies) == {"no_reversal_border", "three_real_border", "sample_periods", "step_sizes",
-                            "disturbance_torque", "disturbance_offset", "disturbance_size"}
+                            "disturbance_torque", "disturbance_offset", "disturbance_size", "gain_sign", "dwell"}
     assert 1600 < studies["step_sizes"]["first_overshooting_size_counts"] < 3200
+    # Fig 40 on the linear loop (no valve or brake reversal): 4.3 % and 12.1 % at 3200 and 6400 counts.
+    big = {r["size_counts"]: r["overshoot_percent"] for r in studies["step_sizes"]["rows"]}
+    assert big[3200] == pytest.approx(4.3, abs=0.1) and big[6400] == pytest.approx(12.1, abs=0.1)
+    # The dwell (section 7.1) and the start from hold: the coil's discharge, not the valve.
+    dwell = studies["dwell"]
+    assert dwell["start_from_hold_delay_s"] == pytest.approx(0.214, abs=1e-3)
+    assert dwell["air_ready_s"] == pytest.approx(0.039, abs=1e-3)
     assert all(s["status"] == "ok" for s in studies.values())
 
 
@@ -110,6 +117,9 @@ def test_help_says_what_the_statuses_mean(capsys):
     (("hold_band = 3", 'hold_band = 3\nperiod = "1e-12 s"'), "step[0].duration"),
     (("hold_band = 3", 'hold_band = 3\nperiod = "1e-300 s"'), "controller.period"),
     (("hold_band = 3", "bias = 300"), "controller.bias"),
+    (("hold_band = 3", 'hold_band = 3\ngain_sign = "velocity"'), "controller.gain_sign"),
+    (("hold_band = 3", 'hold_band = 3\ngain_sign = "fixed"'), "controller.gain_sign"),
+    (("hold_band = 3", "hold_band = 3\ngain_sign = 1"), "controller.gain_sign"),
     (("hold_band = 3", "A = 0"), "controller.A"),
     (('valve_delay = "16 ms"', 'inertia = "1e300 kg*m^2"'), "actuator.inertia"),
     (("size = 50\n[[step]]", "size = 50\noffset_error = -1\n[[step]]"), "step[0].offset_error"),
