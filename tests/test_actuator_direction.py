@@ -99,6 +99,10 @@ def test_the_old_blow_up_is_the_sign_flip(pasch):
     flipped = simulate(lin, dataclasses.replace(ctrl, gain_sign="set_point"), [3200.0] * 250)
     assert flipped.step_measures()["overshoot_percent"] > 50
     assert overshoot(fig26_loop(3200.0, flip=True), 3200) > 50
+    # At the 0.1 ms plant step of the steps (20 per sample) the core's Euler gives 4.07 %; Figs 39-40 run
+    # at 10 µs (studies.LINEAR_PLANT_STEP).
+    coarse = simulate(lin, ctrl, [3200.0] * 250)
+    assert coarse.step_measures()["overshoot_percent"] == pytest.approx(4.07, abs=0.01)
     fixed = simulate(lin, ctrl, [3200.0] * 250, substeps=200)
     assert fixed.step_measures()["overshoot_percent"] == pytest.approx(overshoot(fig26_loop(3200.0), 3200), abs=0.1)
     assert (fixed.valve == 1).all()
@@ -196,9 +200,13 @@ def test_dwell_is_the_coil_not_the_valve(pasch):
     assert s.rows[1]["holding_before"]
     assert "coil's discharge" in s.headline
     # With no coil lag the shaft starts as soon as the air is there (valve delay, then the pressure).
-    quick = direction.dwell_study(actuator=HybridActuator.pasch(brake=dataclasses.replace(
-        pasch.brake, coil_time_constant=0.0)))
-    assert quick.findings["start_from_hold_delay_s"] < 0.03
+    def start(tau):
+        act = HybridActuator.pasch(brake=dataclasses.replace(pasch.brake, coil_time_constant=tau))
+        return direction.dwell_study(actuator=act).findings["start_from_hold_delay_s"]
+
+    assert start(0.0) == pytest.approx(0.016 + 0.0037, abs=2e-4)    # the valve, then a little pressure
+    # The ch. 5 constant τ = 20 ms, with the analog loop redesigned for it: 64 ms, still past the air's 39 ms.
+    assert start(0.020) == pytest.approx(0.064, abs=5e-4)
 
 
 def test_gain_sign_is_validated():

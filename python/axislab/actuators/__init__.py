@@ -5,6 +5,8 @@
 - :mod:`~axislab.actuators.run`: running both in the core, and the run's data (:class:`ActuatorRun`).
 - :mod:`~axislab.actuators.studies`: the thesis's simulations (Figs 34-35, 38-40, 44-46) as
   :class:`~axislab.actuators.studies.ActuatorStudy` results.
+- :mod:`~axislab.actuators.direction`: section 6.1's gain-sign rules side by side, and the start from
+  hold against section 7.1's dwell.
 - :mod:`~axislab.actuators.plots`: the figures.
 - :mod:`~axislab.actuators.scenario`: the ``axislab actuator`` TOML file.
 - :mod:`~axislab.actuators.report`: :func:`actuator_report`, what ``axislab actuator`` runs.
