@@ -255,6 +255,9 @@ def test_study_protocol_and_names(pasch):
 def test_report_and_its_figures():
     from axislab.actuators.scenario import parse
 
+    assert parse({"controller": {"gain_sign": "set_point"}}).controller.gain_sign == "set_point"
+    assert parse({}).controller.gain_sign == "motion"
+
     report = actuator_report(parse({"controller": {"hold_band": 3}, "step": [{"size": 50}, {"size": -50}],
                                     "studies": ["sample_periods"]}))
     assert [r.name for r in report.results] == ["50 counts, nonlinear", "-50 counts, nonlinear", "sample_periods"]
@@ -271,6 +274,9 @@ def test_run_step_and_run_study(pasch):
     run = run_step(step, pasch, DigitalController(hold_band=3))
     # The linear model runs without the hold mode and with exact counts.
     assert run.name == "up" and run.model == "linear" and run.controller.hold_band == 0 and not run.controller.quantize
+    # ... and with one direction whatever the scenario's rule (Fig 26 reverses neither valve nor brake).
+    run = run_step(step, pasch, DigitalController(hold_band=3, gain_sign="set_point"))
+    assert run.controller.gain_sign == "fixed" and run.to_dict()["gain_sign"] == "fixed" and (run.valve == 1).all()
     out = run_study("disturbance", pasch, DigitalController(hold_band=3))
     assert [s.name for s in out] == ["disturbance_torque", "disturbance_offset", "disturbance_size"]
 

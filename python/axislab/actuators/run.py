@@ -152,8 +152,8 @@ class ActuatorRun(Result):
         ``steady_state_error_counts``, ``final_error_counts`` (set point minus the last position),
         ``final_position_counts``, ``peak_speed_rad_s``, ``peak_coil_current_a``, ``reverses`` (the
         speed changes sign against the move), ``dac_saturated_percent`` (of the samples),
-        ``hold_band_counts``, and the controller's gains ``gain_k``, ``gain_kv_s``, ``gain_ka_s2``
-        (eqs 50-52; ``None`` without a controller).
+        ``hold_band_counts``, ``gain_sign`` (the controller's rule, section 6.1), and the controller's gains
+        ``gain_k``, ``gain_kv_s``, ``gain_ka_s2`` (eqs 50-52; ``None`` without a controller).
         """
         g = self.gains() or (None, None, None)
         period = self.controller.period if self.controller is not None else None
@@ -167,7 +167,8 @@ class ActuatorRun(Result):
             "peak_speed_rad_s": float(np.max(np.abs(self.speed))) if len(self.speed) else None,
             "peak_coil_current_a": float(np.max(np.abs(self.coil_current))) if len(self.coil_current) else None,
             "reverses": self.velocity_reverses(), "dac_saturated_percent": 100.0 * self.dac_saturated(),
-            "hold_band_counts": self.hold_band, "gain_k": g[0], "gain_kv_s": g[1], "gain_ka_s2": g[2],
+            "hold_band_counts": self.hold_band,
+            "gain_sign": self.controller.gain_sign if self.controller is not None else None, "gain_k": g[0], "gain_kv_s": g[1], "gain_ka_s2": g[2],
         }
 
     def table(self):
@@ -250,7 +251,7 @@ def simulate(actuator, controller, reference, *, disturbance=0.0, substeps=20, o
     Examples
     --------
     >>> from axislab.actuators import HybridActuator, DigitalController
-    >>> run = simulate(HybridActuator.pasch().linear(), DigitalController(quantize=False), [50.0] * 250)
+    >>> run = simulate(HybridActuator.pasch().linear(), DigitalController().linearised(), [50.0] * 250)
     >>> run.status, round(run.step_measures()["overshoot_percent"], 2), run.velocity_reverses()
     ('ok', 0.01, False)
     """
