@@ -194,8 +194,8 @@ def _plant(**kw):
 
 def _pasch(**kw):
     return {"gain": 0.75, "g0": 1.0, "g1": 0.0, "g2": 0.0, "bias": 128.0, "hold_band": 2.0, "hold_current": 2.0,
-            "counts_per_radian": 636.0, "quantize": True, "start_holding": True, "period": 2e-3, "substeps": 20,
-            "speed_limit": 1e4, **kw}
+            "counts_per_radian": 636.0, "quantize": True, "start_holding": True, "gain_sign": "motion",
+            "period": 2e-3, "substeps": 20, "speed_limit": 1e4, **kw}
 
 
 def _actuator(reference=None, disturbance=None, **kw):
@@ -292,6 +292,7 @@ BAD = [
     ("hybrid_actuator: substeps 0", lambda: _actuator(substeps=0), "substeps"),
     ("hybrid_actuator: substeps negative", lambda: _actuator(substeps=-1), "substeps"),
     ("hybrid_actuator: bias nan", lambda: _actuator(bias=NAN), "bias"),
+    ("hybrid_actuator: gain sign", lambda: _actuator(gain_sign="velocity"), "gain sign"),
     ("hybrid_actuator: period 10**400", lambda: _actuator(period=10**400), "period"),
     ("hybrid_actuator: oversized", lambda: _actuator(reference=np.zeros(10**5), substeps=10**4), "reference"),
     # profiles
