@@ -121,15 +121,21 @@ def test_fig_40_no_overshoot_until_saturation(pasch):
     assert 1600 < first < 3200
     big = [r for r in study.rows if r["size_counts"] > first]
     assert all(r["overshoot_percent"] > 0.5 for r in big)
+    # docs/actuator.md: the onset, the D/A's saturated share and the small steps' overshoot.
+    assert first == pytest.approx(1842, abs=1)
+    sat = [r["dac_saturated_percent"] for r in study.rows]
+    assert sat[:6] == pytest.approx([0.0, 0.0, 0.8, 1.6, 5.2, 11.6], abs=0.01)
+    assert max(r["overshoot_percent"] for r in study.rows[:6]) < 0.03
 
 
 def test_fig_39_sample_period(pasch):
     # Fig 39: 1-4 ms. Up to 3.5 ms the equal-root loop neither overshoots nor reverses; at 4 ms it does.
     s = studies.sample_period_study(actuator=pasch)
     rows = {r["period_s"]: r for r in s.rows}
-    for T in (1e-3, 2e-3, 3.5e-3):
-        assert rows[T]["overshoot_percent"] < 0.1 and not rows[T]["reverses"]
-    assert rows[4e-3]["reverses"]
+    for T in (1e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3, 3.5e-3):
+        assert rows[T]["overshoot_percent"] < 0.014 and not rows[T]["reverses"]
+        assert 0.119 < rows[T]["settling_time_s"] < 0.126
+    assert rows[4e-3]["reverses"] and rows[4e-3]["overshoot_percent"] == pytest.approx(0.207, abs=0.005)
 
 
 def test_border_sensitivity_is_measured_and_ranked(pasch):

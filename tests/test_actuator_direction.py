@@ -166,8 +166,15 @@ def test_the_rules_differ_exactly_at_overshoot(pasch):
     assert rows["set_point, 1600 counts"]["overshoot_percent"] == pytest.approx(38.2, abs=0.1)
     assert rows["motion, 3200 counts"]["overshoot_percent"] == pytest.approx(33.9, abs=0.1)
     assert rows["set_point, 3200 counts"]["overshoot_percent"] == pytest.approx(54.4, abs=0.1)
-    assert rows["motion, 50 counts from hold"]["settling_time_s"] == pytest.approx(0.408, abs=0.001)
-    assert rows["set_point, 50 counts from hold"]["settling_time_s"] == pytest.approx(0.447, abs=0.001)
+    # docs/actuator.md's table: (overshoot %, settling s) by each rule.
+    table = {"50 counts": ((0.70, 0.063), (0.70, 0.063)), "800 counts": ((0.0, 0.110), (0.0, 0.110)),
+             "1600 counts": ((22.4, 0.193), (38.2, 0.211)), "3200 counts": ((33.9, 0.331), (54.4, 0.428)),
+             "50 counts from hold": ((11.0, 0.408), (10.4, 0.447))}
+    for member, expected in table.items():
+        for rule, (o, t) in zip(("motion", "set_point"), expected):
+            row = rows[f"{rule}, {member}"]
+            assert row["overshoot_percent"] == pytest.approx(o, abs=0.05), (rule, member)
+            assert row["settling_time_s"] == pytest.approx(t, abs=0.001), (rule, member)
     # During the 1600-count overshoot: by motion the valve still feeds +, by set point it already feeds -.
     for rule, valve in (("motion", 1), ("set_point", -1)):
         run = simulate(pasch, DigitalController(hold_band=3, gain_sign=rule), [1600.0] * 250)
@@ -190,6 +197,7 @@ def test_dwell_is_the_coil_not_the_valve(pasch):
     i_off, tau = pasch.offset_current(), pasch.brake.coil_time_constant
     dac = round(K * 50 + 128)                   # X0 = X1 = X2: the feedback is the position itself
     target = i_off - ks * (dac - ctrl.bias) * v
+    assert target == pytest.approx(-0.320, abs=0.001) and tau == pytest.approx(0.159, abs=5e-4)
     for row in s.rows:
         assert row["air_ready_s"] == pytest.approx(0.016 + 0.010 * math.log(10), abs=3e-4)
         expected = tau * math.log((row["coil_current_at_start_a"] - target) / (i_off - target))
@@ -198,6 +206,9 @@ def test_dwell_is_the_coil_not_the_valve(pasch):
     assert s.findings["start_from_hold_delay_s"] == pytest.approx(0.2143, abs=2e-4)
     assert s.findings["opposite_move_dwell_s"] == pytest.approx(0.2066, abs=2e-4)
     assert s.rows[1]["holding_before"]
+    assert [r["coil_release_s"] for r in s.rows] == pytest.approx([0.2142, 0.2065], abs=2e-4)
+    assert s.rows[0]["coil_current_at_start_a"] == 2.0
+    assert s.rows[1]["coil_current_at_start_a"] == pytest.approx(1.89, abs=0.005)
     assert "coil's discharge" in s.headline
     # With no coil lag the shaft starts as soon as the air is there (valve delay, then the pressure).
     def start(tau):
