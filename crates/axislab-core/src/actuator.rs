@@ -5,8 +5,8 @@
 //! it from the set point, multiplies by the proportional gain, adds the D/A bias of 128 and clips to
 //! the 8-bit D/A's 0..255. The listing has no sign logic; section 6.1 says "the sign of the proportional
 //! gain changes depending upon the direction of motion of the device. This is to compensate for the
-//! dependence of brake torque on direction of rotation", and the routine "enables the appropriate
-//! solenoid driver". One direction therefore sets the gain's sign, the valve and the analog loop's
+//! dependence of brake torque on direction of rotation", and chapter 6 says the routine "enables the
+//! appropriate solenoid driver". One direction therefore sets the gain's sign, the valve and the analog loop's
 //! sense; [`GainSign`] says how it is chosen. Inside an error band about the set point the controller
 //! holds position instead: air off and a holding current on the brake. Between samples the analog
 //! velocity loop and the plant run at `substeps` per period.
