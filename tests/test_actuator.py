@@ -70,7 +70,8 @@ def test_linear_actuator_in_the_core_is_eq_48(pasch):
     # The whole non-linear plant with its non-linearities switched off, under appendix iii's controller,
     # against the textbook loop of Fig 26 (velocity servo and integrator, difference-equation feedback)
     # run through the other core path: the two agree to a few hundredths of a count on a 50-count step.
-    ctrl = DigitalController(quantize=False)
+    # The linearised controller keeps one direction (Fig 26 has no valve or brake to reverse).
+    ctrl = DigitalController().linearised()
     run = simulate(pasch.linear(), ctrl, [50.0] * 250)
     ideal = ThirdOrderLoop(period=2e-3, substeps=20, natural_frequency=pasch.natural_frequency).step(
         3.0, 3.0, size=50.0, duration=0.5)
@@ -122,15 +123,21 @@ def test_fig_40_no_overshoot_until_saturation(pasch):
     assert 1600 < first < 3200
     big = [r for r in study.rows if r["size_counts"] > first]
     assert all(r["overshoot_percent"] > 0.5 for r in big)
+    # docs/actuator.md: the onset, the D/A's saturated share and the small steps' overshoot.
+    assert first == pytest.approx(1842, abs=1)
+    sat = [r["dac_saturated_percent"] for r in study.rows]
+    assert sat[:6] == pytest.approx([0.0, 0.0, 0.8, 1.6, 5.2, 11.6], abs=0.01)
+    assert max(r["overshoot_percent"] for r in study.rows[:6]) < 0.03
 
 
 def test_fig_39_sample_period(pasch):
     # Fig 39: 1-4 ms. Up to 3.5 ms the equal-root loop neither overshoots nor reverses; at 4 ms it does.
     s = studies.sample_period_study(actuator=pasch)
     rows = {r["period_s"]: r for r in s.rows}
-    for T in (1e-3, 2e-3, 3.5e-3):
-        assert rows[T]["overshoot_percent"] < 0.1 and not rows[T]["reverses"]
-    assert rows[4e-3]["reverses"]
+    for T in (1e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3, 3.5e-3):
+        assert rows[T]["overshoot_percent"] < 0.014 and not rows[T]["reverses"]
+        assert 0.119 < rows[T]["settling_time_s"] < 0.126
+    assert rows[4e-3]["reverses"] and rows[4e-3]["overshoot_percent"] == pytest.approx(0.207, abs=0.005)
 
 
 def test_border_sensitivity_is_measured_and_ranked(pasch):
@@ -259,6 +266,9 @@ def test_study_protocol_and_names(pasch):
 def test_report_and_its_figures():
     from axislab.actuators.scenario import parse
 
+    assert parse({"controller": {"gain_sign": "set_point"}}).controller.gain_sign == "set_point"
+    assert parse({}).controller.gain_sign == "motion"
+
     # A 2-count hold band: with 3 the -50-count step holds at -46.7 (its encoder reading, floored, is
     # -47: inside the band), 3.3 counts from the set point, and is judged not settled.
     report = actuator_report(parse({"controller": {"hold_band": 2}, "step": [{"size": 50}, {"size": -50}],
@@ -277,6 +287,9 @@ def test_run_step_and_run_study(pasch):
     run = run_step(step, pasch, DigitalController(hold_band=3))
     # The linear model runs without the hold mode and with exact counts.
     assert run.name == "up" and run.model == "linear" and run.controller.hold_band == 0 and not run.controller.quantize
+    # ... and with one direction whatever the scenario's rule (Fig 26 reverses neither valve nor brake).
+    run = run_step(step, pasch, DigitalController(hold_band=3, gain_sign="set_point"))
+    assert run.controller.gain_sign == "fixed" and run.to_dict()["gain_sign"] == "fixed" and (run.valve == 1).all()
     out = run_study("disturbance", pasch, DigitalController(hold_band=3))
     assert [s.name for s in out] == ["disturbance_torque", "disturbance_offset", "disturbance_size"]
 

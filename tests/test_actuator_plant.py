@@ -235,9 +235,12 @@ def test_drive_limit_changes_the_stop_not_the_start(pasch):
     assert start_delay(lag15) == start_delay(lag)
     ks, _, v = lag.analog_loop()
     assert lag.offset_current() - ks * 127 * v > -2.0
-    runs = [simulate(a, DigitalController(hold_band=3), [50.0] * 250, start_holding=True) for a in (lag, lag15)]
-    over = [r.to_dict()["overshoot_percent"] for r in runs]
-    assert over[0] == pytest.approx(10.41, abs=0.01) and over[1] == pytest.approx(0.0, abs=1e-9)
+    # Under either gain-sign rule (section 6.1's, and the set-point rule the figures were first measured by).
+    for rule, expected in (("motion", 11.02), ("set_point", 10.41)):
+        runs = [simulate(a, DigitalController(hold_band=3, gain_sign=rule), [50.0] * 250, start_holding=True)
+                for a in (lag, lag15)]
+        over = [r.to_dict()["overshoot_percent"] for r in runs]
+        assert over[0] == pytest.approx(expected, abs=0.01) and over[1] == pytest.approx(0.0, abs=1e-9), rule
 
 
 # --- Fig 25: the DC motor's region ----------------------------------------------------------------
@@ -373,9 +376,9 @@ def test_scenario_selects_the_old_coil():
 
 # --- What the new plant changes on examples/hybrid-actuator.toml ------------------------------------
 
-def example_steps(act):
+def example_steps(act, gain_sign="motion"):
     """The example's steps (hold band 3, 500 Hz): 50 counts, from hold (0.5 s), 800 counts."""
-    ctrl = DigitalController(hold_band=3)
+    ctrl = DigitalController(hold_band=3, gain_sign=gain_sign)
     return {"50": simulate(act, ctrl, [50.0] * 150).to_dict(),
             "hold": simulate(act, ctrl, [50.0] * 250, start_holding=True).to_dict(),
             "800": simulate(act, ctrl, [800.0] * 150).to_dict()}
@@ -383,7 +386,8 @@ def example_steps(act):
 
 def test_example_steps_before_and_after(pasch):
     # docs/actuator.md, "What this does to the example": new plant against the earlier one.
-    new, old = example_steps(pasch), example_steps(legacy(pasch))
+    # "Before" is main's model before issue 13: the earlier plant and the earlier gain-sign rule.
+    new, old = example_steps(pasch), example_steps(legacy(pasch), gain_sign="set_point")
     assert new["50"]["final_error_counts"] == pytest.approx(2.05, abs=0.01)
     assert old["50"]["final_error_counts"] == pytest.approx(-0.35, abs=0.01)
     assert new["50"]["settling_time_s"] == pytest.approx(0.1093, abs=1e-4)
@@ -440,4 +444,4 @@ def test_border_and_disturbance_studies_on_the_new_plant(pasch):
     final = {k: [r["final_error_counts"] for r in d[k].rows] for k in ("torque", "offset", "size")}
     assert final["torque"] == pytest.approx([2.05, 2.28, 1.42, 0.71, 1.39], abs=0.005)
     assert final["offset"] == pytest.approx([0.25, 1.48, 2.05, 2.30], abs=0.005)
-    assert max(abs(x) for x in final["size"]) == pytest.approx(3.68, abs=0.005)
+    assert max(abs(x) for x in final["size"]) == pytest.approx(3.64, abs=0.005)

@@ -7,8 +7,8 @@ brake on the same shaft takes it away, so that modulating the brake current serv
 
 Where the thesis gives a number, it is used: the inertia ``J = 1.8e-3 slug ft²``; the motor's
 "viscous damping" of ``-0.02 ft lb/(rad/s)`` below 30 rad/s and ``4e-3`` above (section 5.2's
-constants), which is the slope of the motor's torque-speed curve and changes by an order of magnitude
-and in sign at 30 rad/s ≈ 300 RPM, as Fig 13 shows; the 1.5 hp rating of the Gast motor (section
+constants), which is the slope of the motor's torque-speed curve and changes in sign and by a factor
+of 5 at 30 rad/s ≈ 286 RPM (the thesis's "one order of magnitude" is a slip), as Fig 13 shows; the 1.5 hp rating of the Gast motor (section
 3.2); a brake of about three times the motor's peak torque (section 3.3); the valve's 16 ms switch time;
 the brake coil's ≈1 Hz break (Fig 15) and its phase, at most about -50° near 20 Hz and lead above (Fig 16);
 the particles' lag, -150° of velocity phase at 25 Hz (Fig 17); the amplifier's 15 V (section 6.2)
