@@ -1,11 +1,15 @@
-"""The two bend algorithms (Oei 1996, sections 5.4-5.5).
+"""The thesis's two bend algorithms (Oei 1996, sections 5.4-5.5) and one that learns the part.
 
 - :func:`proportional`: ``Θ_c[i+1] = Θ_c[i] + b ε[i]`` (eq 5.3) from ``Θ_c[0] = Θ_desired`` (eq 5.4),
   with the optional bound on the error used (section 5.4.1's 10° limit);
 - :func:`curvature`: ``Θ[i+1] = 2 atan(tan(Θ[i]/2) + tan(ε[i]/2))`` (eq 5.13) from ``Θ[0] =
-  Θ_desired`` (eq 5.14), the curvature compensation of eqs 5.7-5.9 mapped to angles by eq 5.10.
+  Θ_desired`` (eq 5.14), the curvature compensation of eqs 5.7-5.9 mapped to angles by eq 5.10;
+- :func:`learning` (beyond the thesis): fits the part's own springback law (Fig 5.1 with hardening,
+  :mod:`~axislab.bending.springback_fit`) to its bends so far and bends to the smallest command that
+  brings any law consistent with them to the edge of the band: a secant through the last two bends
+  that cannot overshoot.
 
-Both stop when the measured error is within the tolerance (status ``ok``), when a bend overshoots the
+All three stop when the measured error is within the tolerance (status ``ok``), when a bend overshoots the
 target by more than the tolerance (``overshoot``: reported, never corrected by bending back, which
 would strain-harden the part), or at the iteration limit without reaching the tolerance
 (``not_converged``); a run whose arm diverged stops there (``diverged``). Only ``ok`` is a part within
@@ -67,7 +71,7 @@ class BendRun(Result):
     Attributes
     ----------
     algorithm : str
-        ``"proportional"`` or ``"curvature"``.
+        ``"proportional"``, ``"curvature"`` or ``"learning"``.
     target : float
         [deg].
     status : str
@@ -77,7 +81,8 @@ class BendRun(Result):
     material : str
         The material's name.
     parameters : dict
-        The algorithm's settings (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``).
+        The algorithm's settings (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``,
+        ``noise_deg``; ``None`` where the algorithm has no such setting).
     name : str
         For tables and file names; ``"45deg"`` by default (``"45deg-part-3"`` in a batch).
     part : int or None
@@ -129,8 +134,8 @@ class BendRun(Result):
 
     def to_dict(self):
         """``name``, ``algorithm``, ``target_deg``, ``part`` (``None`` outside a batch), ``status``,
-        ``material``, ``parameters`` (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``;
-        ``None`` where the algorithm has no such setting), ``bends``, ``final_measured_deg``,
+        ``material``, ``parameters`` (``gain``, ``tolerance_deg``, ``bound_deg``, ``max_iterations``,
+        ``noise_deg``; ``None`` where the algorithm has no such setting), ``bends``, ``final_measured_deg``,
         ``final_true_deg``, ``final_error_deg`` (target minus the last measured angle), ``elapsed_s``
         and ``iterations`` (each with ``step``, ``commanded_deg``, ``measured_deg``, ``error_deg``,
         ``elapsed_s``, ``true_deg``, ``held_deg``)."""
@@ -209,9 +214,10 @@ def _check(cell, target, tolerance, max_iterations, keep_moves):
     return target, tolerance, max_iterations
 
 
-def _run(cell, target, tolerance, max_iterations, next_command, name, parameters, keep_moves, part, label):
+def _run(cell, target, tolerance, max_iterations, next_command, name, parameters, keep_moves, part, label,
+         first=None):
     rows, moves, starts = [], [], []
-    commanded, elapsed, status = target, 0.0, "not_converged"
+    commanded, elapsed, status = (target if first is None else first), 0.0, "not_converged"
     for i in range(max_iterations):
         b = cell.bend(commanded)
         if keep_moves:
@@ -230,7 +236,7 @@ def _run(cell, target, tolerance, max_iterations, next_command, name, parameters
         if error < -tolerance:
             status = "overshoot"
             break
-        commanded = min(next_command(commanded, error), MAX_COMMAND)
+        commanded = min(next_command(commanded, error, rows), MAX_COMMAND)
     return BendRun(name, target, status, tuple(rows), cell.material.name, parameters, name=label, part=part,
                    moves=tuple(moves), move_starts=tuple(starts))
 
@@ -276,12 +282,13 @@ def proportional(cell, target, *, gain=0.75, tolerance=0.5, bound=None, max_iter
     if bound is not None:
         bound = positive("bound", bound)
 
-    def step(c, e):
+    def step(c, e, _rows):
         used = e if bound is None else max(-bound, min(bound, e))
         return c + gain * used
 
     return _run(cell, target, tolerance, max_iterations, step, "proportional",
-                {"gain": gain, "tolerance_deg": tolerance, "bound_deg": bound, "max_iterations": max_iterations},
+                {"gain": gain, "tolerance_deg": tolerance, "bound_deg": bound, "max_iterations": max_iterations,
+                 "noise_deg": None},
                 keep_moves, part, name)
 
 
@@ -301,13 +308,78 @@ def curvature(cell, target, *, tolerance=0.5, max_iterations=10, keep_moves=Fals
     """
     target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
 
-    def step(c, e):
+    def step(c, e, _rows):
         return math.degrees(2 * math.atan(math.tan(math.radians(c) / 2) + math.tan(math.radians(e) / 2)))
 
     return _run(cell, target, tolerance, max_iterations, step, "curvature",
-                {"gain": None, "tolerance_deg": tolerance, "bound_deg": None, "max_iterations": max_iterations},
-                keep_moves, part, name)
+                {"gain": None, "tolerance_deg": tolerance, "bound_deg": None, "max_iterations": max_iterations,
+                 "noise_deg": None}, keep_moves, part, name)
+
+
+def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_moves=False, part=None, name=""):
+    """Bend ``cell``'s part to ``target`` degrees, learning its springback as it goes (beyond Oei 1996).
+
+    Each bend is ``(held angle, measured angle + offset)``, the offset being the gauge's calibrated bias
+    (Table 5.1: the bender reads 0.95° low; ``cell.gauge.bias``) and each angle trusted to ``± noise``.
+    The next command is the smallest that brings any springback law of
+    :mod:`~axislab.bending.springback_fit` (Fig 5.1's elastic-plastic strip with hardening, eq 5.10)
+    consistent with the bends so far to ``target + tolerance − noise`` as measured: the part's own
+    law among them, so no bend passes the band (:func:`~axislab.bending.springback_fit.next_command`).
+
+    - The first bend, ``target + tolerance − noise`` plus the offset, cannot overshoot any strip (a
+      strip never unloads past the angle it was held at).
+    - The second takes the strip that springs back least through the first bend: the ``h = 0`` law
+      through it.
+    - From two bends with real springback the law is fixed: the third is its secant command.
+
+    It needs no knowledge of the material. Three bends suffice where the first bend (at the target)
+    already yields the part; where the target lies below the part's yield angle the first bend
+    teaches nothing and it takes 4-5 (docs/bending.md gives where and why).
+
+    Parameters
+    ----------
+    cell : BendingCell
+    target : float
+        The desired angle [deg], in (0, 180).
+    tolerance : float
+        Band [deg] the measured angle must reach (> 0).
+    noise : float
+        The gauge's band [deg], in [0, tolerance): 0.2° is about 3 standard deviations of Table 5.1's
+        0.064°.
+    max_iterations, keep_moves, part, name
+        As :func:`proportional`.
+
+    Returns
+    -------
+    BendRun
+
+    Examples
+    --------
+    >>> from axislab.bending.cell import BendingCell
+    >>> from axislab.bending.material import MATERIALS
+    >>> run = learning(BendingCell(MATERIALS["phosphor-bronze"], seed=2), 45.0)
+    >>> run.status, run.bends
+    ('ok', 3)
+    """
+    from axislab.bending import springback_fit
+
+    target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
+    noise = finite("noise", noise)
+    if not 0 <= noise < tolerance:
+        raise InputError("noise", noise, f"a band in [0, {tolerance:g}) degrees (below the tolerance)")
+    offset = cell.gauge.bias
+    aim = target + tolerance - noise
+    first = min(aim + offset, MAX_COMMAND)
+
+    def step(c, e, rows):
+        points = [(r.held_deg, r.measured_deg + offset) for r in rows]
+        # Never below the last command: bending less than before changes nothing (section 5.2).
+        return max(springback_fit.next_command(points, aim + offset, noise), c)
+
+    return _run(cell, target, tolerance, max_iterations, step, "learning",
+                {"gain": None, "tolerance_deg": tolerance, "bound_deg": None, "max_iterations": max_iterations,
+                 "noise_deg": noise}, keep_moves, part, name, first=first)
 
 
 #: The algorithms by name.
-ALGORITHMS = {"proportional": proportional, "curvature": curvature}
+ALGORITHMS = {"proportional": proportional, "curvature": curvature, "learning": learning}
