@@ -3,8 +3,9 @@
 :func:`bend_report` bends parts (``axislab bend``), :func:`moves_report` studies the arm's moves
 (``axislab bend --moves``). The pieces: :mod:`~axislab.bending.material` (springback),
 :mod:`~axislab.bending.measure` (continuity), :mod:`~axislab.bending.arm` (the arm under the card's
-PD filter), :mod:`~axislab.bending.cell`, :mod:`~axislab.bending.algorithms` (eqs 5.3-5.14),
-:mod:`~axislab.bending.batch` (Table 5.4), :mod:`~axislab.bending.studies` and
+PD filter), :mod:`~axislab.bending.cell`, :mod:`~axislab.bending.algorithms` (eqs 5.3-5.14 and the
+learning algorithm, which fits :mod:`~axislab.bending.springback_fit`), :mod:`~axislab.bending.batch`
+(Table 5.4), :mod:`~axislab.bending.comparison` (the three algorithms over batches), :mod:`~axislab.bending.studies` and
 :mod:`~axislab.bending.scenario`.
 """
 
@@ -16,6 +17,8 @@ _EXPORTS = {
     "ArmLoop": "axislab.bending.report",
     "BendRun": "axislab.bending.algorithms", "Iteration": "axislab.bending.algorithms",
     "proportional": "axislab.bending.algorithms", "curvature": "axislab.bending.algorithms",
+    "learning": "axislab.bending.algorithms", "compare_algorithms": "axislab.bending.comparison",
+    "AlgorithmComparison": "axislab.bending.comparison",
     "BatchStatistics": "axislab.bending.batch", "run_batch": "axislab.bending.batch",
     "ArmMove": "axislab.bending.arm", "BenderArm": "axislab.bending.arm",
     "BendingCell": "axislab.bending.cell", "Material": "axislab.bending.material",

@@ -176,14 +176,14 @@ def run_batch(material, angles, parts=10, *, algorithm="curvature", seed=0, spre
         Targets [deg], each in (0, 180).
     parts : int
         Parts per angle (>= 1).
-    algorithm : {"curvature", "proportional"}
+    algorithm : {"curvature", "proportional", "learning"}
     seed : int
         Seeds the parts' draws and each part's measurement scatter (>= 0).
     spread : float
     arm : BenderArm, optional
     gauge : ContinuityGauge, optional
     **options
-        The algorithm's keywords (``tolerance``, ``max_iterations``; ``gain``, ``bound``).
+        The algorithm's keywords (``tolerance``, ``max_iterations``; ``gain``, ``bound``; ``noise``).
 
     Returns
     -------
@@ -202,7 +202,7 @@ def run_batch(material, angles, parts=10, *, algorithm="curvature", seed=0, spre
     parts = whole("parts", parts, 1, MAX_BENDS)
     run = algorithms.ALGORITHMS.get(algorithm) if isinstance(algorithm, str) else None
     if run is None:
-        raise InputError("algorithm", algorithm, "'curvature' or 'proportional'")
+        raise InputError("algorithm", algorithm, "one of " + ", ".join(repr(k) for k in algorithms.ALGORITHMS))
     angles = _angles(angles)
     seed = whole("seed", seed, 0)
     spread = non_negative("spread", spread)

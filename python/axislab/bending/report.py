@@ -113,7 +113,8 @@ class BendReport(Report):
 def bend_report(scenario=None, *, material=None, angles=None, algorithm=None, gain=None, bound=None,
                 tolerance=None, hardening=None, max_iterations=None, parts=None, spread=None, seed=None,
                 mode=None, move=None, shaper=None):
-    """Bend parts to each angle with the proportional or the curvature algorithm (Oei 1996, ch. 5).
+    """Bend parts to each angle with the proportional, the curvature (Oei 1996, ch. 5) or the learning
+    algorithm.
 
     One part per angle (``parts = 1``) bends the scenario's material to each angle, the measurement
     seeded ``seed + i`` for the i-th angle, and keeps the arm's moves as time series. ``parts = N >= 2``

@@ -19,9 +19,10 @@ from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, build, check_top_keys, load
 
 TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread"}
-ALGORITHM_NAMES = ("curvature", "proportional")
+ALGORITHM_NAMES = ("curvature", "proportional", "learning")
 OPTION_KEYS = {"curvature": ("tolerance", "max_iterations"),
-               "proportional": ("tolerance", "max_iterations", "gain", "bound")}
+               "proportional": ("tolerance", "max_iterations", "gain", "bound"),
+               "learning": ("tolerance", "max_iterations", "noise")}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,10 +35,10 @@ class BendScenario:
     material : Material
     arm : BenderArm
     gauge : ContinuityGauge
-    algorithm : {"curvature", "proportional"}
+    algorithm : {"curvature", "proportional", "learning"}
     options : dict
         The algorithm's keywords: ``tolerance`` [deg] and ``max_iterations``; for ``proportional`` also
-        ``gain`` and optionally ``bound`` [deg].
+        ``gain`` and optionally ``bound`` [deg]; for ``learning`` also ``noise`` [deg] (the gauge's band).
     angles : tuple of float
         The targets [deg], each in (0, 180).
     parts : int
@@ -101,6 +102,11 @@ def _options(algorithm, options):
         out["gain"] = gain
         if options.get("bound") is not None:
             out["bound"] = positive("bound", options["bound"])
+    if algorithm == "learning":
+        noise = non_negative("noise", options.get("noise", 0.2))
+        if not noise < out["tolerance"]:
+            raise InputError("noise", noise, f"a band in [0, {out['tolerance']:g}) degrees (below the tolerance)")
+        out["noise"] = noise
     return out
 
 
@@ -133,9 +139,9 @@ def overridden(scenario, *, material=None, angles=None, algorithm=None, gain=Non
         A name of :data:`~axislab.bending.material.MATERIALS` (``--material``) or a material.
     angles : float or sequence of float, optional
         The targets [deg] (``--angle``, repeatable).
-    algorithm : {"curvature", "proportional"}, optional
-        Switching to ``proportional`` starts from the gain 0.75 and no bound; switching to ``curvature``
-        drops them.
+    algorithm : {"curvature", "proportional", "learning"}, optional
+        Switching to ``proportional`` starts from the gain 0.75 and no bound, to ``learning`` from the
+        0.2° noise band; switching away drops the settings the new algorithm does not take.
     gain, bound : float, optional
         ``b`` and the error bound [deg] of eq 5.3: the proportional algorithm only.
     tolerance : float, optional
@@ -277,6 +283,8 @@ def read(path):
         options["gain"] = a.number("gain", 0.75)
         if a.has("bound"):
             options["bound"] = a.quantity("bound", "deg")
+    if algorithm == "learning" and a.has("noise"):
+        options["noise"] = a.quantity("noise", "deg")
     a.done()
     angles = tuple(top.quantities("angles", "deg", [45.0]))
     parts = top.integer("parts", 1)

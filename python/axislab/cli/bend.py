@@ -1,4 +1,5 @@
-"""``axislab bend``: bend parts to an angle with the proportional or the curvature algorithm (Oei ch. 5)."""
+"""``axislab bend``: bend parts to an angle with the proportional, the curvature (Oei ch. 5) or the learning
+algorithm."""
 
 #: Options that set up the bend itself, meaningless with --moves (which studies the arm alone).
 BEND_ONLY = ("angle", "material", "algorithm", "gain", "bound", "tolerance", "hardening", "max_iterations",
@@ -24,9 +25,9 @@ def run(args):
 
 
 DESCRIPTION = """\
-Bend a part to each --angle with the proportional (eqs 5.3-5.4) or the curvature-compensation
-(eqs 5.7-5.14) algorithm, measuring by continuity (eqs 5.1-5.2); with --parts N a batch of N parts per
-angle and Table 5.4's statistics. A scenario file gives every setting, the options override it; without
+Bend a part to each --angle with the proportional (eqs 5.3-5.4), the curvature-compensation
+(eqs 5.7-5.14) or the learning algorithm (it fits the part's springback as it goes), measuring by
+continuity (eqs 5.1-5.2); with --parts N a batch of N parts per angle and Table 5.4's statistics. A scenario file gives every setting, the options override it; without
 one: phosphor bronze, 45 degrees, curvature algorithm, 0.5 degree tolerance, 10 bends at most.
 
 A run is ok when its last measured angle is within the tolerance; "overshoot" (a bend went past the
@@ -57,7 +58,7 @@ def add_parser(sub, common):
     p.add_argument("--angle", type=_degrees, action="append", metavar="DEG",
                    help="target angle in (0, 180) (repeatable)")
     p.add_argument("--material", metavar="NAME", help="a named material (see docs/bending.md)")
-    p.add_argument("--algorithm", choices=("curvature", "proportional"))
+    p.add_argument("--algorithm", choices=("curvature", "proportional", "learning"))
     p.add_argument("--gain", type=float, metavar="B", help="b of eq 5.3 in (0, 2) (proportional)")
     p.add_argument("--bound", type=_degrees, metavar="DEG", help="largest error used in eq 5.3, > 0 (proportional)")
     p.add_argument("--tolerance", type=_degrees, metavar="DEG", help="tolerance band, > 0 (default 0.5°)")
