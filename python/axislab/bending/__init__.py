@@ -5,8 +5,8 @@
 :mod:`~axislab.bending.measure` (continuity), :mod:`~axislab.bending.arm` (the arm under the card's
 PD filter), :mod:`~axislab.bending.cell`, :mod:`~axislab.bending.algorithms` (eqs 5.3-5.14 and the
 learning algorithm, which fits :mod:`~axislab.bending.springback_fit`), :mod:`~axislab.bending.batch`
-(Table 5.4), :mod:`~axislab.bending.comparison` (the three algorithms over batches), :mod:`~axislab.bending.studies` and
-:mod:`~axislab.bending.scenario`.
+(Table 5.4), :mod:`~axislab.bending.comparison` (the three algorithms over batches),
+:mod:`~axislab.bending.studies` and :mod:`~axislab.bending.scenario`.
 """
 
 from axislab._lazy import lazy_exports

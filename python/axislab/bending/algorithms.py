@@ -34,6 +34,8 @@ from axislab.tables import fixed, text_table
 STATUSES = ("ok", "overshoot", "not_converged", "diverged")
 #: The largest command the arm is given [deg].
 MAX_COMMAND = 179.0
+#: How many noise bands below ``target + tolerance`` the learning algorithm's worst consistent law aims.
+AIM_BANDS = 1.5
 
 ITERATION_COLUMNS = [
     ("bend", "step", str),
@@ -323,11 +325,12 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
     (Table 5.1: the bender reads 0.95° low; ``cell.gauge.bias``) and each angle trusted to ``± noise``.
     The next command is the smallest that brings any springback law of
     :mod:`~axislab.bending.springback_fit` (Fig 5.1's elastic-plastic strip with hardening, eq 5.10)
-    consistent with the bends so far to ``target + tolerance − noise`` as measured: the part's own
-    law among them, so no bend passes the band (:func:`~axislab.bending.springback_fit.next_command`).
+    consistent with the bends so far to ``target + tolerance − 1.5 noise`` as measured
+    (:data:`AIM_BANDS`): the part's own law among them, so no bend passes the band
+    (:func:`~axislab.bending.springback_fit.next_command`).
 
-    - The first bend, ``target + tolerance − noise`` plus the offset, cannot overshoot any strip (a
-      strip never unloads past the angle it was held at).
+    - The first bend, that aim plus the offset, cannot overshoot any strip (a strip never unloads
+      past the angle it was held at).
     - The second takes the strip that springs back least through the first bend: the ``h = 0`` law
       through it.
     - From two bends with real springback the law is fixed: the third is its secant command.
@@ -344,8 +347,8 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
     tolerance : float
         Band [deg] the measured angle must reach (> 0).
     noise : float
-        The gauge's band [deg], in [0, tolerance): 0.2° is about 3 standard deviations of Table 5.1's
-        0.064°.
+        The gauge's band [deg], in [0, tolerance/1.5): 0.2° is about 3 standard deviations of Table
+        5.1's 0.064°.
     max_iterations, keep_moves, part, name
         As :func:`proportional`.
 
@@ -365,10 +368,13 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
 
     target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
     noise = finite("noise", noise)
-    if not 0 <= noise < tolerance:
-        raise InputError("noise", noise, f"a band in [0, {tolerance:g}) degrees (below the tolerance)")
+    if not 0 <= noise < tolerance / AIM_BANDS:
+        raise InputError("noise", noise, f"a band in [0, {tolerance / AIM_BANDS:g}) degrees (tolerance/1.5: the "
+                                         "aim must stay above the target)")
     offset = cell.gauge.bias
-    aim = target + tolerance - noise
+    # The worst consistent law lands 1.5 bands below the band's edge: the last reading's own scatter
+    # (one band, 3σ of Table 5.1) and half a band more (4.7σ in all) stand between it and an overshoot.
+    aim = target + tolerance - AIM_BANDS * noise
     first = min(aim + offset, MAX_COMMAND)
 
     def step(c, e, rows):
@@ -383,3 +389,4 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
 
 #: The algorithms by name.
 ALGORITHMS = {"proportional": proportional, "curvature": curvature, "learning": learning}
+

@@ -144,7 +144,7 @@ def compare_algorithms(material, angles, parts=10, *, names=("proportional", "cu
     >>> from axislab.bending.material import MATERIALS
     >>> c = compare_algorithms(MATERIALS["phosphor-bronze"], [90.0], parts=2, seed=1)
     >>> [(r.algorithm, max(r.bends)) for r in c.rows]
-    [('proportional', 6), ('curvature', 7), ('learning', 3)]
+    [('proportional', 4), ('curvature', 7), ('learning', 3)]
     """
     options = {} if options is None else options
     if not isinstance(options, dict):

@@ -104,8 +104,9 @@ def _options(algorithm, options):
             out["bound"] = positive("bound", options["bound"])
     if algorithm == "learning":
         noise = non_negative("noise", options.get("noise", 0.2))
-        if not noise < out["tolerance"]:
-            raise InputError("noise", noise, f"a band in [0, {out['tolerance']:g}) degrees (below the tolerance)")
+        if not noise < out["tolerance"] / 1.5:
+            raise InputError("noise", noise, f"a band in [0, {out['tolerance'] / 1.5:g}) degrees (tolerance/1.5: "
+                                             "the aim must stay above the target)")
         out["noise"] = noise
     return out
 
