@@ -40,7 +40,8 @@ def test_proportional_options(capsys):
     assert main(["bend", "--angle", "45", "--algorithm", "proportional", "--gain", "0.75", "--bound", "10",
                  "--tolerance", "0.5", "--hardening", "0.05", "--json"]) == 0
     run = json.loads(capsys.readouterr().out)["results"][0]
-    assert run["parameters"] == {"gain": 0.75, "tolerance_deg": 0.5, "bound_deg": 10.0, "max_iterations": 10}
+    assert run["parameters"] == {"gain": 0.75, "tolerance_deg": 0.5, "bound_deg": 10.0, "max_iterations": 10,
+                                 "noise_deg": None}
     assert run["status"] == "ok"
 
 
@@ -54,6 +55,42 @@ def test_scenario_table_plots_and_csv(tmp_path, capsys):
     assert lines[0] == "time_s,bend,angle_deg,reference_deg"
     # Six bends: the last rows belong to the sixth move.
     assert lines[-1].split(",")[1] == "6"
+
+
+LEARNING = EXAMPLE.parent / "bend-learning.toml"
+
+
+def test_the_learning_scenario_selects_the_algorithm_by_name(tmp_path, capsys):
+    # examples/bend-learning.toml: [algorithm] kind = "learning", as "proportional" and "curvature".
+    from axislab.bending.scenario import read
+
+    s = read(LEARNING)
+    assert s.algorithm == "learning" and s.options == {"tolerance": 0.5, "max_iterations": 10, "noise": 0.2}
+    out = tmp_path / "plots"
+    assert main(["bend", str(LEARNING), "--json", "--out", str(out)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data == _library(bend_report(LEARNING))
+    runs = {r["name"]: r for r in data["results"]}
+    assert [runs[n]["bends"] for n in ("10deg", "45deg", "90deg")] == [4, 3, 3]
+    assert all(r["algorithm"] == "learning" and r["parameters"]["noise_deg"] == 0.2 for r in runs.values())
+    assert sorted(p.name for p in out.glob("bends-*.png")) == ["bends-10deg.png", "bends-45deg.png",
+                                                               "bends-90deg.png"]
+
+
+def test_algorithm_learning_on_the_command_line(capsys):
+    assert main(["bend", "--algorithm", "learning", "--angle", "60", "--parts", "3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["results"][-1]["outcomes"] == {"ok": 3} and data["results"][-1]["mean_bends"] <= 3
+
+
+def test_bad_learning_settings_name_the_key(tmp_path, capsys):
+    text = LEARNING.read_text()
+    for old, new in (('noise = "0.2 deg"', 'noise = "0.4 deg"'), ('noise = "0.2 deg"', 'noise = "-1 deg"'),
+                     ('kind = "learning"', 'kind = "curvature"')):
+        f = tmp_path / "bad.toml"
+        f.write_text(text.replace(old, new, 1))
+        assert main(["bend", str(f)]) == 2
+        assert "algorithm.noise" in capsys.readouterr().err
 
 
 def test_batch_results_are_every_run_and_the_statistics(capsys):
