@@ -185,3 +185,33 @@ def test_learning_options_and_bad_input():
         with pytest.raises(InputError) as e:
             algorithms.learning(BendingCell(PB), 45.0, **kw)
         assert e.value.key == "noise"
+
+
+def test_the_comparison_table_of_docs_bending_md():
+    # docs/bending.md's comparison: 10 phosphor-bronze parts per angle, 3 % spread, seed 0; bends per part,
+    # mean (largest), and the mean time [s]; 210 runs, all ok, the largest excess past the target per
+    # algorithm.
+    angles = [10.0, 20.0, 30.0, 45.0, 60.0, 75.0, 90.0]
+    c = compare_algorithms(PB, angles, parts=10, seed=0)
+    table = {"proportional": ([7.3, 7.0, 6.2, 6.0, 5.0, 4.6, 4.0], [8, 7, 7, 6, 5, 5, 4],
+                              [14.5, 15.0, 13.6, 13.2, 10.8, 9.4, 7.7], 0.24),
+             "curvature": ([5.9, 4.4, 4.0, 4.0, 4.9, 6.0, 7.0], [6, 5, 4, 4, 5, 6, 7],
+                           [11.8, 9.4, 8.8, 8.7, 10.3, 11.9, 12.9], 0.04),
+             "learning": ([4.0, 3.3, 3.0, 3.0, 3.0, 3.0, 3.0], [4, 4, 3, 3, 3, 3, 3],
+                          [7.9, 7.1, 6.6, 6.6, 6.4, 6.1, 5.8], 0.16)}
+    for name, (means, maxes, times, excess) in table.items():
+        rows = [c.row(name, a) for a in angles]
+        assert [round(float(np.mean(r.bends)), 1) for r in rows] == means, name
+        assert [max(r.bends) for r in rows] == maxes, name
+        assert [round(float(np.mean(r.times)), 1) for r in rows] == pytest.approx(times, abs=0.051), name
+        assert max(r.largest_excess for r in rows) == pytest.approx(excess, abs=0.005), name
+    assert len(c.rows) * 10 == 210 and c.status == "ok"
+
+
+def test_spring_temper_needs_4_bends_below_its_yield_angle():
+    # docs/bending.md: the spring temper (yield 35°) takes 4 bends at 25-35°, 3 from 40°.
+    for target, bends in ((25.0, 4), (35.0, 4), (40.0, 3), (60.0, 3)):
+        for s in range(3):
+            part = MATERIALS["spring-temper"].sample(np.random.default_rng(s), 0.03)
+            r = algorithms.learning(BendingCell(part, seed=s), target)
+            assert r.status == "ok" and r.bends == bends, (target, s, r.bends)
