@@ -170,10 +170,25 @@ def test_curvature_needs_6_to_9_bends_at_75_to_90_over_the_hardening_range():
 def test_the_first_bend_cannot_overshoot_any_strip():
     # A strip never unloads past the angle it was held at (k_u = k − m(k) <= k): the first bend at
     # target + tolerance − 1.5 × noise plus the offset is safe even with no springback at all.
-    r = algorithms.learning(BendingCell(Material("soft", 0.5, 0.0), gauge=ContinuityGauge(scatter=0.0)), 45.0)
+    r = algorithms.learning(BendingCell(Material("soft", 0.5, 0.0), gauge=ContinuityGauge(scatter=0.0)), 45.0,
+                            noise=0.2)
     first = r.iterations[0]
     assert first.commanded_deg == pytest.approx(45.0 + 0.5 - 0.3 + 0.95)
     assert first.measured_deg <= 45.5 and r.status == "ok"
+
+
+def test_the_default_band_is_the_gauges_and_a_narrower_one_can_overshoot():
+    # Table 5.1: 0.064° standard deviation of the average (0.09° a reading / √2), 8000 counts a turn.
+    assert algorithms.gauge_band(ContinuityGauge()) == pytest.approx(3 * 0.09 / math.sqrt(2) + 0.0225, abs=1e-12)
+    r = algorithms.learning(BendingCell(PB, seed=2), 45.0)
+    assert r.parameters["noise_deg"] == pytest.approx(0.2134, abs=1e-4)
+    # Trusting the readings exactly (noise = 0) lets the scatter through: some parts overshoot.
+    statuses = [algorithms.learning(BendingCell(PB, seed=s), 45.0, noise=0.0).status for s in range(4)]
+    assert "overshoot" in statuses
+    # A gauge too noisy for the tolerance is refused, naming the band.
+    with pytest.raises(InputError) as e:
+        algorithms.learning(BendingCell(PB, gauge=ContinuityGauge(scatter=0.3)), 45.0)
+    assert e.value.key == "noise" and "widen the tolerance" in str(e.value)
 
 
 def test_learning_options_and_bad_input():
@@ -198,7 +213,7 @@ def test_the_comparison_table_of_docs_bending_md():
              "curvature": ([5.9, 4.4, 4.0, 4.0, 4.9, 6.0, 7.0], [6, 5, 4, 4, 5, 6, 7],
                            [11.8, 9.4, 8.8, 8.7, 10.3, 11.9, 12.9], 0.04),
              "learning": ([4.0, 3.3, 3.0, 3.0, 3.0, 3.0, 3.0], [4, 4, 3, 3, 3, 3, 3],
-                          [7.9, 7.1, 6.6, 6.6, 6.4, 6.1, 5.8], 0.16)}
+                          [7.9, 7.0, 6.6, 6.6, 6.4, 6.1, 5.8], 0.14)}
     for name, (means, maxes, times, excess) in table.items():
         rows = [c.row(name, a) for a in angles]
         assert [round(float(np.mean(r.bends)), 1) for r in rows] == means, name

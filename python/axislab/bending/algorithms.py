@@ -318,7 +318,21 @@ def curvature(cell, target, *, tolerance=0.5, max_iterations=10, keep_moves=Fals
                  "noise_deg": None}, keep_moves, part, name)
 
 
-def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_moves=False, part=None, name=""):
+def gauge_band(gauge):
+    """How far a continuity reading may lie from the truth [deg]: 3 standard deviations of the average of
+    eq 5.2 (each switching angle scatters by ``gauge.scatter``, so the average by ``scatter/√2``) plus
+    half an encoder count (each reading is rounded to one).
+
+    Examples
+    --------
+    >>> from axislab.bending.measure import ContinuityGauge
+    >>> round(gauge_band(ContinuityGauge()), 4)       # Table 5.1: 0.09° a reading, 8000 counts
+    0.2134
+    """
+    return 3 * gauge.scatter / math.sqrt(2) + 0.5 * 360.0 / gauge.counts_per_revolution
+
+
+def learning(cell, target, *, tolerance=0.5, noise=None, max_iterations=10, keep_moves=False, part=None, name=""):
     """Bend ``cell``'s part to ``target`` degrees, learning its springback as it goes (beyond Oei 1996).
 
     Each bend is ``(held angle, measured angle + offset)``, the offset being the gauge's calibrated bias
@@ -346,9 +360,11 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
         The desired angle [deg], in (0, 180).
     tolerance : float
         Band [deg] the measured angle must reach (> 0).
-    noise : float
-        The gauge's band [deg], in [0, tolerance/1.5): 0.2° is about 3 standard deviations of Table
-        5.1's 0.064°.
+    noise : float, optional
+        The gauge's band [deg], in [0, tolerance/1.5): how far a reading may be from the truth. By
+        default :func:`gauge_band` of the cell's gauge (0.213° for the default gauge: 3 standard
+        deviations of Table 5.1's 0.064° and half an encoder count). A band narrower than the gauge's
+        real scatter voids the promise: with ``noise = 0`` some 45° parts overshoot.
     max_iterations, keep_moves, part, name
         As :func:`proportional`.
 
@@ -367,10 +383,12 @@ def learning(cell, target, *, tolerance=0.5, noise=0.2, max_iterations=10, keep_
     from axislab.bending import springback_fit
 
     target, tolerance, max_iterations = _check(cell, target, tolerance, max_iterations, keep_moves)
-    noise = finite("noise", noise)
+    derived = noise is None
+    noise = gauge_band(cell.gauge) if derived else finite("noise", noise)
     if not 0 <= noise < tolerance / AIM_BANDS:
         raise InputError("noise", noise, f"a band in [0, {tolerance / AIM_BANDS:g}) degrees (tolerance/1.5: the "
-                                         "aim must stay above the target)")
+                                         "aim must stay above the target)"
+                         + ("; this is the gauge's, from its scatter: widen the tolerance" if derived else ""))
     offset = cell.gauge.bias
     # The worst consistent law lands 1.5 bands below the band's edge: the last reading's own scatter
     # (one band, 3σ of Table 5.1) and half a band more (4.7σ in all) stand between it and an overshoot.

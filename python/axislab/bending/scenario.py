@@ -38,7 +38,8 @@ class BendScenario:
     algorithm : {"curvature", "proportional", "learning"}
     options : dict
         The algorithm's keywords: ``tolerance`` [deg] and ``max_iterations``; for ``proportional`` also
-        ``gain`` and optionally ``bound`` [deg]; for ``learning`` also ``noise`` [deg] (the gauge's band).
+        ``gain`` and optionally ``bound`` [deg]; for ``learning`` optionally ``noise`` [deg] (the gauge's
+        band; by default computed from the gauge).
     angles : tuple of float
         The targets [deg], each in (0, 180).
     parts : int
@@ -102,8 +103,8 @@ def _options(algorithm, options):
         out["gain"] = gain
         if options.get("bound") is not None:
             out["bound"] = positive("bound", options["bound"])
-    if algorithm == "learning":
-        noise = non_negative("noise", options.get("noise", 0.2))
+    if algorithm == "learning" and options.get("noise") is not None:
+        noise = non_negative("noise", options["noise"])
         if not noise < out["tolerance"] / 1.5:
             raise InputError("noise", noise, f"a band in [0, {out['tolerance'] / 1.5:g}) degrees (tolerance/1.5: "
                                              "the aim must stay above the target)")
@@ -142,7 +143,7 @@ def overridden(scenario, *, material=None, angles=None, algorithm=None, gain=Non
         The targets [deg] (``--angle``, repeatable).
     algorithm : {"curvature", "proportional", "learning"}, optional
         Switching to ``proportional`` starts from the gain 0.75 and no bound, to ``learning`` from the
-        0.2° noise band; switching away drops the settings the new algorithm does not take.
+        gauge's band; switching away drops the settings the new algorithm does not take.
     gain, bound : float, optional
         ``b`` and the error bound [deg] of eq 5.3: the proportional algorithm only.
     tolerance : float, optional
