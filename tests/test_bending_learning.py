@@ -230,3 +230,25 @@ def test_spring_temper_needs_4_bends_below_its_yield_angle():
             part = MATERIALS["spring-temper"].sample(np.random.default_rng(s), 0.03)
             r = algorithms.learning(BendingCell(part, seed=s), target)
             assert r.status == "ok" and r.bends == bends, (target, s, r.bends)
+
+
+def test_the_comparison_follows_the_result_protocol():
+    import json
+
+    from axislab.plot import unmanaged
+    from axislab.results import has_unit_suffix, names_a_quantity
+
+    c = compare_algorithms(PB, [45.0], parts=2, seed=3)
+    d = json.loads(json.dumps(c.to_dict()))
+    assert d["name"] == "algorithm-comparison" and d["status"] == "ok" and len(d["rows"]) == 3
+    for key in [*d, *d["rows"][0]]:
+        assert not names_a_quantity(key) or has_unit_suffix(key), key
+    assert "learning" in c.table() and c.timeseries() is None
+    with unmanaged():
+        assert set(c.figures()) == {"bends"}
+    with pytest.raises(InputError) as e:
+        compare_algorithms(PB, [45.0], parts=2, names=("secant",))
+    assert e.value.key == "names"
+    with pytest.raises(InputError) as e:
+        c.row("learning", 50.0)
+    assert e.value.key == "target"
