@@ -41,11 +41,11 @@ def test_table_5_5_first_time_is_2_31_s():
     assert printed[0] == pytest.approx(0.36) and printed[0] < lo
     fixed = np.diff([0, 2.31, 4.67, 6.97, 9.23])
     assert np.all((fixed >= lo) & (fixed <= hi))
-    # axislab's cell (grippers 0.25 s each, the shaped trapezoid, the continuity scan) gives 2.1-2.4 s
-    # a bend for the same sequence.
+    # axislab's cell (grippers 0.25 s each, the shaped trapezoid, the continuity scan) gives 2.13-2.26 s
+    # a bend for the same sequence (docs/bending.md).
     r = algorithms.curvature(BendingCell(MATERIALS["phosphor-bronze"], seed=0), 45.0)
     per_bend = np.diff([0] + [it.elapsed_s for it in r.iterations])
-    assert np.all((per_bend > 2.0) & (per_bend < 2.5))
+    assert np.all((per_bend > 2.12) & (per_bend < 2.27)) and len(per_bend) == 4
 
 
 def test_the_sample_length_does_not_enter_axislab():

@@ -107,6 +107,7 @@ def test_learning_phosphor_bronze_in_3_bends_from_25_to_90_and_4_at_10_to_20():
         assert max(row.bends) == (3 if row.target >= 25 else 4), (row.target, row.bends)
 
 
+
 def test_three_bends_cannot_be_guaranteed_below_the_yield_angle():
     # At 10° on phosphor bronze (yield 22.96°) no algorithm that does not know the strip in advance can
     # promise 3 bends. Bend 1 (at most target + offset + tolerance, or it could overshoot a strip with no
@@ -221,6 +222,8 @@ def test_the_comparison_table_of_docs_bending_md():
         assert [round(float(np.mean(r.times)), 1) for r in rows] == pytest.approx(times, abs=0.051), name
         assert max(r.largest_excess for r in rows) == pytest.approx(excess, abs=0.005), name
     assert len(c.rows) * 10 == 210 and c.status == "ok"
+    # At 20° 7 of the 10 parts still take 3 bends (the second bend yields them well).
+    assert c.row("learning", 20.0).bends.count(3) == 7
 
 
 def test_spring_temper_needs_4_bends_below_its_yield_angle():
