@@ -93,6 +93,36 @@ def test_bad_learning_settings_name_the_key(tmp_path, capsys):
         assert "algorithm.noise" in capsys.readouterr().err
 
 
+COMPARE = EXAMPLE.parent / "bend-compare.toml"
+
+
+def test_the_comparison_scenario_is_compare_algorithms(tmp_path, capsys):
+    # examples/bend-compare.toml: compare = [...] bends the same batches with each algorithm; the one
+    # result is compare_algorithms' (docs/bending.md's tables), and --out writes comparison.png.
+    from axislab.bending.comparison import compare_algorithms
+    from axislab.bending.material import MATERIALS
+
+    out = tmp_path / "plots"
+    assert main(["bend", str(COMPARE), "--json", "--out", str(out)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    (result,) = data["results"]
+    library = compare_algorithms(MATERIALS["phosphor-bronze"], [10, 20, 30, 45, 60, 75, 90], parts=10, seed=0)
+    assert result == json.loads(json.dumps(library.to_dict()))
+    assert result["name"] == "algorithm-comparison" and result["status"] == "ok"
+    assert [p.name for p in out.glob("*.png")] == ["comparison.png"]
+
+
+def test_bad_compare_names_the_key(tmp_path, capsys):
+    text = COMPARE.read_text()
+    for new in ('compare = ["proportional", "secant"]', 'compare = "learning"',
+                'compare = ["learning", "learning"]', "compare = [1]"):
+        f = tmp_path / "bad.toml"
+        f.write_text(text.replace('compare = ["proportional", "curvature", "learning"]', new, 1))
+        assert main(["bend", str(f)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("axislab: error: compare") and len(err.splitlines()) == 1, err
+
+
 def test_batch_results_are_every_run_and_the_statistics(capsys):
     assert main(["bend", "--angle", "30", "--angle", "60", "--parts", "3", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)

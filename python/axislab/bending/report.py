@@ -25,6 +25,7 @@ from axislab.bending import algorithms, studies
 from axislab.bending.arm import MOVE_COLUMNS, ArmMove
 from axislab.bending.batch import BatchStatistics, run_batch, statistics_table
 from axislab.bending.cell import BendingCell, check_budget
+from axislab.bending.comparison import DEFAULT_OPTIONS, AlgorithmComparison, compare_algorithms
 from axislab.bending.scenario import BendScenario, default_scenario, overridden, read
 from axislab.bending.studies import SinusoidResponse, moves_figure
 from axislab.exceptions import InputError
@@ -56,7 +57,8 @@ def _scenario(scenario):
 def describe(s):
     """One line: the algorithm, the material and the arm of a scenario."""
     arm = s.arm
-    return (f"{s.algorithm} algorithm, material {s.material.name} (yield {s.material.yield_angle:.2f}°, "
+    what = (", ".join(s.compare) + " compared") if s.compare else f"{s.algorithm} algorithm"
+    return (f"{what}, material {s.material.name} (yield {s.material.yield_angle:.2f}°, "
             f"hardening {s.material.hardening:g}), arm {arm.mode} {arm.move_kind}"
             + (f" + {arm.shaper}" if arm.shaper else ""))
 
@@ -80,10 +82,17 @@ class BendReport(Report):
         """The :class:`~axislab.bending.batch.BatchStatistics` results (a batch only)."""
         return [r for r in self.results if isinstance(r, BatchStatistics)]
 
+    @property
+    def comparisons(self):
+        """The :class:`~axislab.bending.comparison.AlgorithmComparison` results (``compare`` only)."""
+        return [r for r in self.results if isinstance(r, AlgorithmComparison)]
+
     def table(self):
         """The scenario's line; each run's bends (one part per angle), or one row per part and Table 5.4's
-        statistics (a batch)."""
+        statistics (a batch), or the comparison's rows (``compare``)."""
         lines = [f"{self.title}: {describe(self.setup)}" if self.setup else self.title]
+        if self.comparisons:
+            return "\n".join(lines + ["", *(c.table() for c in self.comparisons)])
         stats = self.statistics
         if not stats:
             lines += ["", *("\n\n".join(r.table() for r in self.runs)).splitlines()]
@@ -97,8 +106,11 @@ class BendReport(Report):
 
     def figures(self):
         """One part per angle: ``bends-NAME`` (Figs 5.7, 5.8, 5.13) and ``arm-NAME`` (the arm's moves) per
-        run. A batch: ``readings-NAME`` per angle (each part's bender and protractor readings)."""
+        run. A batch: ``readings-NAME`` per angle (each part's bender and protractor readings). A
+        comparison: ``comparison`` (bends per part against the target, per algorithm)."""
         figs = {}
+        if self.comparisons:
+            return {"comparison": self.comparisons[0].figures()["bends"]}
         stats = self.statistics
         if stats:
             for s in stats:
@@ -137,7 +149,9 @@ def bend_report(scenario=None, *, material=None, angles=None, algorithm=None, ga
     -------
     BendReport
         A :class:`~axislab.bending.algorithms.BendRun` per angle; or, for a batch, per angle its parts'
-        runs followed by its :class:`~axislab.bending.batch.BatchStatistics`. Status ``ok``: within
+        runs followed by its :class:`~axislab.bending.batch.BatchStatistics`; or, with the scenario's
+        ``compare``, one :class:`~axislab.bending.comparison.AlgorithmComparison` (not ok when some part
+        of some algorithm ends out of tolerance). Status ``ok``: within
         the tolerance; ``overshoot`` or ``not_converged`` otherwise (exit 3).
 
     Examples
@@ -155,7 +169,14 @@ def bend_report(scenario=None, *, material=None, angles=None, algorithm=None, ga
                    tolerance=tolerance, hardening=hardening, max_iterations=max_iterations, parts=parts,
                    spread=spread, seed=seed, mode=mode, move=move, shaper=shaper)
     run = algorithms.ALGORITHMS[s.algorithm]
-    if s.parts == 1:
+    if s.compare:
+        check_budget(s.arm, s.bends, key="parts × angles × max_iterations × algorithms")
+        shared = {"tolerance": s.options["tolerance"], "max_iterations": s.options["max_iterations"]}
+        options = {name: (dict(s.options) if name == s.algorithm else {**DEFAULT_OPTIONS[name], **shared})
+                   for name in s.compare}
+        results = [compare_algorithms(s.material, s.angles, s.parts, names=s.compare, seed=s.seed, spread=s.spread,
+                                      options=options, arm=s.arm, gauge=s.gauge)]
+    elif s.parts == 1:
         check_budget(s.arm, s.bends, keep_moves=True, key="angles × max_iterations")
         names = {}
         results = []

@@ -18,7 +18,7 @@ from axislab.bending.measure import ContinuityGauge
 from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, build, check_top_keys, load
 
-TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread"}
+TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread", "compare"}
 ALGORITHM_NAMES = ("curvature", "proportional", "learning")
 OPTION_KEYS = {"curvature": ("tolerance", "max_iterations"),
                "proportional": ("tolerance", "max_iterations", "gain", "bound"),
@@ -49,6 +49,10 @@ class BendScenario:
         Seeds the measurement's scatter (and a batch's draws), >= 0.
     spread : float
         Relative part-to-part variation of a batch's parts, in [0, 1].
+    compare : tuple of str
+        Empty, or algorithm names: then every one of them bends the same batches and the run is their
+        :class:`~axislab.bending.comparison.AlgorithmComparison` (``algorithm``'s options apply to it,
+        the tolerance and iteration limit to all).
     """
 
     title: str
@@ -61,6 +65,7 @@ class BendScenario:
     parts: int
     seed: int
     spread: float
+    compare: tuple = ()
 
     def __post_init__(self):
         if not isinstance(self.title, str):
@@ -78,11 +83,25 @@ class BendScenario:
         if spread > MAX_SPREAD:
             raise InputError("spread", spread, f"a relative spread in [0, {MAX_SPREAD:g}]")
         object.__setattr__(self, "spread", spread)
+        object.__setattr__(self, "compare", _compare(self.compare))
 
     @property
     def bends(self):
-        """The most bends the scenario can make: parts × angles × max_iterations."""
-        return self.parts * len(self.angles) * self.options["max_iterations"]
+        """The most bends the scenario can make: parts × angles × max_iterations (× the algorithms
+        compared)."""
+        return self.parts * len(self.angles) * self.options["max_iterations"] * max(1, len(self.compare))
+
+
+def _compare(names):
+    """``names`` as a tuple of distinct algorithm names (empty: no comparison)."""
+    if isinstance(names, str) or not isinstance(names, (list, tuple)):
+        raise InputError("compare", names, "a list of algorithm names (" + ", ".join(ALGORITHM_NAMES) + ")")
+    for name in names:
+        if name not in ALGORITHM_NAMES:
+            raise InputError("compare", name, "one of " + ", ".join(ALGORITHM_NAMES))
+    if len(set(names)) != len(names):
+        raise InputError("compare", list(names), "each algorithm at most once")
+    return tuple(names)
 
 
 def _options(algorithm, options):
@@ -292,9 +311,11 @@ def read(path):
     parts = top.integer("parts", 1)
     seed = top.integer("seed", 0)
     spread = top.number("spread", 0.03)
+    compare = top.raw("compare", [])
     top.done()
     try:
-        return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread)
+        return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread,
+                            compare)
     except ScenarioError:
         raise
     except InputError as e:
