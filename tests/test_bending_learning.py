@@ -255,3 +255,25 @@ def test_the_comparison_follows_the_result_protocol():
     with pytest.raises(InputError) as e:
         c.row("learning", 50.0)
     assert e.value.key == "target"
+
+
+def test_learning_does_not_overshoot_on_arms_that_pass_their_command():
+    # The part is bent to the arm's farthest angle (docs/bending.md): unshaped moves pass the command,
+    # the trapezoid by 48 % of a 2° move, the step by 54.6 %. The learning algorithm lowers each command
+    # by what the arm's model predicts (eq 2.24 under eq 4.7), so it never overshoots on any of them;
+    # curvature compensation, which commands the angle it wants held, does on the unshaped trapezoid.
+    from axislab.bending.arm import BenderArm
+
+    arms = {"trapezoid": BenderArm(shaper=None), "half-sine": BenderArm(shaper=None, move_kind="half_sine"),
+            "step": BenderArm(shaper=None, move_kind="step"), "card + zv": BenderArm(mode="card")}
+    curvature_overshoots = 0
+    for label, arm in arms.items():
+        for h in (0.0, 0.0856, 0.3):
+            m = Material.calibrated("c", 45.0, 14.0, h)
+            for target in (10.0, 30.0, 45.0, 60.0, 90.0):
+                r = algorithms.learning(BendingCell(m, arm=arm, seed=1), target)
+                assert r.status == "ok" and r.bends <= 4, (label, h, target, r.status, r.bends)
+                assert max(it.measured_deg for it in r.iterations) <= target + 0.5
+                if label == "trapezoid":
+                    curvature_overshoots += algorithms.curvature(BendingCell(m, arm=arm, seed=1), target).status == "overshoot"
+    assert curvature_overshoots >= 3

@@ -318,6 +318,38 @@ def curvature(cell, target, *, tolerance=0.5, max_iterations=10, keep_moves=Fals
                  "noise_deg": None}, keep_moves, part, name)
 
 
+def _command_to_hold(arm, start, held, passes=8):
+    """The largest command found whose move from ``start`` reaches at most ``held`` degrees, by the arm's
+    own model.
+
+    The gripped part is bent to the arm's farthest angle, and an unshaped move passes its command (the
+    trapezoid by 48 % of a 2° move, docs/bending.md); the arm's model (eq 2.24 under eq 4.7,
+    :class:`~axislab.bending.arm.BenderArm`) predicts by how much. An arm that stops short (the default
+    shaped trapezoid) is commanded ``held`` itself, after one simulated move. Otherwise each pass scales
+    the move so that its peak would land on ``held``, keeping the largest command that does not pass it
+    (a move of no length, ``start`` itself, never does).
+    """
+
+    def peak(c):
+        m = arm.move(start, c)
+        return m.peak if m.status == "ok" else math.inf
+
+    lo, hi, c = start, held, held
+    for _ in range(passes):
+        p = peak(c)
+        if p <= held:
+            if c == held or held - p < 1e-3:
+                return c
+            lo = c
+        else:
+            hi = c
+        # Aim half the acceptance below held, so the scaling lands on the safe side.
+        c = start + (c - start) * (held - 5e-4 - start) / (p - start) if math.isfinite(p) and p > start else lo
+        if not lo < c < hi:
+            c = 0.5 * (lo + hi)
+    return lo
+
+
 def gauge_band(gauge):
     """How far a continuity reading may lie from the truth [deg]: 3 standard deviations of the average of
     eq 5.2 (each switching angle scatters by ``gauge.scatter``, so the average by ``scatter/√2``) plus
@@ -348,6 +380,10 @@ def learning(cell, target, *, tolerance=0.5, noise=None, max_iterations=10, keep
     - The second takes the strip that springs back least through the first bend: the ``h = 0`` law
       through it.
     - From two bends with real springback the law is fixed: the third is its secant command.
+
+    Each command is then lowered by what the arm's model predicts its move will pass it by
+    (:class:`~axislab.bending.arm.BenderArm`: the part is bent to the arm's farthest angle), so an
+    unshaped move cannot carry the part past the angle wanted.
 
     It needs no knowledge of the material. Three bends suffice where the first bend (at the target)
     already yields the part; where the target lies below the part's yield angle the first bend
@@ -390,15 +426,18 @@ def learning(cell, target, *, tolerance=0.5, noise=None, max_iterations=10, keep
                                          "aim must stay above the target)"
                          + ("; this is the gauge's, from its scatter: widen the tolerance" if derived else ""))
     offset = cell.gauge.bias
+    arm = cell.arm
     # The worst consistent law lands 1.5 bands below the band's edge: the last reading's own scatter
     # (one band, 3σ of Table 5.1) and half a band more (4.7σ in all) stand between it and an overshoot.
     aim = target + tolerance - AIM_BANDS * noise
-    first = min(aim + offset, MAX_COMMAND)
+    first = _command_to_hold(arm, 0.0, min(aim + offset, MAX_COMMAND))
 
     def step(c, e, rows):
         points = [(r.held_deg, r.measured_deg + offset) for r in rows]
-        # Never below the last command: bending less than before changes nothing (section 5.2).
-        return max(springback_fit.next_command(points, aim + offset, noise), c)
+        # Never hold less than before: bending less changes nothing (section 5.2). The command itself
+        # may fall below the last one when the arm passes its commands.
+        held = max(min(springback_fit.next_command(points, aim + offset, noise), MAX_COMMAND), rows[-1].held_deg)
+        return max(_command_to_hold(arm, max(rows[-1].measured_deg + offset, 0.0), held), 0.0)
 
     return _run(cell, target, tolerance, max_iterations, step, "learning",
                 {"gain": None, "tolerance_deg": tolerance, "bound_deg": None, "max_iterations": max_iterations,

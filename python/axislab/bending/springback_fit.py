@@ -68,7 +68,8 @@ def command(k_yield, q, k_aim):
 def yield_without_hardening(k, k_unloaded):
     """``K_y`` of the ``h = 0`` law through ``(k, k_unloaded)`` (``K_y g(K/K_y)`` falls from ``K`` to 0
     as ``K_y`` rises from 0 to ``K``, so there is one)."""
-    k_unloaded = min(max(k_unloaded, 0.0), k * (1 - 1e-12))
+    # At most just below k: a law yielding at YIELD_FLOOR·k unloads to k(1 − 1.5·YIELD_FLOOR).
+    k_unloaded = min(max(k_unloaded, 0.0), k * (1 - 1e-6))
     if k_unloaded <= 0:
         return k
     return brentq(lambda ky: ky * g(k / ky) - k_unloaded, YIELD_FLOOR * k, k, xtol=1e-15 * k)
@@ -120,6 +121,8 @@ def next_command(points, aim, noise):
     """
     k_aim = tan_half(aim)
     k2, u2 = tan_half(points[-1][0]), points[-1][1]
+    if k2 <= 0:       # not bent at all: nothing learned, and no strip passes the aim when held there
+        return aim
     worst = command(yield_without_hardening(k2, tan_half(max(u2 + noise, 0.0))), 1.0, k_aim)
     plastic = [(tan_half(c), u) for c, u in points if u - noise > 0]
     if len(plastic) < 2 or plastic[-1][0] != k2:
