@@ -115,7 +115,7 @@ def test_the_comparison_scenario_is_compare_algorithms(tmp_path, capsys):
 def test_bad_compare_names_the_key(tmp_path, capsys):
     text = COMPARE.read_text()
     for new in ('compare = ["proportional", "secant"]', 'compare = "learning"',
-                'compare = ["learning", "learning"]', "compare = [1]"):
+                'compare = ["learning", "learning"]', "compare = [1]", "compare = []"):
         f = tmp_path / "bad.toml"
         f.write_text(text.replace('compare = ["proportional", "curvature", "learning"]', new, 1))
         assert main(["bend", str(f)]) == 2

@@ -311,7 +311,9 @@ def read(path):
     parts = top.integer("parts", 1)
     seed = top.integer("seed", 0)
     spread = top.number("spread", 0.03)
-    compare = top.raw("compare", [])
+    compare = top.raw("compare", ())
+    if isinstance(compare, list) and not compare:
+        raise ScenarioError("compare", compare, "a non-empty list of algorithm names (or no compare key)")
     top.done()
     try:
         return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread,
