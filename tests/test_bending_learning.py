@@ -277,3 +277,20 @@ def test_learning_does_not_overshoot_on_arms_that_pass_their_command():
                 if label == "trapezoid":
                     curvature_overshoots += algorithms.curvature(BendingCell(m, arm=arm, seed=1), target).status == "overshoot"
     assert curvature_overshoots >= 3
+
+
+def test_switching_to_learning_by_name():
+    # As the thesis's two: a name in the scenario or an override; settings it does not take are refused.
+    from axislab.bending import bend_report
+    from axislab.bending.scenario import default_scenario, overridden
+
+    s = overridden(overridden(default_scenario(), algorithm="proportional", bound=10), algorithm="learning")
+    assert s.algorithm == "learning" and s.options == {"tolerance": 0.5, "max_iterations": 10}
+    r = bend_report(s, angles=[60])
+    assert r.results[0].algorithm == "learning" and r.results[0].bends == 3 and r.exit_code == 0
+    with pytest.raises(InputError) as e:
+        bend_report(algorithm="learning", gain=0.5)
+    assert e.value.key == "gain"
+    with pytest.raises(InputError) as e:
+        overridden(default_scenario(), algorithm="secant")
+    assert e.value.key == "algorithm"
