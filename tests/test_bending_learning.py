@@ -264,6 +264,10 @@ def test_learning_does_not_overshoot_on_arms_that_pass_their_command():
     # curvature compensation, which commands the angle it wants held, does on the unshaped trapezoid.
     from axislab.bending.arm import BenderArm
 
+    m2 = BenderArm(shaper=None).move(10.0, 12.0)
+    assert (m2.peak - 12.0) / 2.0 == pytest.approx(0.48, abs=0.005)                    # 48 % of a 2° move
+    assert (BenderArm(shaper=None, move_kind="step").move(10.0, 12.0).peak - 12.0) / 2.0 == pytest.approx(
+        0.546, abs=0.001)
     arms = {"trapezoid": BenderArm(shaper=None), "half-sine": BenderArm(shaper=None, move_kind="half_sine"),
             "step": BenderArm(shaper=None, move_kind="step"), "card + zv": BenderArm(mode="card")}
     curvature_overshoots = 0
