@@ -18,10 +18,11 @@ from axislab.bending.measure import ContinuityGauge
 from axislab.exceptions import InputError, ScenarioError
 from axislab.scenario import Table, build, check_top_keys, load
 
-TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread"}
-ALGORITHM_NAMES = ("curvature", "proportional")
+TOP_KEYS = {"title", "material", "arm", "gauge", "algorithm", "angles", "parts", "seed", "spread", "compare"}
+ALGORITHM_NAMES = ("curvature", "proportional", "learning")
 OPTION_KEYS = {"curvature": ("tolerance", "max_iterations"),
-               "proportional": ("tolerance", "max_iterations", "gain", "bound")}
+               "proportional": ("tolerance", "max_iterations", "gain", "bound"),
+               "learning": ("tolerance", "max_iterations", "noise")}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,10 +35,11 @@ class BendScenario:
     material : Material
     arm : BenderArm
     gauge : ContinuityGauge
-    algorithm : {"curvature", "proportional"}
+    algorithm : {"curvature", "proportional", "learning"}
     options : dict
         The algorithm's keywords: ``tolerance`` [deg] and ``max_iterations``; for ``proportional`` also
-        ``gain`` and optionally ``bound`` [deg].
+        ``gain`` and optionally ``bound`` [deg]; for ``learning`` optionally ``noise`` [deg] (the gauge's
+        band; by default computed from the gauge).
     angles : tuple of float
         The targets [deg], each in (0, 180).
     parts : int
@@ -47,6 +49,10 @@ class BendScenario:
         Seeds the measurement's scatter (and a batch's draws), >= 0.
     spread : float
         Relative part-to-part variation of a batch's parts, in [0, 1].
+    compare : tuple of str
+        Empty, or algorithm names: then every one of them bends the same batches and the run is their
+        :class:`~axislab.bending.comparison.AlgorithmComparison` (``algorithm``'s options apply to it,
+        the tolerance and iteration limit to all).
     """
 
     title: str
@@ -59,6 +65,7 @@ class BendScenario:
     parts: int
     seed: int
     spread: float
+    compare: tuple = ()
 
     def __post_init__(self):
         if not isinstance(self.title, str):
@@ -76,11 +83,25 @@ class BendScenario:
         if spread > MAX_SPREAD:
             raise InputError("spread", spread, f"a relative spread in [0, {MAX_SPREAD:g}]")
         object.__setattr__(self, "spread", spread)
+        object.__setattr__(self, "compare", _compare(self.compare))
 
     @property
     def bends(self):
-        """The most bends the scenario can make: parts × angles × max_iterations."""
-        return self.parts * len(self.angles) * self.options["max_iterations"]
+        """The most bends the scenario can make: parts × angles × max_iterations (× the algorithms
+        compared)."""
+        return self.parts * len(self.angles) * self.options["max_iterations"] * max(1, len(self.compare))
+
+
+def _compare(names):
+    """``names`` as a tuple of distinct algorithm names (empty: no comparison)."""
+    if isinstance(names, str) or not isinstance(names, (list, tuple)):
+        raise InputError("compare", names, "a list of algorithm names (" + ", ".join(ALGORITHM_NAMES) + ")")
+    for name in names:
+        if name not in ALGORITHM_NAMES:
+            raise InputError("compare", name, "one of " + ", ".join(ALGORITHM_NAMES))
+    if len(set(names)) != len(names):
+        raise InputError("compare", list(names), "each algorithm at most once")
+    return tuple(names)
 
 
 def _options(algorithm, options):
@@ -101,6 +122,12 @@ def _options(algorithm, options):
         out["gain"] = gain
         if options.get("bound") is not None:
             out["bound"] = positive("bound", options["bound"])
+    if algorithm == "learning" and options.get("noise") is not None:
+        noise = non_negative("noise", options["noise"])
+        if not noise < out["tolerance"] / 1.5:
+            raise InputError("noise", noise, f"a band in [0, {out['tolerance'] / 1.5:g}) degrees (tolerance/1.5: "
+                                             "the aim must stay above the target)")
+        out["noise"] = noise
     return out
 
 
@@ -133,9 +160,9 @@ def overridden(scenario, *, material=None, angles=None, algorithm=None, gain=Non
         A name of :data:`~axislab.bending.material.MATERIALS` (``--material``) or a material.
     angles : float or sequence of float, optional
         The targets [deg] (``--angle``, repeatable).
-    algorithm : {"curvature", "proportional"}, optional
-        Switching to ``proportional`` starts from the gain 0.75 and no bound; switching to ``curvature``
-        drops them.
+    algorithm : {"curvature", "proportional", "learning"}, optional
+        Switching to ``proportional`` starts from the gain 0.75 and no bound, to ``learning`` from the
+        gauge's band; switching away drops the settings the new algorithm does not take.
     gain, bound : float, optional
         ``b`` and the error bound [deg] of eq 5.3: the proportional algorithm only.
     tolerance : float, optional
@@ -277,14 +304,20 @@ def read(path):
         options["gain"] = a.number("gain", 0.75)
         if a.has("bound"):
             options["bound"] = a.quantity("bound", "deg")
+    if algorithm == "learning" and a.has("noise"):
+        options["noise"] = a.quantity("noise", "deg")
     a.done()
     angles = tuple(top.quantities("angles", "deg", [45.0]))
     parts = top.integer("parts", 1)
     seed = top.integer("seed", 0)
     spread = top.number("spread", 0.03)
+    compare = top.raw("compare", ())
+    if isinstance(compare, list) and not compare:
+        raise ScenarioError("compare", compare, "a non-empty list of algorithm names (or no compare key)")
     top.done()
     try:
-        return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread)
+        return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread,
+                            compare)
     except ScenarioError:
         raise
     except InputError as e:
