@@ -45,7 +45,13 @@ TARGETS = {
     "mit-robot-axis.toml": [["size", "{}"]],
     "hybrid-actuator.toml": [["actuator", "{}"]],
     "bend-45.toml": [["bend", "{}"]],
+    "bend-learning.toml": [["bend", "{}"]],
+    "bend-compare.toml": [["bend", "{}"]],
     "clamp-magnet.toml": [["magnet", "{}"]],
+    "clamp-magnet-thesis-curve.toml": [["magnet", "{}"]],
+    "size-pasch-hybrid.toml": [["size", "{}"]],
+    "bender-slow-pole.toml": [["design", "loop", "{}"]],
+    "bender-eq42.toml": [["design", "discretize", "{}"]],
     "locate-casing.toml": [["locate", "{}"]],
     "gcode/corner.ngc": [["contour", "@ubc-gcode.toml"]],   # the program, read through its scenario
 }
