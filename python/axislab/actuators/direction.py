@@ -145,8 +145,10 @@ def dwell_study(*, actuator=None, controller=None, size=50.0, duration=0.5):
         return "-" if x is None else f"{ms(1e3 * x)} ms"
 
     air, dwell = findings["air_ready_s"], findings["opposite_move_dwell_s"]
-    cause = ("the brake coil's discharge sets the dwell" if air is not None and dwell is not None and dwell > air
-             else "the valve and the pressure set the dwell")
+    # Section 7.1's dwell is the valve and the pressure (air ready); a longer wait is the coil's discharge.
+    cause = ("the brake coil's discharge, not section 7.1's dwell (the air), sets the wait"
+             if air is not None and dwell is not None and dwell > air
+             else "the valve and the pressure (section 7.1's dwell) set the wait")
     headline = (f"the shaft starts {t(findings['start_from_hold_delay_s'])} after the step from hold and "
                 f"{t(dwell)} after a reversal; the air is ready at {t(air)}: {cause}")
     columns = (("member", "member", str), ("air ready [s]", "air_ready_s", general(4)),

@@ -64,7 +64,11 @@ def study_figure(study):
             ref = study.references[i]
             ax.plot(ref.time, ref.position / size + off, ":", lw=0.8, color="0.4")
         if len(run.time):
-            ax.text(run.time[-1], off + 1.0, f" {row['member']}", fontsize=7, va="center")
+            # Beside the trace's end, not at the step's height: a run that returns (the dwell study's
+            # opposite move) or stops short ends elsewhere, and its label would float off the axes.
+            end = run.position[-1] / size + off
+            ax.text(run.time[-1], end if np.isfinite(end) else off + 1.0, f" {row['member']}", fontsize=7,
+                    va="center")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("position / step (offset per member)")
     ax.set_title(study.title)
