@@ -131,3 +131,67 @@ def test_bend_angles_take_units_on_the_command_line(capsys):
     import json
 
     assert json.loads(capsys.readouterr().out)["results"][0]["target_deg"] == 45.0
+
+
+def _refused(capsys, argv, out, *names):
+    # Exit 2, one line naming each of `names`, no traceback, nothing written in --out.
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert all(n in err for n in names), err
+    assert not out.exists() or not any(out.iterdir())
+    return err
+
+
+def test_a_rated_voltage_above_the_default_amplifier_names_rated_voltage(tmp_path, capsys):
+    # Pasch 1984 ch. 5 / section 6.2: the 15 V amplifier must reach the brake's rated (full-braking) voltage;
+    # with only rated_voltage set, the message named the default amplifier_voltage = 15.0 instead.
+    text = (EXAMPLES / "hybrid-actuator.toml").read_text()
+    assert 'hysteresis = "0 A"' in text
+    f = tmp_path / "act.toml"
+    f.write_text(text.replace('hysteresis = "0 A"', 'hysteresis = "0 A"\nrated_voltage = "16 V"', 1))
+    err = _refused(capsys, ["actuator", str(f)], tmp_path / "out", "actuator.brake.rated_voltage", "16 V", "15 V")
+    assert "amplifier_voltage = " not in err
+
+
+@pytest.mark.parametrize("old, new, key, owner", [
+    ('kind = "learning"', 'kind = "curvature"', "algorithm.noise", "learning"),
+    ('kind = "learning"', 'kind = "proportional"', "algorithm.noise", "learning")])
+def test_a_setting_of_another_bend_algorithm_says_whose_it_is(tmp_path, capsys, old, new, key, owner):
+    # docs/bending.md, scenario keys: noise is the learning algorithm's, gain and bound the proportional's
+    # (eqs 5.3-5.4); "check its spelling" sent the reader looking for a typo.
+    text = (EXAMPLES / "bend-learning.toml").read_text()
+    f = tmp_path / "bend.toml"
+    f.write_text(text.replace(old, new, 1))
+    err = _refused(capsys, ["bend", str(f)], tmp_path / "out", key, f"the {owner} algorithm only")
+    assert "spelling" not in err
+
+
+def test_a_compare_scenario_refuses_settings_for_an_algorithm_it_does_not_run(tmp_path, capsys):
+    # examples/bend-compare.toml gives the proportional algorithm's b = 0.75 and 10° bound (Table 5.3);
+    # without proportional in compare they applied to nothing, silently.
+    text = (EXAMPLES / "bend-compare.toml").read_text()
+    line = 'compare = ["proportional", "curvature", "learning"]'
+    assert line in text
+    f = tmp_path / "bend.toml"
+    f.write_text(text.replace(line, 'compare = ["curvature", "learning"]', 1))
+    _refused(capsys, ["bend", str(f)], tmp_path / "out", "algorithm.kind", "'proportional'", "curvature, learning")
+
+
+def test_an_algorithm_option_outside_the_compare_list_is_refused(tmp_path, capsys):
+    text = (EXAMPLES / "bend-compare.toml").read_text()
+    f = tmp_path / "bend.toml"
+    f.write_text(text.replace('compare = ["proportional", "curvature", "learning"]',
+                              'compare = ["proportional", "curvature"]', 1))
+    _refused(capsys, ["bend", str(f), "--algorithm", "learning"], tmp_path / "out", "algorithm = 'learning'",
+             "proportional, curvature")
+
+
+def test_a_family_named_twice_is_refused(tmp_path, capsys):
+    # As bend's compare list: the size scenario's [catalogue] families names each family once.
+    text = (EXAMPLES / "size-pasch-hybrid.toml").read_text()
+    fam = '"Pasch 1984 hybrid (air motor + particle brake)"'
+    assert f"families = [{fam}, " in text
+    f = tmp_path / "size.toml"
+    f.write_text(text.replace(f"families = [{fam}, ", f"families = [{fam}, {fam}, ", 1))
+    _refused(capsys, ["size", str(f)], tmp_path / "out", "catalogue.families[1]", "at most once")

@@ -86,6 +86,11 @@ def _brake(t, motor):
             kw[key] = t.quantity(key, unit, positive=key != "particle_time_constant",
                                  non_negative=key == "particle_time_constant")
     t.done()
+    if "rated_voltage" in kw and "amplifier_voltage" not in kw and kw["rated_voltage"] > ParticleBrake.amplifier_voltage:
+        # Only rated_voltage was set: name it, not the default amplifier_voltage it exceeds.
+        raise ScenarioError(t.key("rated_voltage"), t.raw("rated_voltage"),
+                            f"at most the amplifier's {ParticleBrake.amplifier_voltage:g} V (amplifier_voltage; "
+                            "the amplifier must reach full braking)")
     return ParticleBrake(**kw)
 
 

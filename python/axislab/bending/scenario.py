@@ -205,6 +205,10 @@ def overridden(scenario, *, material=None, angles=None, algorithm=None, gain=Non
     algo = scenario.algorithm if algorithm is None else algorithm
     if algo not in ALGORITHM_NAMES:
         raise InputError("algorithm", algorithm, "one of " + ", ".join(ALGORITHM_NAMES))
+    if algorithm is not None and scenario.compare and algorithm not in scenario.compare:
+        # A comparison runs its compare list; an algorithm outside it would change nothing, silently.
+        raise InputError("algorithm", algorithm, "one of the compared algorithms (" + ", ".join(scenario.compare)
+                         + "): with compare, it says which of them the options' settings apply to")
     opts = {k: v for k, v in scenario.options.items() if k in OPTION_KEYS[algo]}
     for key, value in (("tolerance", tolerance), ("max_iterations", max_iterations)):
         if value is not None:
@@ -306,6 +310,12 @@ def read(path):
             options["bound"] = a.quantity("bound", "deg")
     if algorithm == "learning" and a.has("noise"):
         options["noise"] = a.quantity("noise", "deg")
+    # A setting of another algorithm is a real key in the wrong place: say whose it is, not "check its
+    # spelling" (the command line's --gain says the same).
+    for key, owner in (("gain", "proportional"), ("bound", "proportional"), ("noise", "learning")):
+        if a.has(key) and algorithm != owner:
+            raise ScenarioError(a.key(key), a.raw(key), f"no value: it applies to the {owner} algorithm only "
+                                                        f"(kind = \"{owner}\"; this one's kind is \"{algorithm}\")")
     a.done()
     angles = tuple(top.quantities("angles", "deg", [45.0]))
     parts = top.integer("parts", 1)
@@ -314,6 +324,11 @@ def read(path):
     compare = top.raw("compare", ())
     if isinstance(compare, list) and not compare:
         raise ScenarioError("compare", compare, "a non-empty list of algorithm names (or no compare key)")
+    if (isinstance(compare, list) and algorithm not in compare and all(isinstance(n, str) for n in compare)
+            and any(a.has(k) for k in ("gain", "bound", "noise"))):
+        # The settings would apply to an algorithm that does not run: refuse rather than drop them.
+        raise ScenarioError("algorithm.kind", algorithm, "one of the compared algorithms (" + ", ".join(compare)
+                            + "): [algorithm]'s settings apply to its kind")
     top.done()
     try:
         return BendScenario(title, material, arm, gauge, algorithm, options, angles, parts, seed, spread,

@@ -218,6 +218,9 @@ def _only_families(catalogue, families):
     for i, f in enumerate(families):
         if f not in known:
             raise ScenarioError(f"catalogue.families[{i}]", f, "a family of the catalogue: " + "; ".join(known))
+        if f in families[:i]:
+            # As bend's compare: a family named twice is most likely a slip for another one.
+            raise ScenarioError(f"catalogue.families[{i}]", f, "each family at most once")
     # The skipped rows carry no family, so they are not reported for a selection.
     return Catalogue([m for m in catalogue if m.family in families], (),
                      f"{catalogue.path} (families: {'; '.join(families)})")
