@@ -168,6 +168,7 @@ class BendRun(Result):
         ax.plot(steps, [it.commanded_deg for it in self.iterations], "x", ms=8, label="overbend (commanded)")
         ax.stem(steps, [it.measured_deg for it in self.iterations], label="measured")
         ax.axhline(self.target, ls=":", color="0.3", label="desired")
+        ax.set_xticks(steps)            # bends are whole: no 1.5 or 2.5 on the axis
         ax.set_xlabel("bend")
         ax.set_ylabel("angle [deg]")
         ax.set_title(f"{self.algorithm} algorithm, {self.target:g}° ({self.status})")

@@ -324,8 +324,12 @@ def read(path):
     compare = top.raw("compare", ())
     if isinstance(compare, list) and not compare:
         raise ScenarioError("compare", compare, "a non-empty list of algorithm names (or no compare key)")
-    if (isinstance(compare, list) and algorithm not in compare and all(isinstance(n, str) for n in compare)
-            and any(a.has(k) for k in ("gain", "bound", "noise"))):
+    if isinstance(compare, list):
+        try:
+            _compare(compare)           # its own errors first: names, duplicates
+        except InputError as e:
+            raise ScenarioError(e.key, e.value, e.expected) from None
+    if isinstance(compare, list) and algorithm not in compare and any(a.has(k) for k in ("gain", "bound", "noise")):
         # The settings would apply to an algorithm that does not run: refuse rather than drop them.
         raise ScenarioError("algorithm.kind", algorithm, "one of the compared algorithms (" + ", ".join(compare)
                             + "): [algorithm]'s settings apply to its kind")
