@@ -159,10 +159,14 @@ class MagnetReport(Report):
         ax2 = fig2.add_subplot()
         b = np.linspace(0, max(s.curve.B), 400)
         ax2.plot(s.curve.field(b), b, label=s.curve.name)
-        ax2.plot(s.curve.H, s.curve.B, "k.", label="tabulated")
-        for r in rows:
-            ax2.axhline(r.circuit.core_flux_density, color="0.8", lw=0.7)
+        # A densely tabulated curve (the one Table 6.1 implies) would hide its line under the dots.
+        ax2.plot(s.curve.H, s.curve.B, "k.", ms=6 if len(s.curve.H) <= 60 else 1.5,
+                 label=f"tabulated ({len(s.curve.H)} points)")
+        for k, r in enumerate(rows):
+            ax2.axhline(r.circuit.core_flux_density, color="0.6", lw=0.7,
+                        label="core's B at each current (non-linear circuit)" if k == 0 else None)
         ax2.set_xscale("symlog", linthresh=100)
+        ax2.set_xlim(left=0)            # H >= 0: no empty negative half on the symlog axis
         ax2.set_xlabel("H [A/m]")
         ax2.set_ylabel("B [T]")
         ax2.set_title("B-H curve with the core's operating points (Fig 6.10)")
