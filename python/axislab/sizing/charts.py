@@ -328,10 +328,11 @@ def fig12_velocity_limited(catalogue, mass, distance, times=None, highlight=()):
     ymax = max(y.max() * 1.2, 1e-12)
     for t in times:
         ax.plot(xl, t - 3 * k * xl, color="0.6", lw=0.8)
-        # Label each line where it enters the plotted box (its intercept is often off the top).
+        # Label each line where it enters the plotted box (its intercept is often off the top), upright:
+        # steep lines enter close together and level labels ran into one another.
         x0 = max(0.0, (t - ymax) / (3 * k))
-        ax.annotate(f"t = {t:g} s", (x0, min(t, ymax)), fontsize=7, color="0.4", xytext=(3, -10),
-                    textcoords="offset points")
+        ax.annotate(f"t = {t:g} s", (x0, min(t, ymax)), fontsize=7, color="0.4", xytext=(2, -3),
+                    textcoords="offset points", rotation=90, ha="left", va="top")
     ax.plot(xl, k * xl, "k--", lw=0.8, label="d* = 1")
     ax.fill_between(xl, k * xl, ymax, color="C3", alpha=0.08, label="d* < 1 (top speed not reached)")
     for m, xi, yi in zip(motors, x, y):
