@@ -192,6 +192,27 @@ def test_the_default_band_is_the_gauges_and_a_narrower_one_can_overshoot():
     assert e.value.key == "noise" and "widen the tolerance" in str(e.value)
 
 
+def test_the_secant_step_is_capped_when_the_band_is_too_narrow():
+    # With noise 0.05° (a quarter of the gauge's 0.213°) part 1's first reading, of a strip still
+    # straight, looks plastic; the secant through it asked for a 142° bend at a 10° target (the part
+    # left at 134°). The trust cap holds the step to 1.5 × the least-springback law's: the part still
+    # overshoots (the band is wrong), by 7°, not 124°.
+    r = algorithms.learning(BendingCell(PB, seed=1), 10.0, noise=0.05)
+    held = [i.held_deg for i in r.iterations]
+    assert r.status == "overshoot" and max(held) < 50.0 and r.iterations[-1].true_deg < 18.0
+    # The cap is an exact bound on the step: recomputed here from the least-springback law (h = 0
+    # through the last reading's upper edge) of springback_fit's own closed form.
+    points = [(46.0, 15.0), (60.0, 15.2)]
+    aim, noise = 45.5, 0.05
+    k2, u2 = springback_fit.tan_half(60.0), springback_fit.tan_half(15.2 + noise)
+    least = springback_fit.angle_of(springback_fit.command(springback_fit.yield_without_hardening(k2, u2), 1.0,
+                                                           springback_fit.tan_half(aim)))
+    assert springback_fit.next_command(points, aim, noise) <= 60.0 + springback_fit.TRUST * (least - 60.0) + 1e-9
+    # With the gauge's own band no part of the default batch meets the cap (its secant steps are at
+    # most 1.08 × the least-springback law's), so 3 bends from 25° to 90° stand.
+    assert [algorithms.learning(BendingCell(PB, seed=s), 45.0).bends for s in range(5)] == [3] * 5
+
+
 def test_learning_options_and_bad_input():
     cell = BendingCell(PB)
     r = algorithms.learning(cell, 45.0, noise=0.1)

@@ -65,14 +65,14 @@ def test_the_learning_scenario_selects_the_algorithm_by_name(tmp_path, capsys):
     from axislab.bending.scenario import read
 
     s = read(LEARNING)
-    assert s.algorithm == "learning" and s.options == {"tolerance": 0.5, "max_iterations": 10, "noise": 0.2}
+    assert s.algorithm == "learning" and s.options == {"tolerance": 0.5, "max_iterations": 10, "noise": 0.25}
     out = tmp_path / "plots"
     assert main(["bend", str(LEARNING), "--json", "--out", str(out)]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data == _library(bend_report(LEARNING))
     runs = {r["name"]: r for r in data["results"]}
     assert [runs[n]["bends"] for n in ("10deg", "45deg", "90deg")] == [4, 3, 3]
-    assert all(r["algorithm"] == "learning" and r["parameters"]["noise_deg"] == 0.2 for r in runs.values())
+    assert all(r["algorithm"] == "learning" and r["parameters"]["noise_deg"] == 0.25 for r in runs.values())
     assert sorted(p.name for p in out.glob("bends-*.png")) == ["bends-10deg.png", "bends-45deg.png",
                                                                "bends-90deg.png"]
 
@@ -85,7 +85,7 @@ def test_algorithm_learning_on_the_command_line(capsys):
 
 def test_bad_learning_settings_name_the_key(tmp_path, capsys):
     text = LEARNING.read_text()
-    for old, new in (('noise = "0.2 deg"', 'noise = "0.4 deg"'), ('noise = "0.2 deg"', 'noise = "-1 deg"'),
+    for old, new in (('noise = "0.25 deg"', 'noise = "0.4 deg"'), ('noise = "0.25 deg"', 'noise = "-1 deg"'),
                      ('kind = "learning"', 'kind = "curvature"')):
         f = tmp_path / "bad.toml"
         f.write_text(text.replace(old, new, 1))

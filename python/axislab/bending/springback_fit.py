@@ -29,6 +29,12 @@ from scipy.optimize import brentq
 #: The law's ``K_y`` is searched in ``(YIELD_FLOOR · K, K)`` of the held curvature ``K``.
 YIELD_FLOOR = 1e-9
 
+#: The secant may step at most this many times as far past the last bend as the least-springback law
+#: through the last reading asks. With the gauge's true band its step is at most 1.08 times that (280
+#: phosphor-bronze parts, 10-90°); with a band set narrower than the gauge's scatter a reading of a
+#: still-straight strip looks plastic, and the secant through it asked for 142° at a 10° target.
+TRUST = 1.5
+
 
 def tan_half(angle):
     """``tan(Θ/2)`` of an angle [deg] (eq 5.10 without its scale ``r⁻¹``)."""
@@ -110,7 +116,8 @@ def next_command(points, aim, noise):
     Returns
     -------
     float
-        [deg]; it may be no larger than the last held angle when nothing more can be bent safely.
+        [deg]; it may be no larger than the last held angle when nothing more can be bent safely. A
+        secant's step past the last bend is capped at :data:`TRUST` times the least-springback law's.
 
     Examples
     --------
@@ -137,4 +144,6 @@ def next_command(points, aim, noise):
             if fit is None:   # no law through both: take the worst one through the last point
                 fit = (yield_without_hardening(k2, tan_half(u2 + d2)), 1.0)
             found.append(command(*fit, k_aim))
-    return angle_of(min(found))
+    last, least = points[-1][0], angle_of(worst)
+    secant = angle_of(min(found))
+    return min(secant, last + TRUST * (least - last)) if least > last else secant
