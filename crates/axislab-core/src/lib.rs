@@ -3,7 +3,7 @@
 //! Plants ([`axis`]), integration ([`integrate`]), discrete linear blocks ([`lti`]) and the
 //! sampled-data loop around them ([`sampled_loop`]), discrete controllers ([`control`]), the slave's
 //! interpolation ([`interp`]), state-line strategies ([`feed_hold`]), the N-axis master/slave loop
-//! ([`machine`]) and path-error metrics ([`metrics`], searched through a [`segment_tree`]). The Python package `axislab` drives these through
+//! ([`machine`]), many runs of it at once ([`batch`]) and path-error metrics ([`metrics`], searched through a [`segment_tree`]). The Python package `axislab` drives these through
 //! the `axislab-py` bindings; this crate never reads files or prints.
 //! Sampled move profiles and input shaping ([`profile`]) give the simulations their references.
 //! Every call checks its input and refuses, with one [`Error`], anything outside its domain or over its
@@ -17,6 +17,7 @@ pub mod error;
 
 pub mod actuator;
 pub mod axis;
+pub mod batch;
 pub mod control;
 pub mod feed_hold;
 pub mod integrate;

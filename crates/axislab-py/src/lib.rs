@@ -10,6 +10,7 @@ use std::borrow::Cow;
 
 use axislab_core::actuator::{self, ActuatorConfig, ActuatorStatus, GainSign, PaschController};
 use axislab_core::axis::{table::Table, Dac, DcServoParams, Disturbance, DisturbanceVariable, Encoder, HybridParams};
+use axislab_core::batch::{self, BatchPoints, BatchReference, Judging};
 use axislab_core::budget;
 use axislab_core::control::{DifferenceFeedback, DiscreteTf, PidCard, PidGains};
 use axislab_core::error::invalid;
@@ -408,6 +409,128 @@ fn simulate<'py>(
     Ok(d)
 }
 
+/// One shared reference of [`simulate_batch`]: commanded position and velocity `(samples, axes)`, the
+/// slave reference path the path error is measured against `(samples, axes)`, the slave period [s] and
+/// the time limit [s].
+type BatchReferenceSpec<'py> =
+    (PyReadonlyArray2<'py, f64>, PyReadonlyArray2<'py, f64>, PyReadonlyArray2<'py, f64>, Real, Real);
+
+/// A `(points, axes)` array of per-point values, refused by name if its shape is not that.
+fn point_rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, n: usize, na: usize) -> PyResult<Cow<'a, [f64]>> {
+    check_shape(name, a.shape(), Some(n), na, &format!("an array of shape ({n}, {na}), one row per point"))?;
+    Ok(values2(a))
+}
+
+/// Run many configurations of one machine (see `axislab_core::batch::run_batch`) without the GIL, on
+/// `threads` workers (None or 0: one per core), recording only each point's figures; returns a dict of arrays
+/// (`status` codes indexed into `status_names`, `status_axis` -1 for none, NaN for times and measures
+/// that do not apply) and `invalid`, the `(point, message)` of every point the core refused.
+///
+/// `axes` and `config` are the machine as `simulate` takes them (their filter, allowance, feedforward,
+/// criterion, slave period and time limit are replaced point by point); `references` a list of
+/// `(position, velocity, path, slave_period, max_time)`; `reference` (points,) the index of each point's
+/// reference; `criterion` (points,) its code (0 none, 1 static, 2 absolute, 3 velocity_spline); the
+/// rest `(points, axes)` arrays.
+#[pyfunction]
+#[pyo3(signature = (axes, config, references, reference, criterion, kp, a, b, phase_lag, delta_static,
+                    feedforward_lag, settle_band, tolerance=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_batch<'py>(
+    py: Python<'py>,
+    axes: Vec<AxisSpec>,
+    config: ConfigSpec,
+    references: Vec<BatchReferenceSpec<'py>>,
+    reference: PyReadonlyArray1<'py, u32>,
+    criterion: PyReadonlyArray1<'py, u8>,
+    kp: PyReadonlyArray2<'py, f64>,
+    a: PyReadonlyArray2<'py, f64>,
+    b: PyReadonlyArray2<'py, f64>,
+    phase_lag: PyReadonlyArray2<'py, f64>,
+    delta_static: PyReadonlyArray2<'py, f64>,
+    feedforward_lag: PyReadonlyArray2<'py, f64>,
+    settle_band: Real,
+    tolerance: Option<Real>,
+    threads: Option<Int>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let axes: Vec<AxisConfig> = axes.into_iter().map(axis_config).collect::<PyResult<_>>()?;
+    let cfg = machine_config(config)?;
+    let na = axes.len();
+    if na == 0 {
+        return Err(bad("axes", "0 axes", "at least one axis"));
+    }
+    let threads = match threads {
+        None => 0,
+        Some(t) => t.count("threads", "None or 0 (one per core), or a number of threads >= 1")?,
+    };
+    let n = reference.len();
+    if criterion.len() != n {
+        return Err(bad("criterion", format!("{} values", criterion.len()), format!("{n}, one per point")));
+    }
+    let owned = |x: &PyReadonlyArray1<'py, u32>| x.as_array().iter().copied().collect::<Vec<u32>>();
+    let index: Cow<[u32]> = match reference.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(owned(&reference)),
+    };
+    let codes: Cow<[u8]> = match criterion.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(criterion.as_array().iter().copied().collect()),
+    };
+    let per_point: Vec<Cow<[f64]>> = [("kp", &kp), ("a", &a), ("b", &b), ("phase_lag", &phase_lag),
+        ("delta_static", &delta_static), ("feedforward_lag", &feedforward_lag)]
+        .into_iter()
+        .map(|(name, x)| point_rows(name, x, n, na))
+        .collect::<PyResult<_>>()?;
+    let mut arrays = Vec::with_capacity(references.len());
+    for (k, (pos, vel, path, _, _)) in references.iter().enumerate() {
+        let m = pos.shape()[0];
+        let expected = format!("an array of shape (samples >= 1, {na}), one column per axis");
+        check_shape(&format!("references[{k}] position"), pos.shape(), None, na, &expected)?;
+        check_shape(&format!("references[{k}] velocity"), vel.shape(), Some(m), na, &expected)?;
+        check_shape(&format!("references[{k}] path"), path.shape(), None, na, &expected)?;
+        arrays.push((values2(pos), values2(vel), values2(path)));
+    }
+    let refs: Vec<BatchReference> = arrays
+        .iter()
+        .zip(&references)
+        .map(|((p, v, q), spec)| BatchReference {
+            refs: References { n_axes: na, position: p, velocity: v },
+            path: q,
+            slave_period: spec.3 .0,
+            max_time: spec.4 .0,
+        })
+        .collect();
+    let points = BatchPoints {
+        reference: &index,
+        criterion: &codes,
+        kp: &per_point[0],
+        a: &per_point[1],
+        b: &per_point[2],
+        phase_lag: &per_point[3],
+        delta_static: &per_point[4],
+        feedforward_lag: &per_point[5],
+    };
+    let judging = Judging { settle_band: settle_band.0, tolerance: tolerance.map(|t| t.0) };
+    let f = py.allow_threads(|| batch::run_batch(&axes, &cfg, &refs, &points, &judging, threads)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("status", f.status.into_pyarray(py))?;
+    d.set_item("status_names", batch::STATUS_NAMES.to_vec())?;
+    d.set_item("status_axis", f.status_axis.into_pyarray(py))?;
+    d.set_item("status_time", f.status_time.into_pyarray(py))?;
+    d.set_item("traverse_time", f.traverse_time.into_pyarray(py))?;
+    d.set_item("hold_time", f.hold_time.into_pyarray(py))?;
+    d.set_item("settle_time", f.settle_time.into_pyarray(py))?;
+    d.set_item("max_path_error", f.max_path_error.into_pyarray(py))?;
+    d.set_item("rms_path_error", f.rms_path_error.into_pyarray(py))?;
+    d.set_item("stop_error", f.stop_error.into_pyarray(py))?;
+    d.set_item("peak_current", f.peak_current.into_pyarray(py))?;
+    d.set_item("saturated_time", f.saturated_time.into_pyarray(py))?;
+    d.set_item("steps", f.steps.into_pyarray(py))?;
+    d.set_item("axis_peak_current", rows(py, f.axis_peak_current, na)?)?;
+    let refused: Vec<(usize, String)> = f.invalid.into_iter().map(|(p, e)| (p, e.to_string())).collect();
+    d.set_item("invalid", refused)?;
+    Ok(d)
+}
+
 /// Distance from each row of `points` to the polyline through the rows of `path` (the contour error of
 /// Seethaler 1993, section 4.1.5; see `axislab_core::metrics::distance_to_polyline`). `exhaustive`
 /// measures every point against every segment instead (the same numbers, for tests; quadratic).
@@ -741,6 +864,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_ORDER", budget::MAX_ORDER)?;
     m.add_function(wrap_pyfunction!(interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(distance_to_polyline, m)?)?;
     m.add_function(wrap_pyfunction!(sampled_loop, m)?)?;
     m.add_function(wrap_pyfunction!(hybrid_actuator, m)?)?;
