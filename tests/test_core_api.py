@@ -168,6 +168,18 @@ def _simulate(reference=None, velocity=None, axes=None, coupling=None, **config)
     return _core.simulate(axes, ref, vel, _config(**config), coupling)
 
 
+def _batch(n=3, kp=None, reference=None, criterion=None, refs=None, axes=None, threads=None):
+    # A batch of n points of the ramp of _simulate, every array (points, axes) unless given.
+    axes = [_axis("x"), _axis("y")] if axes is None else axes
+    ref = np.column_stack([np.linspace(0, 100, 50)] * 2)
+    refs = [(ref, np.zeros_like(ref), ref, 0.5e-3, 1.0)] if refs is None else refs
+    rows = np.full((n, 2), 1.0)
+    return _core.simulate_batch(axes, _config(), refs, np.zeros(n, np.uint32) if reference is None else reference,
+                                np.zeros(n, np.uint8) if criterion is None else criterion,
+                                rows * 34.0 if kp is None else kp, rows * 0.9015, rows * -0.3333, rows * 3.75e-3,
+                                rows * 0.0, rows * 0.0, 2.0, None, threads)
+
+
 def _normals(n=50):
     return np.tile([0.0, 1.0], (n, 1))
 
@@ -231,6 +243,20 @@ BAD = [
     ("interpolate: odd average", lambda: _interp(average=3), "velocity spline average"),
     ("interpolate: jerk clamp nan", lambda: _interp(spline="constant_jerk", amax=NAN), "max acceleration"),
     ("interpolate: oversized", lambda: _interp(np.zeros(1000), steps=10**9), "slave reference"),
+    # simulate_batch
+    ("simulate_batch: kp shape", lambda: _batch(kp=np.ones((2, 2))), "kp"),
+    ("simulate_batch: criterion length", lambda: _batch(criterion=np.zeros(2, np.uint8)), "criterion"),
+    ("simulate_batch: reference columns",
+     lambda: _batch(refs=[(np.zeros((5, 3)), np.zeros((5, 3)), np.zeros((5, 3)), 0.5e-3, 1.0)]),
+     "references[0] position"),
+    ("simulate_batch: velocity shape",
+     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((4, 2)), np.zeros((5, 2)), 0.5e-3, 1.0)]),
+     "references[0] velocity"),
+    ("simulate_batch: empty path",
+     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((0, 2)), 0.5e-3, 1.0)]), "references[0]"),
+    ("simulate_batch: no axes", lambda: _batch(axes=[]), "axes"),
+    ("simulate_batch: threads negative", lambda: _batch(threads=-1), "threads"),
+    ("simulate_batch: threads 10**400", lambda: _batch(threads=10**400), "threads"),
     # simulate
     ("simulate: nan reference", lambda: _simulate(reference=_ramp_nan), "reference[7, 1]"),
     ("simulate: nan velocity", lambda: _simulate(velocity=_ramp_nan), "velocity[7, 1]"),

@@ -76,6 +76,42 @@ def simulate(
     values (``min(max_time / slave_period + 1, what the reference can take)`` rows of
     ``5 * axes + 3`` columns) is refused."""
 
+
+def simulate_batch(
+    axes: Sequence[Mapping[str, Any]],
+    config: Mapping[str, Any],
+    references: Sequence[
+        tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], float, float]
+    ],
+    reference: npt.NDArray[np.uint32],
+    criterion: npt.NDArray[np.uint8],
+    kp: npt.NDArray[np.float64],
+    a: npt.NDArray[np.float64],
+    b: npt.NDArray[np.float64],
+    phase_lag: npt.NDArray[np.float64],
+    delta_static: npt.NDArray[np.float64],
+    feedforward_lag: npt.NDArray[np.float64],
+    settle_band: float,
+    tolerance: float | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]:
+    """Run many configurations of one machine (``axislab_core::batch::run_batch``) without the GIL on
+    ``threads`` workers (None: one per core), keeping only each point's figures, bit for bit those
+    ``axislab.contour.run.Run`` computes for the same run.
+
+    ``axes`` and ``config`` are as :func:`simulate` takes them; each point replaces the filter, the
+    allowance's phase lag, ``delta_static`` and the feedforward of every axis, the criterion, and through
+    its reference the slave period and the time limit. ``references`` are ``(position, velocity, path,
+    slave_period, max_time)``, ``path`` the slave reference path the path error is measured against.
+    ``reference`` (points,) indexes them; ``criterion`` (points,) is 0 none, 1 static, 2 absolute,
+    3 velocity_spline; the other arrays are ``(points, axes)``.
+
+    Returns ``status`` (codes into ``status_names``), ``status_axis`` (-1: none), ``status_time``,
+    ``traverse_time``, ``hold_time``, ``settle_time``, ``max_path_error``, ``rms_path_error``,
+    ``stop_error``, ``peak_current``, ``saturated_time`` (NaN where they do not apply), ``steps``,
+    ``axis_peak_current`` (points, axes) and ``invalid``, the ``(point, message)`` of every refused point.
+    """
+
 def distance_to_polyline(
     points: npt.NDArray[np.float64], path: npt.NDArray[np.float64], exhaustive: bool = False
 ) -> npt.NDArray[np.float64]:
