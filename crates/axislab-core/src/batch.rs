@@ -21,6 +21,7 @@ use crate::error::{invalid, Error, Result};
 use crate::feed_hold::{Allowance, Criterion};
 use crate::machine::{simulate_rows, AxisConfig, MachineConfig, References, Run, Status};
 use crate::metrics::distance_to_polyline;
+use crate::segment_tree::{SegmentTree, BATCH};
 
 /// One shared reference of a batch: the slave reference the machine runs, the polyline its path error
 /// is measured against, and the settings that come with the reference (its slave period and time limit).
@@ -247,6 +248,40 @@ fn invalid_figures(na: usize) -> Figures {
     }
 }
 
+/// The slave reference path of one reference, indexed once for all the points that run it.
+struct PathIndex<'a> {
+    path: &'a [f64],
+    tree: SegmentTree<'a>,
+    /// The coordinate magnitude the tree's rounding margin covers (twice the path's).
+    scale: f64,
+}
+
+impl<'a> PathIndex<'a> {
+    fn new(path: &'a [f64], na: usize) -> Self {
+        let scale = 2.0 * path.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        PathIndex { path, tree: SegmentTree::new(path, na, scale), scale }
+    }
+
+    /// [`distance_to_polyline`] of the points: the same numbers (both are the exhaustive minimum, bit for
+    /// bit, whenever the tree's margin covers the points), without building a tree per run; points beyond
+    /// the margin get a tree of their own, as `distance_to_polyline` builds it.
+    fn distances(&self, points: &[f64], na: usize) -> Result<Vec<f64>> {
+        let scale = points.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(scale <= self.scale) {
+            return distance_to_polyline(points, self.path, na);
+        }
+        let mut out = vec![0.0; points.len() / na];
+        let (mut hint, mut scratch) = (0usize, self.tree.batch_scratch());
+        for (batch, d) in points.chunks(BATCH * na).zip(out.chunks_mut(BATCH)) {
+            self.tree.nearest_batch(batch, &mut hint, d, &mut scratch);
+            for v in d.iter_mut() {
+                *v = v.sqrt();
+            }
+        }
+        Ok(out)
+    }
+}
+
 /// Check the arrays' lengths against the point count and the axes, and each reference's shape.
 fn check_batch(axes: &[AxisConfig], references: &[BatchReference<'_>], points: &BatchPoints<'_>) -> Result<()> {
     let (n, na) = (points.len(), axes.len());
@@ -305,11 +340,13 @@ pub fn run_batch(
         .build()
         .map_err(|e| invalid("threads", threads, format!("a pool that can be started ({e})")))?;
     let n = points.len();
+    let na = axes.len();
+    let indices: Vec<PathIndex> = references.iter().map(|r| PathIndex::new(r.path, na)).collect();
     let outcomes: Vec<Result<Figures>> = pool.install(|| {
         (0..n)
             .into_par_iter()
             .with_min_len(16)
-            .map_init(|| axes.to_vec(), |mine, p| run_point(mine, config, references, points, judging, p))
+            .map_init(|| axes.to_vec(), |mine, p| run_point(mine, config, references, &indices, points, judging, p))
             .collect()
     });
     let mut out = BatchFigures::with_capacity(n, axes.len());
@@ -324,6 +361,7 @@ fn run_point(
     axes: &mut [AxisConfig],
     config: &MachineConfig,
     references: &[BatchReference<'_>],
+    indices: &[PathIndex<'_>],
     points: &BatchPoints<'_>,
     judging: &Judging,
     p: usize,
@@ -343,7 +381,7 @@ fn run_point(
     }
     let cfg = MachineConfig { criterion, slave_period: reference.slave_period, max_time: reference.max_time, ..*config };
     let run = simulate_rows(axes, reference.refs, &cfg, None)?;
-    figures(&run, axes, &cfg, reference.path, judging)
+    judge(&run, axes, &cfg, reference.path, judging, |position| indices[k].distances(position, na))
 }
 
 /// Numpy's sum of a contiguous float64 array (`np.add.reduce`: pairwise summation in blocks of 8 below
@@ -428,8 +466,21 @@ fn last_direction(path: &[f64], na: usize) -> Option<Vec<f64>> {
     None
 }
 
-/// A run's figures, as `axislab.contour.run.Run` computes them from the core's result.
+/// A run's figures, as `axislab.contour.run.Run` computes them from the core's result (`cfg` the run's
+/// settings, `path` the slave reference path of its path error).
 pub fn figures(run: &Run, axes: &[AxisConfig], cfg: &MachineConfig, path: &[f64], judging: &Judging) -> Result<Figures> {
+    judge(run, axes, cfg, path, judging, |position| distance_to_polyline(position, path, axes.len()))
+}
+
+/// [`figures`] with the path error of the judged rows' positions given by `distances`.
+fn judge(
+    run: &Run,
+    axes: &[AxisConfig],
+    cfg: &MachineConfig,
+    path: &[f64],
+    judging: &Judging,
+    distances: impl Fn(&[f64]) -> Result<Vec<f64>>,
+) -> Result<Figures> {
     let na = axes.len();
     let (mut status, status_axis, mut status_time) = match run.status {
         Status::Ok => (BatchStatus::Ok, None, f64::NAN),
@@ -444,7 +495,7 @@ pub fn figures(run: &Run, axes: &[AxisConfig], cfg: &MachineConfig, path: &[f64]
     }
     let position = &run.position[..end * na];
     let current = &run.current[..end * na];
-    let error = if end > 0 { distance_to_polyline(position, path, na)? } else { Vec::new() };
+    let error = if end > 0 { distances(position)? } else { Vec::new() };
     // The rows past the end point, nearest to it: the final stop's overshoot (`Run._beyond_end`).
     let mut beyond = vec![false; end];
     let direction = last_direction(path, na);
