@@ -67,11 +67,14 @@ def core_single_run(machine, path, controller, points, sample):
             raw = _core.simulate(axes, ref, vel, cfg)
             _core.distance_to_polyline(raw["position"], ref)
 
-    return best_of(once, 2) / len(calls), len(calls)
+    cpu = time.process_time()
+    wall = best_of(once, 2)
+    # CPU time as well as wall time: on a shared machine a thread's wall time includes others' work.
+    return wall / len(calls), (time.process_time() - cpu) / (2 * len(calls)), len(calls)
 
 
 def timed_batch(machine, path, controller, points, threads):
-    """``(wall [s], CPU used [cores], result)`` of one run_batch call."""
+    """``(wall [s], CPU used [cores], result)`` of one run_batch call (CPU: this process's, every thread)."""
     c0, t0 = os.times(), time.perf_counter()
     r = run_batch(machine, path, controller, points, threads=threads)
     wall, c1 = time.perf_counter() - t0, os.times()
@@ -96,7 +99,7 @@ def main():
     print(f"batch of the 500 RPM corner, {controller.name}, settle_time {args.settle_time:g} s; {cores} cores; "
           f"load average {os.getloadavg()[0]:.2f}")
 
-    single, k = core_single_run(machine, path, controller, points, args.sample)
+    single, single_cpu, k = core_single_run(machine, path, controller, points, args.sample)
     sub = grid(min(n, args.sub))
     m = len(sub["delta_static"])
     t1 = min(timed_batch(machine, path, controller, sub, 1)[:2] for _ in range(2))
@@ -106,23 +109,26 @@ def main():
     expected = single * n / cores
     speedup = t1[0] / t2[0]
     overhead = t1[0] / m / single - 1.0
+    overhead_cpu = t1[0] * t1[1] / m / single_cpu - 1.0
 
     def verdict(ok):
         return "met" if ok else "NOT met"
 
-    print(f"  core single run (simulate + path error), mean of {k} points: {single * 1e6:.1f} us "
+    print(f"  core single run (simulate + path error), mean of {k} points: {single * 1e6:.1f} us wall, "
+          f"{single_cpu * 1e6:.1f} us CPU "
           f"(mean {np.mean(r['steps']):.0f} slave periods a point)")
     print(f"  {n:,} points: {wall:.2f} s wall ({wall / n * 1e6:.1f} us a point, {cpu:.2f} cores used); "
           f"aim <= {AIM_WALL_S:g} s for 10^6: {verdict(wall * 1e6 / n <= AIM_WALL_S)} "
           f"({wall * 1e6 / n:.1f} s per 10^6)")
     print(f"  single run x points / cores = {expected:.2f} s; batch / that = {wall / expected:.3f} "
           f"(aim <= {AIM_RATIO}: {verdict(wall / expected <= AIM_RATIO)})")
-    print(f"  CPU time a point in the batch / single run = {wall * cpu / n / single:.3f} (the ratio on the cores "
-          f"the batch got, {cpu:.2f} of {cores})")
+    print(f"  CPU time a point in the batch / single run's CPU time = {wall * cpu / n / single_cpu:.3f} (the ratio "
+          f"on the cores the batch got, {cpu:.2f} of {cores})")
     print(f"  {m:,} points: 1 thread {t1[0]:.3f} s ({t1[1]:.2f} cores used), 2 threads {t2[0]:.3f} s "
           f"({t2[1]:.2f} cores used): speed-up {speedup:.2f}x (aim >= {AIM_SPEEDUP}: {verdict(speedup >= AIM_SPEEDUP)})")
-    print(f"  per-point overhead on 1 thread beyond the core's single run: {100 * overhead:+.1f} % "
-          f"(aim <= {100 * AIM_OVERHEAD:g} %: {verdict(overhead <= AIM_OVERHEAD)})")
+    print(f"  per-point overhead on 1 thread beyond the core's single run: {100 * overhead:+.1f} % wall, "
+          f"{100 * overhead_cpu:+.1f} % CPU (aim <= {100 * AIM_OVERHEAD:g} %: {verdict(overhead_cpu <= AIM_OVERHEAD)} "
+          f"on CPU time)")
     print(f"  statuses: {statuses}; load average now {os.getloadavg()[0]:.2f}")
 
 

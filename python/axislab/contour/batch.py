@@ -175,7 +175,15 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
 
     Examples
     --------
-    >>> from axislab.contour.scenario import read                  # doctest: +SKIP
+    >>> from axislab import examples
+    >>> from axislab.contour.controllers import preset
+    >>> from axislab.contour.scenario import read
+    >>> sc = read(examples.path("ubc-corner-500rpm.toml"))
+    >>> r = run_batch(sc.machine, sc.paths[0], preset("velocity_spline"), {"delta_static": [0.0, 10.0, -1.0]})
+    >>> list(r["status"]), sorted(r["invalid"])
+    (['ok', 'ok', 'invalid'], [2])
+    >>> bool(r["traverse_time"][0] > r["traverse_time"][1])      # a smaller δ holds the line longer (eq 3.15)
+    True
     """
     from axislab.contour.machine import Machine
 
