@@ -84,7 +84,7 @@ def timed_batch(machine, path, controller, points, threads):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--points", type=int, default=10**6, help="points of the full batch (default 10^6)")
-    ap.add_argument("--sub", type=int, default=20000, help="points of the 1- vs 2-thread sub-batch")
+    ap.add_argument("--sub", type=int, default=10000, help="points of the 1- vs 2-thread sub-batch")
     ap.add_argument("--sample", type=int, default=400, help="points timed one by one for the single-run time")
     ap.add_argument("--settle-time", type=float, default=0.0, help="the machine's settle time [s] (default 0)")
     args = ap.parse_args()
@@ -102,8 +102,11 @@ def main():
     single, single_cpu, k = core_single_run(machine, path, controller, points, args.sample)
     sub = grid(min(n, args.sub))
     m = len(sub["delta_static"])
-    t1 = min(timed_batch(machine, path, controller, sub, 1)[:2] for _ in range(2))
-    t2 = min(timed_batch(machine, path, controller, sub, 2)[:2] for _ in range(2))
+    # One thread and two, alternated three times, the best of each: the least disturbed by others' work.
+    t1, t2 = (np.inf, 0.0), (np.inf, 0.0)
+    for _ in range(3):
+        t1 = min(t1, timed_batch(machine, path, controller, sub, 1)[:2])
+        t2 = min(t2, timed_batch(machine, path, controller, sub, 2)[:2])
     wall, cpu, r = timed_batch(machine, path, controller, points, None)
     statuses = dict(zip(*np.unique(r["status"], return_counts=True)))
     expected = single * n / cores
