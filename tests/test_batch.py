@@ -24,7 +24,8 @@ KEYS = {"status": "status", "status_axis": "status_axis", "status_time_s": "stat
         "traverse_time_s": "traverse_time", "programmed_time_s": "programmed_time", "hold_time_s": "hold_time",
         "settle_time_s": "settle_time", "max_path_error_blu": "max_path_error",
         "rms_path_error_blu": "rms_path_error", "stop_error_blu": "stop_error", "eta_per_s": "eta",
-        "peak_current_a": "peak_current", "saturated_time_s": "saturated_time", "steps": "steps"}
+        "peak_current_a": "peak_current", "saturated_time_s": "saturated_time", "steps": "steps",
+        "max_path_error_master_blu": "max_path_error_master", "rms_path_error_master_blu": "rms_path_error_master"}
 
 
 @pytest.fixture(scope="module")
@@ -42,8 +43,9 @@ def same(single, batched):
     return single == batched
 
 
-def compare(machine, path, controller, points, result, tolerance=None):
-    """Run every point by Machine.run on point_setup's configuration and compare each figure."""
+def compare(machine, path, controller, points, result, tolerance=None, master=True):
+    """Run every point by Machine.run on point_setup's configuration and compare each figure (the master
+    polyline's error only where the batch measured it)."""
     n = len(next(iter(points.values())))
     statuses = []
     for i in range(n):
@@ -56,6 +58,9 @@ def compare(machine, path, controller, points, result, tolerance=None):
             assert e.key.split()[-1] in result["invalid"][i], (result["invalid"][i], str(e))
             continue
         for key, name in KEYS.items():
+            if not master and name.endswith("_master"):
+                assert math.isnan(result[name][i])
+                continue
             assert same(d[key], result[name][i]), (i, point, key, d[key], result[name][i])
         statuses.append(d["status"])
     return statuses
@@ -79,8 +84,8 @@ def test_random_points_equal_machine_run_bit_for_bit(corner, key):
                   "path.increment": rng.choice([300.0, 533.0, 800.0], n), "velocity_average": rng.choice([2, 4], n),
                   "slave_period": rng.choice([0.5e-3, 1e-3], n), "feedforward": rng.choice([0, 1], n)}
         tolerance = 20.0 if k == 1 else None
-        result = run_batch(mach, path, controller, points, tolerance=tolerance, threads=2)
-        seen |= set(compare(mach, path, controller, points, result, tolerance))
+        result = run_batch(mach, path, controller, points, tolerance=tolerance, threads=2, master_error=k == 0)
+        seen |= set(compare(mach, path, controller, points, result, tolerance, master=k == 0))
     # Each controller's sample ends in more than one way (ok and diverged at the least).
     assert len(seen) >= 2, seen
 
@@ -99,7 +104,7 @@ def test_statuses_cover_every_way_a_run_ends(corner):
         n = 30
         points = {"delta_static": rng.uniform(0, 60, n), "zeta": rng.choice([0.3, 1.0, 1.5], n),
                   "phase_lag": rng.choice([1e-3, 3e-3, 8e-3], n)}
-        result = run_batch(mach, path, preset(key), points, tolerance=tol)
+        result = run_batch(mach, path, preset(key), points, tolerance=tol, master_error=True)
         compare(mach, path, preset(key), points, result, tol)
         found |= set(result["status"])
     assert {"ok", "feed_hold_timeout", "diverged", "out_of_tolerance", "not_settled"} <= found, found
@@ -201,7 +206,8 @@ def test_core_batch_refuses_shapes_and_records_bad_indices(corner):
     machine, path, controllers = corner
     c = controllers["velocity spline"]
     args = machine.core_arguments(path, c)
-    refs = [(args.reference, args.velocity, args.reference, args.config["slave_period"], args.config["max_time"])]
+    refs = [(args.reference, args.velocity, args.reference, args.config["slave_period"], args.config["max_time"],
+             None)]
     two = np.array([[a["kp"], a["kp"]] for a in args.axes[:1]] * 3)
     lag = np.full((3, 2), 3e-3)
     call = lambda kp, ref, crit: _core.simulate_batch(args.axes, args.config, refs, ref, crit, kp, two * 0 + 0.9,

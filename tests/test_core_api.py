@@ -172,7 +172,7 @@ def _batch(n=3, kp=None, reference=None, criterion=None, refs=None, axes=None, t
     # A batch of n points of the ramp of _simulate, every array (points, axes) unless given.
     axes = [_axis("x"), _axis("y")] if axes is None else axes
     ref = np.column_stack([np.linspace(0, 100, 50)] * 2)
-    refs = [(ref, np.zeros_like(ref), ref, 0.5e-3, 1.0)] if refs is None else refs
+    refs = [(ref, np.zeros_like(ref), ref, 0.5e-3, 1.0, None)] if refs is None else refs
     rows = np.full((n, 2), 1.0)
     return _core.simulate_batch(axes, _config(), refs, np.zeros(n, np.uint32) if reference is None else reference,
                                 np.zeros(n, np.uint8) if criterion is None else criterion,
@@ -247,13 +247,16 @@ BAD = [
     ("simulate_batch: kp shape", lambda: _batch(kp=np.ones((2, 2))), "kp"),
     ("simulate_batch: criterion length", lambda: _batch(criterion=np.zeros(2, np.uint8)), "criterion"),
     ("simulate_batch: reference columns",
-     lambda: _batch(refs=[(np.zeros((5, 3)), np.zeros((5, 3)), np.zeros((5, 3)), 0.5e-3, 1.0)]),
+     lambda: _batch(refs=[(np.zeros((5, 3)), np.zeros((5, 3)), np.zeros((5, 3)), 0.5e-3, 1.0, None)]),
      "references[0] position"),
     ("simulate_batch: velocity shape",
-     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((4, 2)), np.zeros((5, 2)), 0.5e-3, 1.0)]),
+     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((4, 2)), np.zeros((5, 2)), 0.5e-3, 1.0, None)]),
      "references[0] velocity"),
     ("simulate_batch: empty path",
-     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((0, 2)), 0.5e-3, 1.0)]), "references[0]"),
+     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((0, 2)), 0.5e-3, 1.0, None)]), "references[0]"),
+    ("simulate_batch: master columns",
+     lambda: _batch(refs=[(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((5, 2)), 0.5e-3, 1.0, np.zeros((3, 1)))]),
+     "references[0] master"),
     ("simulate_batch: no axes", lambda: _batch(axes=[]), "axes"),
     ("simulate_batch: threads negative", lambda: _batch(threads=-1), "threads"),
     ("simulate_batch: threads 10**400", lambda: _batch(threads=10**400), "threads"),

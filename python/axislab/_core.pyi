@@ -81,7 +81,14 @@ def simulate_batch(
     axes: Sequence[Mapping[str, Any]],
     config: Mapping[str, Any],
     references: Sequence[
-        tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], float, float]
+        tuple[
+            npt.NDArray[np.float64],
+            npt.NDArray[np.float64],
+            npt.NDArray[np.float64],
+            float,
+            float,
+            npt.NDArray[np.float64] | None,
+        ]
     ],
     reference: npt.NDArray[np.uint32],
     criterion: npt.NDArray[np.uint8],
@@ -102,13 +109,15 @@ def simulate_batch(
     ``axes`` and ``config`` are as :func:`simulate` takes them; each point replaces the filter, the
     allowance's phase lag, ``delta_static`` and the feedforward of every axis, the criterion, and through
     its reference the slave period and the time limit. ``references`` are ``(position, velocity, path,
-    slave_period, max_time)``, ``path`` the slave reference path the path error is measured against.
+    slave_period, max_time, master)``, ``path`` the slave reference path the path error is measured
+    against, ``master`` the master polyline to measure it against too (None: not measured, NaN).
     ``reference`` (points,) indexes them; ``criterion`` (points,) is 0 none, 1 static, 2 absolute,
     3 velocity_spline; the other arrays are ``(points, axes)``.
 
     Returns ``status`` (codes into ``status_names``), ``status_axis`` (-1: none), ``status_time``,
     ``traverse_time``, ``hold_time``, ``settle_time``, ``max_path_error``, ``rms_path_error``,
-    ``stop_error``, ``peak_current``, ``saturated_time`` (NaN where they do not apply), ``steps``,
+    ``stop_error``, ``max_path_error_master``, ``rms_path_error_master``, ``peak_current``,
+    ``saturated_time`` (NaN where they do not apply), ``steps``,
     ``axis_peak_current`` (points, axes) and ``invalid``, the ``(point, message)`` of every refused point.
     """
 

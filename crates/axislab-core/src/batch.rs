@@ -32,6 +32,9 @@ pub struct BatchReference<'a> {
     /// The slave reference path the path error is measured against, `(samples, axes)` rows (the
     /// commanded reference itself unless a mismatch compensation or a prefilter changed the commands).
     pub path: &'a [f64],
+    /// The master polyline (`(master samples, axes)` rows) to measure the path error against as well,
+    /// if asked (`Run.path_error_master`; it costs a second search).
+    pub master: Option<&'a [f64]>,
     /// Slave period ΔT [s] the reference was interpolated for.
     pub slave_period: f64,
     /// Upper bound on the simulated time [s].
@@ -139,6 +142,10 @@ pub struct Figures {
     pub rms_path_error: f64,
     /// Largest overshoot past the end point [BLU].
     pub stop_error: f64,
+    /// Largest distance from the master polyline over the same rows [BLU] (NaN if not asked).
+    pub max_path_error_master: f64,
+    /// RMS distance from the master polyline [BLU] (NaN if not asked).
+    pub rms_path_error_master: f64,
     /// Largest current magnitude on any axis [A].
     pub peak_current: f64,
     /// Time with at least one axis at its current limit [s].
@@ -174,6 +181,10 @@ pub struct BatchFigures {
     /// See [`Figures`].
     pub stop_error: Vec<f64>,
     /// See [`Figures`].
+    pub max_path_error_master: Vec<f64>,
+    /// See [`Figures`].
+    pub rms_path_error_master: Vec<f64>,
+    /// See [`Figures`].
     pub peak_current: Vec<f64>,
     /// See [`Figures`].
     pub saturated_time: Vec<f64>,
@@ -198,6 +209,8 @@ impl BatchFigures {
             max_path_error: Vec::with_capacity(n),
             rms_path_error: Vec::with_capacity(n),
             stop_error: Vec::with_capacity(n),
+            max_path_error_master: Vec::with_capacity(n),
+            rms_path_error_master: Vec::with_capacity(n),
             peak_current: Vec::with_capacity(n),
             saturated_time: Vec::with_capacity(n),
             steps: Vec::with_capacity(n),
@@ -223,6 +236,8 @@ impl BatchFigures {
         self.max_path_error.push(f.max_path_error);
         self.rms_path_error.push(f.rms_path_error);
         self.stop_error.push(f.stop_error);
+        self.max_path_error_master.push(f.max_path_error_master);
+        self.rms_path_error_master.push(f.rms_path_error_master);
         self.peak_current.push(f.peak_current);
         self.saturated_time.push(f.saturated_time);
         self.steps.push(f.steps as u32);
@@ -241,6 +256,8 @@ fn invalid_figures(na: usize) -> Figures {
         max_path_error: f64::NAN,
         rms_path_error: f64::NAN,
         stop_error: f64::NAN,
+        max_path_error_master: f64::NAN,
+        rms_path_error_master: f64::NAN,
         peak_current: f64::NAN,
         saturated_time: f64::NAN,
         steps: 0,
@@ -308,11 +325,15 @@ fn check_batch(axes: &[AxisConfig], references: &[BatchReference<'_>], points: &
         }
     }
     for (k, r) in references.iter().enumerate() {
-        if r.refs.n_axes != na || r.path.len() % na != 0 || r.path.is_empty() {
+        let master_ok = match r.master {
+            Some(m) => m.len() % na == 0 && !m.is_empty(),
+            None => true,
+        };
+        if r.refs.n_axes != na || r.path.len() % na != 0 || r.path.is_empty() || !master_ok {
             return Err(invalid(
                 format!("references[{k}]"),
                 format!("{} axes, a path of {} values", r.refs.n_axes, r.path.len()),
-                format!("{na} axes and a path of whole rows of {na}, at least one"),
+                format!("{na} axes and a path (and master, if given) of whole rows of {na}, at least one"),
             ));
         }
     }
@@ -341,7 +362,8 @@ pub fn run_batch(
         .map_err(|e| invalid("threads", threads, format!("a pool that can be started ({e})")))?;
     let n = points.len();
     let na = axes.len();
-    let indices: Vec<PathIndex> = references.iter().map(|r| PathIndex::new(r.path, na)).collect();
+    let indices: Vec<(PathIndex, Option<PathIndex>)> =
+        references.iter().map(|r| (PathIndex::new(r.path, na), r.master.map(|m| PathIndex::new(m, na)))).collect();
     let outcomes: Vec<Result<Figures>> = pool.install(|| {
         (0..n)
             .into_par_iter()
@@ -361,7 +383,7 @@ fn run_point(
     axes: &mut [AxisConfig],
     config: &MachineConfig,
     references: &[BatchReference<'_>],
-    indices: &[PathIndex<'_>],
+    indices: &[(PathIndex<'_>, Option<PathIndex<'_>>)],
     points: &BatchPoints<'_>,
     judging: &Judging,
     p: usize,
@@ -381,7 +403,9 @@ fn run_point(
     }
     let cfg = MachineConfig { criterion, slave_period: reference.slave_period, max_time: reference.max_time, ..*config };
     let run = simulate_rows(axes, reference.refs, &cfg, None)?;
-    judge(&run, axes, &cfg, reference.path, judging, |position| indices[k].distances(position, na))
+    let (slave, master) = &indices[k];
+    let master = master.as_ref().map(|m| move |position: &[f64]| m.distances(position, na));
+    judge(&run, axes, &cfg, reference.path, judging, |position| slave.distances(position, na), master)
 }
 
 /// Numpy's sum of a contiguous float64 array (`np.add.reduce`: pairwise summation in blocks of 8 below
@@ -467,9 +491,19 @@ fn last_direction(path: &[f64], na: usize) -> Option<Vec<f64>> {
 }
 
 /// A run's figures, as `axislab.contour.run.Run` computes them from the core's result (`cfg` the run's
-/// settings, `path` the slave reference path of its path error).
-pub fn figures(run: &Run, axes: &[AxisConfig], cfg: &MachineConfig, path: &[f64], judging: &Judging) -> Result<Figures> {
-    judge(run, axes, cfg, path, judging, |position| distance_to_polyline(position, path, axes.len()))
+/// settings, `path` the slave reference path of its path error, `master` the master polyline if its
+/// path error is asked too).
+pub fn figures(
+    run: &Run,
+    axes: &[AxisConfig],
+    cfg: &MachineConfig,
+    path: &[f64],
+    master: Option<&[f64]>,
+    judging: &Judging,
+) -> Result<Figures> {
+    let na = axes.len();
+    let master = master.map(|m| move |position: &[f64]| distance_to_polyline(position, m, na));
+    judge(run, axes, cfg, path, judging, |position| distance_to_polyline(position, path, na), master)
 }
 
 /// [`figures`] with the path error of the judged rows' positions given by `distances`.
@@ -480,6 +514,7 @@ fn judge(
     path: &[f64],
     judging: &Judging,
     distances: impl Fn(&[f64]) -> Result<Vec<f64>>,
+    master: Option<impl Fn(&[f64]) -> Result<Vec<f64>>>,
 ) -> Result<Figures> {
     let na = axes.len();
     let (mut status, status_axis, mut status_time) = match run.status {
@@ -526,6 +561,20 @@ fn judge(
         }
     }
     let rms = if squares.is_empty() { 0.0 } else { (pairwise_sum(&squares) / squares.len() as f64).sqrt() };
+    // The master polyline's error over the same rows (the final overshoot aside, as `Run` takes it).
+    let (mut max_master, mut rms_master) = (f64::NAN, f64::NAN);
+    if let (Some(distances), true) = (master, end > 0) {
+        let d = distances(position)?;
+        squares.clear();
+        max_master = 0.0;
+        for (r, &e) in d.iter().enumerate() {
+            if !beyond[r] {
+                max_master = max_master.max(e);
+                squares.push(e * e);
+            }
+        }
+        rms_master = if squares.is_empty() { 0.0 } else { (pairwise_sum(&squares) / squares.len() as f64).sqrt() };
+    }
     if status == BatchStatus::Ok {
         if judging.tolerance.is_some_and(|tol| max_e.max(stop) > tol) {
             status = BatchStatus::OutOfTolerance;
@@ -565,6 +614,8 @@ fn judge(
         max_path_error: measured(max_e),
         rms_path_error: measured(rms),
         stop_error: measured(stop),
+        max_path_error_master: max_master,
+        rms_path_error_master: rms_master,
         peak_current: measured(peak),
         saturated_time: measured(saturated as f64 * cfg.slave_period),
         steps: end,

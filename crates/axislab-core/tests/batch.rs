@@ -58,6 +58,13 @@ fn corner_rows(inc: f64) -> (Vec<f64>, Vec<f64>) {
     (p, v)
 }
 
+/// The master samples of [`corner_rows`], as `(samples, axes)` rows.
+fn corner_master(inc: f64) -> Vec<f64> {
+    (0..15i32)
+        .flat_map(|k| [inc * k as f64, inc * (if k <= 4 { k } else if k <= 10 { 8 - k } else { k - 12 }) as f64])
+        .collect()
+}
+
 /// One point's parameters: criterion code, filter `(Kp, A, B)`, phase lag, δ, feedforward, reference.
 #[derive(Debug, Clone)]
 struct Point {
@@ -110,8 +117,10 @@ proptest! {
         let axes = [axis("x"), axis("y")];
         let cfg = config(settle, hold);
         let rows = [corner_rows(533.0), corner_rows(900.0)];
-        let references: Vec<BatchReference> = rows.iter().map(|(p, v)| BatchReference {
-            refs: References { n_axes: 2, position: p, velocity: v }, path: p, slave_period: 0.5e-3, max_time: 20.0,
+        let masters = [corner_master(533.0), corner_master(900.0)];
+        let references: Vec<BatchReference> = rows.iter().enumerate().map(|(k, (p, v))| BatchReference {
+            refs: References { n_axes: 2, position: p, velocity: v }, path: p, master: Some(masters[k].as_slice()),
+            slave_period: 0.5e-3, max_time: 20.0,
         }).collect();
         let index: Vec<u32> = points.iter().map(|p| p.reference).collect();
         let codes: Vec<u8> = points.iter().map(|p| p.criterion).collect();
@@ -135,20 +144,22 @@ proptest! {
             let c = MachineConfig { criterion, ..cfg };
             let single = match references.get(p.reference as usize) {
                 None => None,
-                Some(r) => simulate_rows(&mine, r.refs, &c, None).ok().map(|run| (run, r.path)),
+                Some(r) => simulate_rows(&mine, r.refs, &c, None).ok().map(|run| (run, r.path, r.master)),
             };
-            let Some((run, path)) = single else {
+            let Some((run, path, master)) = single else {
                 prop_assert_eq!(two.status[k], BatchStatus::Invalid as u8);
                 invalid.push(k);
                 continue;
             };
-            let fig = figures(&run, &mine, &c, path, &judging).unwrap();
+            let fig = figures(&run, &mine, &c, path, master, &judging).unwrap();
             prop_assert_eq!(two.status[k], fig.status as u8);
             for (got, want) in [(two.traverse_time[k], fig.traverse_time), (two.hold_time[k], fig.hold_time),
                                 (two.max_path_error[k], fig.max_path_error), (two.rms_path_error[k], fig.rms_path_error),
                                 (two.stop_error[k], fig.stop_error), (two.peak_current[k], fig.peak_current),
                                 (two.saturated_time[k], fig.saturated_time), (two.settle_time[k], fig.settle_time),
-                                (two.status_time[k], fig.status_time)] {
+                                (two.status_time[k], fig.status_time),
+                                (two.max_path_error_master[k], fig.max_path_error_master),
+                                (two.rms_path_error_master[k], fig.rms_path_error_master)] {
                 prop_assert_eq!(got.to_bits(), want.to_bits());
             }
             // The core's own times, unchanged by the judging.
@@ -178,6 +189,7 @@ fn a_negative_delta_is_its_points_refusal() {
     let refs = [BatchReference {
         refs: References { n_axes: 2, position: &p, velocity: &v },
         path: &p,
+        master: None,
         slave_period: 0.5e-3,
         max_time: 20.0,
     }];
@@ -194,6 +206,8 @@ fn a_negative_delta_is_its_points_refusal() {
     assert!(out.invalid[0].1.to_string().contains("delta_static"), "{}", out.invalid[0].1);
     assert_eq!(out.traverse_time[0], out.traverse_time[2]);
     assert!(out.traverse_time[1].is_nan());
+    // No master polyline given: its error is not measured.
+    assert!(out.max_path_error_master[0].is_nan());
     // The velocity spline at 500 RPM with δ = 10 BLU traverses later than the 0.224 s programmed.
     assert!(out.traverse_time[0] > 0.224);
 }
@@ -205,6 +219,7 @@ fn arrays_of_the_wrong_length_refuse_the_batch() {
     let refs = [BatchReference {
         refs: References { n_axes: 2, position: &p, velocity: &v },
         path: &p,
+        master: None,
         slave_period: 0.5e-3,
         max_time: 20.0,
     }];

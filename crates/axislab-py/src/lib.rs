@@ -410,10 +410,16 @@ fn simulate<'py>(
 }
 
 /// One shared reference of [`simulate_batch`]: commanded position and velocity `(samples, axes)`, the
-/// slave reference path the path error is measured against `(samples, axes)`, the slave period [s] and
-/// the time limit [s].
-type BatchReferenceSpec<'py> =
-    (PyReadonlyArray2<'py, f64>, PyReadonlyArray2<'py, f64>, PyReadonlyArray2<'py, f64>, Real, Real);
+/// slave reference path the path error is measured against `(samples, axes)`, the slave period [s], the
+/// time limit [s], and the master polyline `(master samples, axes)` or None.
+type BatchReferenceSpec<'py> = (
+    PyReadonlyArray2<'py, f64>,
+    PyReadonlyArray2<'py, f64>,
+    PyReadonlyArray2<'py, f64>,
+    Real,
+    Real,
+    Option<PyReadonlyArray2<'py, f64>>,
+);
 
 /// A `(points, axes)` array of per-point values, refused by name if its shape is not that.
 fn point_rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, n: usize, na: usize) -> PyResult<Cow<'a, [f64]>> {
@@ -428,7 +434,7 @@ fn point_rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>, n: usize, na: us
 ///
 /// `axes` and `config` are the machine as `simulate` takes them (their filter, allowance, feedforward,
 /// criterion, slave period and time limit are replaced point by point); `references` a list of
-/// `(position, velocity, path, slave_period, max_time)`; `reference` (points,) the index of each point's
+/// `(position, velocity, path, slave_period, max_time, master or None)`; `reference` (points,) the index of each point's
 /// reference; `criterion` (points,) its code (0 none, 1 static, 2 absolute, 3 velocity_spline); the
 /// rest `(points, axes)` arrays.
 #[pyfunction]
@@ -481,20 +487,24 @@ fn simulate_batch<'py>(
         .map(|(name, x)| point_rows(name, x, n, na))
         .collect::<PyResult<_>>()?;
     let mut arrays = Vec::with_capacity(references.len());
-    for (k, (pos, vel, path, _, _)) in references.iter().enumerate() {
+    for (k, (pos, vel, path, _, _, master)) in references.iter().enumerate() {
         let m = pos.shape()[0];
         let expected = format!("an array of shape (samples >= 1, {na}), one column per axis");
         check_shape(&format!("references[{k}] position"), pos.shape(), None, na, &expected)?;
         check_shape(&format!("references[{k}] velocity"), vel.shape(), Some(m), na, &expected)?;
         check_shape(&format!("references[{k}] path"), path.shape(), None, na, &expected)?;
-        arrays.push((values2(pos), values2(vel), values2(path)));
+        if let Some(m) = master {
+            check_shape(&format!("references[{k}] master"), m.shape(), None, na, &expected)?;
+        }
+        arrays.push((values2(pos), values2(vel), values2(path), master.as_ref().map(values2)));
     }
     let refs: Vec<BatchReference> = arrays
         .iter()
         .zip(&references)
-        .map(|((p, v, q), spec)| BatchReference {
+        .map(|((p, v, q, m), spec)| BatchReference {
             refs: References { n_axes: na, position: p, velocity: v },
             path: q,
+            master: m.as_deref(),
             slave_period: spec.3 .0,
             max_time: spec.4 .0,
         })
@@ -522,6 +532,8 @@ fn simulate_batch<'py>(
     d.set_item("max_path_error", f.max_path_error.into_pyarray(py))?;
     d.set_item("rms_path_error", f.rms_path_error.into_pyarray(py))?;
     d.set_item("stop_error", f.stop_error.into_pyarray(py))?;
+    d.set_item("max_path_error_master", f.max_path_error_master.into_pyarray(py))?;
+    d.set_item("rms_path_error_master", f.rms_path_error_master.into_pyarray(py))?;
     d.set_item("peak_current", f.peak_current.into_pyarray(py))?;
     d.set_item("saturated_time", f.saturated_time.into_pyarray(py))?;
     d.set_item("steps", f.steps.into_pyarray(py))?;

@@ -37,7 +37,7 @@ _CRITERIA = {"none": 0, "static": 1, "absolute": 2, "velocity_spline": 3}
 
 #: Figures of :func:`run_batch`, one value per point (``axis_peak_current``: one row per point).
 FIGURES = ("traverse_time", "hold_time", "settle_time", "max_path_error", "rms_path_error", "stop_error",
-           "peak_current", "saturated_time", "status_time", "steps")
+           "max_path_error_master", "rms_path_error_master", "peak_current", "saturated_time", "status_time", "steps")
 
 
 def _columns(machine, path, points):
@@ -120,7 +120,8 @@ def point_setup(machine, path, controller, point):
 
 
 def _reference(machine, path, controller):
-    """``(commanded position, velocity, slave path, config, programmed time)`` as ``Machine.run`` makes them."""
+    """``(commanded position, velocity, slave path, config, programmed time, path speed, master polyline)``
+    as ``Machine.run`` makes them."""
     # The reference does not depend on the criterion or the feedforward; without them no axis spec can be
     # refused here (that is the filter's group's refusal).
     args = machine.core_arguments(path, controller.with_options(criterion="none", feedforward=False))
@@ -128,7 +129,8 @@ def _reference(machine, path, controller):
     changed = controller.compensate_mismatch or controller.prefilter is not None
     slave = machine.reference(nominal, controller)[0] if changed else args.reference
     speed = float(path.nominal_speed(machine.master_period))
-    return args.reference, args.velocity, np.ascontiguousarray(slave), args.config, args.programmed_time, speed
+    return (args.reference, args.velocity, np.ascontiguousarray(slave), args.config, args.programmed_time, speed,
+            np.ascontiguousarray(nominal))
 
 
 def _groups(cols, names, n):
@@ -140,7 +142,7 @@ def _groups(cols, names, n):
     return first, inverse.reshape(-1)
 
 
-def run_batch(machine, path, controller, points, *, threads=None, tolerance=None):
+def run_batch(machine, path, controller, points, *, threads=None, tolerance=None, master_error=False):
     """Run ``path`` under ``controller`` on ``machine`` once per point, on ``threads`` cores (default all),
     and return each point's figures as arrays.
 
@@ -160,6 +162,9 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
         Worker threads (default: one per core).
     tolerance : float, optional
         Path tolerance [BLU], as ``Machine.run(..., tolerance=...)``.
+    master_error : bool
+        Measure the path error against the master polyline too (``max_path_error_master``,
+        ``rms_path_error_master``; a second search, about a third more time a point); NaN otherwise.
 
     Returns
     -------
@@ -168,6 +173,7 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
         ``status_axis`` (axis name or None), ``status_time`` [s], ``traverse_time`` [s],
         ``programmed_time`` [s], ``hold_time`` [s], ``settle_time`` [s], ``max_path_error``,
         ``rms_path_error`` and ``stop_error`` [BLU] (against the slave reference path),
+        ``max_path_error_master`` and ``rms_path_error_master`` [BLU] (with ``master_error``),
         ``eta`` [1/s] (eq 4.9), ``peak_current`` [A], ``axis_peak_current`` [A] ``(points, axes)``,
         ``saturated_time`` [s], ``steps``; ``reference`` (the index of each point's shared reference) and
         ``invalid`` (``{point: message}`` for every point refused). A figure that does not apply is NaN
@@ -255,7 +261,8 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
         delta = cols["delta_static"][run] if "delta_static" in cols else np.full(len(run), controller.delta_static)
         ff = cols["feedforward"][run] != 0 if "feedforward" in cols else np.full(len(run), controller.feedforward)
         lag = group_spec[g, 3]
-        refs = [(pos, vel, slave, cfg["slave_period"], cfg["max_time"]) for pos, vel, slave, cfg, _, _ in references]
+        refs = [(pos, vel, slave, cfg["slave_period"], cfg["max_time"], master if master_error else None)
+                for pos, vel, slave, cfg, _, _, master in references]
         raw = _core.simulate_batch(
             specs, references[0][3], refs,
             np.ascontiguousarray(group_ref[g], np.uint32), np.full(len(run), _CRITERIA[controller.criterion], np.uint8),
