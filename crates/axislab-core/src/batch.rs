@@ -103,6 +103,9 @@ pub enum BatchStatus {
     Invalid = 6,
 }
 
+/// Points run between two layouts of their results into the output arrays.
+const CHUNK: usize = 1 << 14;
+
 /// The status names, indexed by [`BatchStatus`] code (those of `Run.status`, and `invalid`).
 pub const STATUS_NAMES: [&str; 7] =
     ["ok", "feed_hold_timeout", "diverged", "time_limit", "out_of_tolerance", "not_settled", "invalid"];
@@ -364,16 +367,20 @@ pub fn run_batch(
     let na = axes.len();
     let indices: Vec<(PathIndex, Option<PathIndex>)> =
         references.iter().map(|r| (PathIndex::new(r.path, na), r.master.map(|m| PathIndex::new(m, na)))).collect();
-    let outcomes: Vec<Result<Figures>> = pool.install(|| {
-        (0..n)
-            .into_par_iter()
-            .with_min_len(16)
-            .map_init(|| axes.to_vec(), |mine, p| run_point(mine, config, references, &indices, points, judging, p))
-            .collect()
-    });
     let mut out = BatchFigures::with_capacity(n, axes.len());
-    for (p, o) in outcomes.into_iter().enumerate() {
-        out.push(p, o);
+    // In chunks, so that the per-point results held before they are laid out as arrays stay a few MB
+    // whatever the batch's size (each chunk is thousands of runs: the pool's tail at its end is nothing).
+    for start in (0..n).step_by(CHUNK) {
+        let outcomes: Vec<Result<Figures>> = pool.install(|| {
+            (start..(start + CHUNK).min(n))
+                .into_par_iter()
+                .with_min_len(16)
+                .map_init(|| axes.to_vec(), |mine, p| run_point(mine, config, references, &indices, points, judging, p))
+                .collect()
+        });
+        for (p, o) in (start..).zip(outcomes) {
+            out.push(p, o);
+        }
     }
     Ok(out)
 }

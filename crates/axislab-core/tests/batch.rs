@@ -230,3 +230,54 @@ fn arrays_of_the_wrong_length_refuse_the_batch() {
         .unwrap_err();
     assert_eq!(e.key(), "kp");
 }
+
+#[test]
+fn a_batch_larger_than_a_chunk_keeps_every_point_in_its_place() {
+    // 20 000 points (more than the 16 384 laid out at a time) of a short move, δ 0 and 40 BLU by turns
+    // (neighbours differ): each point's figures are its own single run's, on either side of the boundary.
+    let axes = [axis("x"), axis("y")];
+    let (x, y) = (vec![0.0, 300.0, 600.0, 900.0], vec![0.0, 300.0, 300.0, 300.0]);
+    let refs: Vec<_> =
+        [x, y].iter().map(|m| interpolate(m, 32, 0.016, PositionSpline::ConstantAcceleration, 2).unwrap()).collect();
+    let n_ref = refs[0].position.len();
+    let p: Vec<f64> = (0..n_ref).flat_map(|k| [refs[0].position[k], refs[1].position[k]]).collect();
+    let v: Vec<f64> = (0..n_ref).flat_map(|k| [refs[0].velocity[k], refs[1].velocity[k]]).collect();
+    let reference = BatchReference {
+        refs: References { n_axes: 2, position: &p, velocity: &v },
+        path: &p,
+        master: None,
+        slave_period: 0.5e-3,
+        max_time: 2.0,
+    };
+    let n = 20_000;
+    let pts: Vec<Point> = (0..n)
+        .map(|k| Point {
+            criterion: 3,
+            filter: (34.0, 0.9015, -0.3333),
+            phase_lag: 3.75e-3,
+            delta: if k % 2 == 0 { 0.0 } else { 40.0 },
+            feedforward: 0.0,
+            reference: 0,
+        })
+        .collect();
+    let f = flat(&pts);
+    let (index, codes) = (vec![0u32; n], vec![3u8; n]);
+    let batch = BatchPoints { reference: &index, criterion: &codes, kp: &f[0], a: &f[1], b: &f[2],
+                              phase_lag: &f[3], delta_static: &f[4], feedforward_lag: &f[5] };
+    let cfg = config(0.0, 1.0);
+    let judging = Judging { settle_band: 2.0, tolerance: None };
+    let out = run_batch(&axes, &cfg, &[reference], &batch, &judging, 2).unwrap();
+    assert_eq!(out.status.len(), n);
+    assert_ne!(out.traverse_time[16_383].to_bits(), out.traverse_time[16_384].to_bits());
+    for k in [0, 16_383, 16_384, 16_385, n - 1] {
+        let mut mine = axes.to_vec();
+        for a in &mut mine {
+            a.allowance.delta_static = pts[k].delta;
+        }
+        let run = simulate_rows(&mine, reference.refs, &cfg, None).unwrap();
+        let fig = figures(&run, &mine, &cfg, &p, None, &judging).unwrap();
+        assert_eq!(out.traverse_time[k].to_bits(), fig.traverse_time.to_bits(), "point {k}");
+        assert_eq!(out.max_path_error[k].to_bits(), fig.max_path_error.to_bits(), "point {k}");
+        assert_eq!(out.rms_path_error[k].to_bits(), fig.rms_path_error.to_bits(), "point {k}");
+    }
+}
