@@ -82,7 +82,8 @@ def test_random_points_equal_machine_run_bit_for_bit(corner, key):
         points = {"delta_static": rng.uniform(0, 60, n), "allowance": rng.uniform(0.3, 1.5, n),
                   "zeta": rng.choice([0.5, 1.0, 1.5], n), "y.phase_lag": rng.choice([2e-3, 3e-3, 6e-3], n),
                   "path.increment": rng.choice([300.0, 533.0, 800.0], n), "velocity_average": rng.choice([2, 4], n),
-                  "slave_period": rng.choice([0.5e-3, 1e-3], n), "feedforward": rng.choice([0, 1], n)}
+                  "slave_period": rng.choice([0.5e-3, 1e-3], n), "feedforward": rng.choice([0, 1], n),
+                  "master_period": rng.choice([8e-3, 16e-3], n)}
         tolerance = 20.0 if k == 1 else None
         result = run_batch(mach, path, controller, points, tolerance=tolerance, threads=2, master_error=k == 0)
         seen |= set(compare(mach, path, controller, points, result, tolerance, master=k == 0))
