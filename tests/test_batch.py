@@ -183,11 +183,14 @@ def test_bad_input_is_named(corner, points, key):
     assert e.value.key == key, str(e.value)
 
 
-def test_threads_argument_is_checked(corner):
+def test_threads_and_tolerance_are_checked(corner):
     machine, path, controllers = corner
     for bad in (0, -1, 1.5, True):
         with pytest.raises(InputError, match="threads"):
             run_batch(machine, path, controllers["velocity spline"], {"delta_static": [1.0]}, threads=bad)
+    for bad in (0.0, -5.0, float("nan")):
+        with pytest.raises(InputError, match="tolerance"):
+            run_batch(machine, path, controllers["velocity spline"], {"delta_static": [1.0]}, tolerance=bad)
 
 
 def test_every_documented_name_is_accepted(corner):

@@ -15,6 +15,7 @@ from dataclasses import fields, is_dataclass, replace
 import numpy as np
 
 from axislab import _core
+from axislab import _validate as v
 from axislab.contour.controllers import Controller
 from axislab.design.ubc_filter import design_filter, UbcFilter
 from axislab.exceptions import InputError
@@ -202,6 +203,8 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
                          "no cross-coupled control in a batch (run it with Machine.run)")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
         raise InputError("threads", threads, "a whole number of threads >= 1, or None for every core")
+    if tolerance is not None:
+        tolerance = v.positive("tolerance", tolerance)
     cols, n = _columns(machine, path, points)
     reference_keys = [k for k in cols if k in REFERENCE_PARAMETERS or k.startswith("path.")]
     setup_keys = [k for k in cols if k not in CORE_PARAMETERS]
@@ -220,7 +223,7 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
     # One setup (machine, filters, reference) per distinct value of the parameters that are not the core's.
     first, inverse = _groups(cols, setup_keys, n)
     na = machine.n_axes
-    references, ref_index, ref_of_key = [], {}, {}
+    references, ref_of_key = [], {}
     group_ref = np.zeros(len(first), int)
     group_spec = np.zeros((len(first), 4, na))                # kp, a, b, ramp lag (0 where not used)
     group_ok = np.ones(len(first), bool)
@@ -243,7 +246,7 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
             continue
         group_spec[g] = [[s[k] for s in specs] for k in ("kp", "a", "b", "phase_lag")]
         if template is None:
-            template = (specs, m, c)
+            template = (specs, m)
 
     refused = np.zeros(n, bool)
     refused[list(invalid)] = True
@@ -255,7 +258,7 @@ def run_batch(machine, path, controller, points, *, threads=None, tolerance=None
     result["status_axis_index"] = np.full(n, -1, np.int64)
     result["axis_peak_current"] = np.full((n, na), np.nan)
     if len(run):
-        specs, m0, c0 = template
+        specs, m0 = template
         g = inverse[run]
         allowance = cols["allowance"][run] if "allowance" in cols else np.full(len(run), controller.allowance)
         delta = cols["delta_static"][run] if "delta_static" in cols else np.full(len(run), controller.delta_static)
