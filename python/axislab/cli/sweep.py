@@ -1,0 +1,124 @@
+"""``axislab sweep SCENARIO``: a contour scenario's ``[sweep]`` (docs/sweep.md): every point under every
+controller on every path, through the core's batch entry, in chunks, with a progress bar."""
+
+import os
+import sys
+import time
+
+from axislab.exceptions import InputError
+
+
+class _Bar:
+    """A progress bar with the time left: tqdm's where installed, else one line of the project's own;
+    shown only on a terminal, after the first second, and never with ``--quiet``."""
+
+    def __init__(self, quiet, stream=None):
+        self.stream = stream or sys.stderr
+        self.on = not quiet and self.stream.isatty()
+        self.bar, self.t0 = None, time.monotonic()
+
+    def __call__(self, done, total):
+        if not self.on:
+            return
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            tqdm = None
+        if tqdm is not None:
+            if self.bar is None:
+                self.bar = tqdm(total=total, unit="run", delay=1.0, file=self.stream, smoothing=0.1,
+                                desc="sweep", leave=False)
+            self.bar.update(done - self.bar.n)
+            return
+        elapsed = time.monotonic() - self.t0
+        if elapsed < 1.0 and done < total:
+            return
+        left = elapsed / done * (total - done) if done else float("nan")
+        width = 24
+        k = int(width * done / total) if total else width
+        self.stream.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} runs, {left:.0f} s left   ")
+        if done == total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _check_file(option, path, scenario):
+    """Refuse, before any work, an output file that could not be written."""
+    if path is None:
+        return
+    p = os.path.abspath(path)
+    if not str(path).strip():
+        raise InputError(option, path, "a file name (it is empty)")
+    if p == os.path.abspath(scenario):
+        raise InputError(option, path, "a file other than the scenario")
+    if os.path.isdir(p):
+        raise InputError(option, path, "a file name (this is a folder)")
+    probe = os.path.dirname(p)
+    while not os.path.exists(probe) and os.path.dirname(probe) != probe:
+        probe = os.path.dirname(probe)               # the folders are made when the file is written
+    if not os.path.isdir(probe):
+        raise InputError(option, path, f"a file in a folder ({probe} is a file)")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(option, path, f"a file in a folder this user can write ({probe} is not writable)")
+
+
+def run(args):
+    """Check the options, read a finished part with ``--resume``, call
+    :func:`axislab.contour.sweep.sweep_report` and write ``--csv`` / ``--parquet``."""
+    from axislab.contour import sweep_files
+    from axislab.contour.sweep import read, sweep_report
+
+    _check_file("--csv", args.csv_file, args.scenario)
+    _check_file("--parquet", args.parquet_file, args.scenario)
+    if args.parquet_file:
+        sweep_files._need_pyarrow("--parquet")
+    if args.resume and not (args.csv_file or args.parquet_file):
+        raise InputError("--resume", True, "--csv FILE or --parquet FILE: the file of the finished chunks")
+    for option, value in (("--chunk", args.chunk), ("--threads", args.threads)):
+        if value is not None and value < 1:
+            raise InputError(option, value, "a whole number >= 1")
+    sw = read(args.scenario)
+    done = None
+    if args.resume:
+        done = (sweep_files.read_rows(args.csv_file, "csv") if args.csv_file else None)
+        if done is None and args.parquet_file:
+            done = sweep_files.read_rows(args.parquet_file, "parquet")
+    bar = _Bar(args.quiet)
+    try:
+        report = sweep_report(sw, chunk=args.chunk, threads=args.threads, progress=bar, done=done)
+    finally:
+        bar.close()
+    rows = report.rows() if (args.csv_file or args.parquet_file) else None
+    if args.csv_file:
+        sweep_files.write_rows(args.csv_file, rows, "csv")
+    if args.parquet_file:
+        sweep_files.write_rows(args.parquet_file, rows, "parquet")
+    if report.interrupted:
+        print("axislab: interrupted: the finished points are kept" +
+              (" and written; rerun with --resume to run the rest" if rows is not None else
+               " (give --csv FILE to keep them for --resume)"), file=sys.stderr)
+    return report
+
+
+def add_parser(sub, common):
+    """Register ``axislab sweep``."""
+    p = sub.add_parser("sweep", help="sweep a contour scenario's parameters ([sweep] table): Pareto front",
+                       description="Run a contour scenario's [sweep] (docs/sweep.md): every point under every "
+                                   "controller on every path, in chunks through the core's batch entry; print "
+                                   "the Pareto front of traverse time against path error beside Table 4.1's "
+                                   "presets (Seethaler 1993).")
+    p.add_argument("scenario", help="contour scenario TOML with a [sweep] table (examples/sweep-corner.toml)")
+    p.add_argument("--csv", dest="csv_file", metavar="FILE", help="write one row per point, controller and path")
+    p.add_argument("--parquet", dest="parquet_file", metavar="FILE", help="the same rows as Parquet (needs pyarrow)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the points already in the --csv/--parquet file (same scenario and seed)")
+    p.add_argument("--chunk", type=int, metavar="N", help="points per core call (default sweep.chunk, 1024)")
+    p.add_argument("--threads", type=int, metavar="N", help="core threads (default: every core)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    common(p)
+    p.set_defaults(func=run)
+    return p
