@@ -31,12 +31,14 @@ def pareto_figure(result):
     if len(front):
         ax.step(xa[front], xb[front], where="post", color="k", lw=1.2, label=f"Pareto front ({len(front)} points)")
         ax.plot(xa[front], xb[front], "ko", ms=3)
-    for p in result.presets:
+    at = {}
+    for p in result.presets:          # presets on one point (absolute error and velocity spline) share a label
         pa, pb = p.get(_label(a)), p.get(_label(b))
-        if pa is None or pb is None or not (np.isfinite(pa) and np.isfinite(pb)):
-            continue
+        if pa is not None and pb is not None and np.isfinite(pa) and np.isfinite(pb):
+            at.setdefault((pa, pb), []).append(p["controller"])
+    for (pa, pb), names in at.items():
         ax.plot(pa, pb, "*", ms=12, mec="k", mfc="gold")
-        ax.annotate(p["controller"], (pa, pb), textcoords="offset points", xytext=(6, 4), fontsize=7)
+        ax.annotate(" = ".join(names), (pa, pb), textcoords="offset points", xytext=(6, 4), fontsize=7)
     ax.plot([], [], "*", ms=12, mec="k", mfc="gold", label="Table 4.1 presets (nominal settings)")
     ax.set_xlabel(_label(a))
     ax.set_ylabel(_label(b))

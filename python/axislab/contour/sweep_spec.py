@@ -254,7 +254,7 @@ def parse_sweep(raw, data, scenario):
             raise ScenarioError("sweep.controllers", c.name, "controllers without cross-coupled control (the batch "
                                 "runs lead-lag filters and PID laws); list the others in sweep.controllers")
     keys = [p.key for p in params]
-    heatmap = t.raw("heatmap", keys[:2])
+    heatmap = t.raw("heatmap", keys[:2] if len(keys) >= 2 else [])
     if not isinstance(heatmap, list) or (heatmap and (len(heatmap) != 2 or len(set(heatmap)) != 2)):
         raise ScenarioError("sweep.heatmap", heatmap, "two distinct swept key paths (or [] for no heat maps)")
     for i, k in enumerate(heatmap):
