@@ -150,3 +150,27 @@ def test_progress_bar_on_a_terminal_only_and_not_quiet(monkeypatch):
     b.t0 -= 10.0
     b(25, 100)
     assert pipe.getvalue() == ""
+
+
+def test_json_keys_follow_the_unit_convention(capsys):
+    """docs/results.md: a numeric key that names a quantity ends in its unit suffix."""
+    from axislab.results import has_unit_suffix, names_a_quantity
+
+    assert main(["sweep", EXAMPLE, "--json"]) == 0
+    env = json.loads(capsys.readouterr().out)
+
+    def walk(x):
+        if isinstance(x, dict):
+            for k, v in x.items():
+                if isinstance(v, (int, float)) and not isinstance(v, bool) or v is None:
+                    # the key path's last part is the key (machine.master_period_s)
+                    leaf = k.rsplit(".", 1)[-1]
+                    if leaf == "velocity_average":
+                        continue        # a count of master periods (eq 3.11): a number without a unit
+                    assert not names_a_quantity(leaf) or has_unit_suffix(leaf), k
+                walk(v)
+        elif isinstance(x, list):
+            for v in x:
+                walk(v)
+
+    walk(env)

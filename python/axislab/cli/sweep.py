@@ -75,7 +75,7 @@ def run(args):
     _check_file("--csv", args.csv_file, args.scenario)
     _check_file("--parquet", args.parquet_file, args.scenario)
     if args.parquet_file:
-        sweep_files._need_pyarrow("--parquet")
+        sweep_files.need_pyarrow("--parquet")
     if args.resume and not (args.csv_file or args.parquet_file):
         raise InputError("--resume", True, "--csv FILE or --parquet FILE: the file of the finished chunks")
     for option, value in (("--chunk", args.chunk), ("--threads", args.threads)):

@@ -15,7 +15,7 @@ from axislab.exceptions import InputError
 TEXT = ("sweep_id", "path", "controller", "status", "message")
 
 
-def _need_pyarrow(option):
+def need_pyarrow(option):
     try:
         import pyarrow  # noqa: F401
         import pyarrow.parquet  # noqa: F401
@@ -45,7 +45,7 @@ def csv_text(columns):
 
 def parquet_bytes(columns):
     """The columns as a Parquet file (needs pyarrow)."""
-    _need_pyarrow("--parquet")
+    need_pyarrow("--parquet")
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -89,7 +89,7 @@ def read_rows(path, fmt):
         return None
     try:
         if fmt == "parquet":
-            _need_pyarrow(option)
+            need_pyarrow(option)
             import pyarrow.parquet as pq
 
             t = pq.read_table(path)
