@@ -321,3 +321,48 @@ def test_budget_is_counted_on_runs_without_building_the_grid(data):
                             "axis_defaults.filter.zeta": {"from": 0.5, "to": 2, "steps": 1000}}}
     with pytest.raises(ScenarioError, match=r"20000000"):
         sweep_mod.parse(_with_sweep(data, **sweep), "test", str(EXAMPLES))
+
+
+def _point(res, controller, delta, allowance, va):
+    v = res.values
+    i = int(np.flatnonzero((v["controller.delta_static"] == delta) & (v["controller.allowance"] == allowance)
+                           & (v["controller.velocity_average"] == va))[0])
+    return res.controllers.index(controller) * res.n_points + i
+
+
+def test_the_numbers_docs_sweep_states(example):
+    """docs/sweep.md, "The example": the front beside Table 4.1's presets (Seethaler 1993, Table 4.1)."""
+    res = example.results[0]
+    t, e = res.row_objective("traverse_time"), res.row_objective("max_path_error")
+    front = res.pareto().tolist()
+    assert len(front) == 22 and np.all(res.row_status() == "ok")
+    presets = {p["controller"]: (p["traverse_time_s"], p["max_path_error_blu"]) for p in res.presets}
+
+    def at(c, d, a, va):
+        r = _point(res, c, d, a, va)
+        return round(t[r], 4), round(e[r], 2), r in front
+
+    assert presets["simple servo"][0] == pytest.approx(0.224) and round(presets["simple servo"][1]) == 510
+    assert at("velocity feedforward", 80, 1.5, 2) == (0.2565, 233.92, True)    # the front's fastest row
+    assert front[0] == _point(res, "velocity feedforward", 80, 1.5, 2)
+    assert at("velocity spline", 10, 1.25, 2)[:2] == (0.2855, 78.57) == (round(presets["velocity spline"][0], 4),
+                                                                           round(presets["velocity spline"][1], 2))
+    # feedforward at Table 4.1's settings, beaten by the velocity spline at δ 20
+    assert (round(presets["velocity feedforward"][0], 4), round(presets["velocity feedforward"][1], 1)) == (0.2965, 148.8)
+    assert at("velocity spline", 20, 1.25, 2) == (0.2765, 128.2, True)
+    assert (round(presets["constant jerk position spline"][0], 3), round(presets["constant jerk position spline"][1], 1)) \
+        == (0.294, 178.7)
+    assert at("velocity spline", 30, 1.25, 2) == (0.274, 152.54, True)
+    # the static criterion is not beaten: the fastest front row under its 5.151 BLU takes 1.402 s
+    ts, es = presets["static error criterion"]
+    assert (round(ts, 4), round(es, 3)) == (0.6945, 5.151)
+    under = [r for r in front if e[r] <= es]
+    assert min(under, key=lambda r: t[r]) == _point(res, "velocity spline", 0, 0.25, 2) and round(t[under[0]], 3) == 1.402
+    assert not any(t[r] <= ts and e[r] <= es for r in range(len(t)))
+    # feedforward on the front only at the fast end; averaging over 4 only below 46 BLU
+    ff = [r for r in front if res.controllers[r // res.n_points] == "velocity feedforward"]
+    assert len(ff) == 6 and max(t[ff]) == pytest.approx(0.269) and min(e[ff]) == pytest.approx(191.8, abs=0.05)
+    four = [r for r in front if res.values["controller.velocity_average"][r % res.n_points] == 4]
+    assert max(e[four]) < 46
+    assert at("velocity spline", 0, 1.0, 2)[:2] == (0.335, 35.38) and at("velocity spline", 0, 1.0, 4) == (0.4565, 9.18, True)
+    assert round(e[front[-1]], 3) == 2.846 and round(t[front[-1]], 4) == 1.8625

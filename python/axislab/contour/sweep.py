@@ -24,6 +24,11 @@ from axislab.contour.sweep_spec import OBJECTIVES, parse_sweep
 from axislab.results import Report, Result
 from axislab.tables import general, text_table
 
+#: Short headers of the printed table (the JSON and the files use the full names).
+HEADERS = {"traverse_time": "time [s]", "max_path_error": "max err [BLU]", "rms_path_error": "rms err [BLU]",
+           "peak_current": "peak [A]", "saturated_time": "saturated [s]", "hold_time": "hold [s]",
+           "settle_time": "settle [s]", "stop_error": "stop err [BLU]", "eta": "eta [1/s]"}
+
 #: The status of a point that did not run (the sweep was interrupted before its chunk).
 NOT_RUN = "not_run"
 
@@ -167,8 +172,11 @@ class SweepResult(Result):
 
     def _columns(self):
         cols = [("controller", "controller", str), ("#", "point", str)]
-        cols += [(p.column, p.column, general(4)) for p in self.spec.parameters]
-        cols += [(o + OBJECTIVES[o], o + OBJECTIVES[o], general(4)) for o in self.spec.objectives]
+        leaves = [p.key.rsplit(".", 1)[-1] for p in self.spec.parameters]
+        for p, leaf in zip(self.spec.parameters, leaves):
+            name = leaf if leaves.count(leaf) == 1 else p.key
+            cols.append((f"{name} [{p.unit}]" if p.unit else name, p.column, general(4)))
+        cols += [(HEADERS.get(o, o + OBJECTIVES[o]), o + OBJECTIVES[o], general(4)) for o in self.spec.objectives]
         return cols
 
     def table(self):
@@ -194,17 +202,17 @@ class SweepResult(Result):
                 better = [j for j in range(len(front)) if pb is not None and fb[j] <= pb]
                 if better and pa is not None:
                     j = min(better, key=lambda j: fa[j])
-                    d["front_point"] = str(self._row(front[j])["point"])
+                    fr = self._row(front[j])
+                    d["front_point"] = f"{fr['controller']} #{fr['point']}"
                     d["front_" + a] = float(fa[j])
                     d["front_" + b] = float(fb[j])
                 prow.append(d)
             lines.append(f"Table 4.1's presets (nominal settings) and the front's fastest point no worse in {b}:")
+            ha, hb = HEADERS.get(a, a + OBJECTIVES[a]), HEADERS.get(b, b + OBJECTIVES[b])
             lines.append(text_table(prow, [("preset", "controller", str), ("status", "status", str),
-                                           (a + OBJECTIVES[a], a + OBJECTIVES[a], general(4)),
-                                           (b + OBJECTIVES[b], b + OBJECTIVES[b], general(4)),
-                                           ("front #", "front_point", str),
-                                           ("front " + a + OBJECTIVES[a], "front_" + a, general(4)),
-                                           ("front " + b + OBJECTIVES[b], "front_" + b, general(4))]))
+                                           (ha, a + OBJECTIVES[a], general(4)), (hb, b + OBJECTIVES[b], general(4)),
+                                           ("front point", "front_point", str),
+                                           (ha, "front_" + a, general(4)), (hb, "front_" + b, general(4))]))
         missing = self.missing_points()
         if missing:
             lines.append(f"interrupted: {len(missing)} of {self.n_points} points did not run (points "
@@ -355,7 +363,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     >>> r = sweep_report(examples.path("sweep-corner.toml"))
     >>> res = r.results[0]
     >>> res.n_points, res.controllers
-    (144, ['velocity spline'])
+    (108, ['velocity spline', 'velocity feedforward'])
     """
     from axislab.contour.batch import run_batch
     from axislab.contour.sampling import points

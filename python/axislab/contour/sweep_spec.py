@@ -20,7 +20,7 @@ from axislab.scenario import Table
 from axislab.units import to_si
 
 #: The most runs (points × controllers × paths) one sweep may ask for: 10^7 runs of the 500 RPM corner
-#: take about half an hour on two cores and a few GB of results.
+#: take about half an hour on one core (BENCHMARKS.md: 10^6 in 171 s) and their rows a few GB.
 MAX_RUNS = 10**7
 
 #: Key path -> (run_batch name, unit, kind). ``unit`` "" is a plain number; kind "even" a whole even
@@ -142,6 +142,7 @@ def _value(key, x, unit, kind):
         if isinstance(x, bool):
             return float(x)
         raise ScenarioError(key, x, "true or false")
+    raw = x
     if unit == "":
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)):
             raise ScenarioError(key, x, "a plain number (this key has no unit)")
@@ -149,7 +150,7 @@ def _value(key, x, unit, kind):
     else:
         x = to_si(key, x, unit)
     if kind == "even" and not (x.is_integer() and x >= 2 and x % 2 == 0):
-        raise ScenarioError(key, x, "an even whole number >= 2 (master periods, eq 3.11)")
+        raise ScenarioError(key, raw, "an even whole number >= 2 (master periods, eq 3.11)")
     return x
 
 
