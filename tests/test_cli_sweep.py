@@ -174,3 +174,20 @@ def test_json_keys_follow_the_unit_convention(capsys):
                 walk(v)
 
     walk(env)
+
+
+def test_sigterm_writes_the_finished_chunks_too(tmp_path, capsys, monkeypatch):
+    from axislab.contour import batch
+
+    real, calls = batch.run_batch, []
+
+    def terminated(*a, **kw):
+        calls.append(1)
+        if len(calls) == 3:          # as the CLI's SIGTERM handler raises it
+            raise SystemExit(128 + 15)
+        return real(*a, **kw)
+
+    monkeypatch.setattr(batch, "run_batch", terminated)
+    f = tmp_path / "rows.csv"
+    assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "50"]) == 143
+    assert f.read_text().count(",not_run,") == (108 - 50) * 2

@@ -366,3 +366,29 @@ def test_the_numbers_docs_sweep_states(example):
     assert max(e[four]) < 46
     assert at("velocity spline", 0, 1.0, 2)[:2] == (0.335, 35.38) and at("velocity spline", 0, 1.0, 4) == (0.4565, 9.18, True)
     assert round(e[front[-1]], 3) == 2.846 and round(t[front[-1]], 4) == 1.8625
+
+
+def test_two_paths_each_their_own_front_and_the_slave_period_key(data):
+    d = _with_sweep(data, controllers=["velocity spline"],
+                    parameters={"machine.slave_period": ["0.5 ms", "0.25 ms"], "path.increment": ["400 BLU", "533 BLU"]})
+    second = dict(d["path"][0], name="corner 1000 rpm", increment="1067 BLU", legs=[5, 13, 7],
+                  start=["8536 BLU", "8536 BLU"])
+    d["path"] = [d["path"][0], second]
+    r = _report(d)
+    assert [x.path.name for x in r.results] == ["corner 500 rpm", "corner 1000 rpm"]
+    rows = r.rows()
+    assert len(rows["point"]) == 4 * 2 and sorted(set(rows["path"])) == ["corner 1000 rpm", "corner 500 rpm"]
+    res = r.results[1]
+    for i in (0, 3):
+        d2 = copy.deepcopy(d)
+        del d2["sweep"]
+        d2["machine"]["slave_period"] = float(res.values["machine.slave_period"][i])
+        d2["path"][1]["increment"] = float(res.values["path.increment"][i])
+        _assert_same(_single_run(d2, 1, 0), res, "velocity spline", i)
+
+
+def test_a_path_with_no_ok_point_exits_3(data):
+    d = _with_sweep(data, controllers=["velocity spline"], parameters={"axis_defaults.filter.zeta": [-1.0, 0.0]})
+    r = _report(d)
+    assert r.results[0].status == "no_ok_point" and r.exit_code == 3
+    assert "(no ok point)" in r.table()

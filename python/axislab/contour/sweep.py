@@ -262,14 +262,14 @@ class SweepReport(Report):
     """The sweep's results, one :class:`SweepResult` per path, and ``sweep_id``."""
 
     sweep_id: str = ""
-    interrupted: bool = False
+    interrupted: int = 0
 
     @property
     def exit_code(self):
-        """0 when every point ran and some point is ok; 130 when interrupted (the finished points are
-        written first); 3 when no point on some path is ok."""
+        """0 when every point ran and some point is ok; 3 when no point on some path is ok; when
+        interrupted (the finished points are written first), 130 for Ctrl-C, 143 for SIGTERM."""
         if self.interrupted:
-            return 130
+            return self.interrupted
         return 0 if self.ok else 3
 
     def table(self):
@@ -354,8 +354,8 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     Returns
     -------
     SweepReport
-        One :class:`SweepResult` per path. Ctrl-C (KeyboardInterrupt) between chunks ends the sweep
-        with the finished points kept and ``interrupted`` set.
+        One :class:`SweepResult` per path. Ctrl-C (KeyboardInterrupt), or the CLI's SIGTERM, ends the
+        sweep with the finished chunks kept and ``interrupted`` set to the exit code (130, 143).
 
     Examples
     --------
@@ -392,7 +392,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     todo = np.flatnonzero(~finished)
     size = chunk or spec.chunk
     total, ran = len(todo) * len(pairs), 0
-    interrupted = False
+    interrupted = 0
     try:
         for start in range(0, len(todo), size):
             idx = todo[start:start + size]
@@ -413,7 +413,11 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
                 for o in spec.objectives:
                     figs[key][o][idx] = _objective(r, o)
     except KeyboardInterrupt:
-        interrupted = True
+        interrupted = 130                  # 128 + SIGINT, as a shell reports it
+    except SystemExit as e:                # the CLI turns SIGTERM into SystemExit(128 + 15)
+        if not isinstance(e.code, int) or e.code < 128:
+            raise
+        interrupted = e.code
     results = []
     for path in sc.paths:
         names = [c.name for p, c in pairs if p is path]
