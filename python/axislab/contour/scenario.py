@@ -643,6 +643,7 @@ def parse(data, where="scenario", base="."):
     snames = [s.name for s in controllers]
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
+    doc.raw("sweep", None)      # axislab sweep's table (docs/sweep.md): read there, not run here
     doc.done()
     return ContourScenario(title, machine, paths, controllers, tolerances, program_axes, program_delta)
 
