@@ -70,6 +70,9 @@ def write_atomic(path, data):
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)          # as open() would make it, not mkstemp's owner-only 0600
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
