@@ -1,7 +1,7 @@
 """The UBC master/slave contouring controller with its state line (Seethaler 1993).
 
 :func:`contour_report` runs a scenario (``axislab contour``); :func:`compare_report` a comparison
-(``axislab compare``). The model objects are in :mod:`~axislab.contour.machine`,
+(``axislab compare``); :func:`sweep_report` a scenario's ``[sweep]`` (``axislab sweep``). The model objects are in :mod:`~axislab.contour.machine`,
 :mod:`~axislab.contour.axis` and :mod:`~axislab.contour.paths`.
 """
 
@@ -14,6 +14,7 @@ _EXPORTS = {
     "reversal_samples": "axislab.contour.limits",
     "contour_report": "axislab.contour.report", "ContourReport": "axislab.contour.report",
     "compare_report": "axislab.contour.compare",
+    "sweep_report": "axislab.contour.sweep",
 }
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
