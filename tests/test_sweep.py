@@ -392,3 +392,50 @@ def test_a_path_with_no_ok_point_exits_3(data):
     r = _report(d)
     assert r.results[0].status == "no_ok_point" and r.exit_code == 3
     assert "(no ok point)" in r.table()
+
+
+def test_key_paths_map_onto_the_batch_parameters(data):
+    d = _with_sweep(data, parameters={"axis[0].filter.zeta": {"values": [0.9, 1.1]},
+                                      "axis_defaults.filter.phase_lag": ["3 ms", "0.004 s"],
+                                      "controller.feedforward": [False, True]})
+    d["axis"][1]["filter"] = {"phase_lag": "3 ms"}        # y sets its own: the default reaches x only
+    spec = sweep_mod.parse(d, "test", str(EXAMPLES)).spec
+    assert [p.names for p in spec.parameters] == [("x.zeta",), ("x.phase_lag",), ("feedforward",)]
+    assert spec.parameters[1].spec == ("list", (0.003, 0.004))
+    assert [p.column for p in spec.parameters] == ["axis[0].filter.zeta", "axis_defaults.filter.phase_lag_s",
+                                                  "controller.feedforward"]
+
+
+def test_feedforward_key_equals_the_scenario_with_feedforward_set(data):
+    d = _with_sweep(data, controllers=["velocity spline"], parameters={"controller.feedforward": [False, True]})
+    res = _report(d).results[0]
+    for i, ff in enumerate((False, True)):
+        d2 = copy.deepcopy(data)
+        del d2["sweep"]
+        d2["controller"][0]["feedforward"] = ff
+        _assert_same(_single_run(d2, 0, 0), res, "velocity spline", i)
+
+
+def test_random_sweep_heat_maps_bin_the_draws(data):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    d = _with_sweep(data, method="random", samples=200, seed=4, controllers=["velocity spline"],
+                    objectives=["traverse_time"],
+                    parameters={"controller.delta_static": {"from": "0 BLU", "to": "80 BLU"},
+                                "controller.allowance": {"from": 0.25, "to": 1.5}})
+    res = _report(d).results[0]
+    figs = res.figures()
+    assert sorted(figs) == ["corner 500 rpm-heatmap-max_path_error", "corner 500 rpm-heatmap-traverse_time",
+                            "corner 500 rpm-pareto"]
+    image = figs["corner 500 rpm-heatmap-traverse_time"].axes[0].images[0].get_array()
+    assert image.shape == (16, 16)
+    # each cell the least traverse time of the ok draws that fall in it
+    v = res.values
+    edges_x = np.linspace(v["controller.delta_static"].min(), v["controller.delta_static"].max(), 17)
+    edges_y = np.linspace(v["controller.allowance"].min(), v["controller.allowance"].max(), 17)
+    ix = np.clip(np.searchsorted(edges_x, v["controller.delta_static"], side="right") - 1, 0, 15)
+    iy = np.clip(np.searchsorted(edges_y, v["controller.allowance"], side="right") - 1, 0, 15)
+    t = res.figures_by["velocity spline"]["traverse_time"]
+    j = int(np.argmax(t))
+    assert image[iy[j], ix[j]] == min(t[(ix == ix[j]) & (iy == iy[j])])
