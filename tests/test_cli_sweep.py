@@ -191,3 +191,26 @@ def test_sigterm_writes_the_finished_chunks_too(tmp_path, capsys, monkeypatch):
     f = tmp_path / "rows.csv"
     assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "50"]) == 143
     assert f.read_text().count(",not_run,") == (108 - 50) * 2
+
+
+def test_checkpoint_keeps_the_chunks_of_a_sweep_that_dies(tmp_path, capsys, monkeypatch):
+    """A failure that is no Ctrl-C (here an internal error: exit 1) leaves the last checkpoint, which
+    --resume completes."""
+    from axislab.contour import batch
+
+    real, calls = batch.run_batch, []
+
+    def dies(*a, **kw):
+        calls.append(1)
+        if len(calls) == 5:
+            raise RuntimeError("the machine went away")
+        return real(*a, **kw)
+
+    monkeypatch.setattr(batch, "run_batch", dies)
+    f = tmp_path / "rows.csv"
+    assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "30", "--checkpoint", "0"]) == 1
+    assert f.read_text().count(",not_run,") == (108 - 60) * 2
+    monkeypatch.setattr(batch, "run_batch", real)
+    assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "30", "--resume"]) == 0
+    assert ",not_run," not in f.read_text()
+    assert main(["sweep", EXAMPLE, "--checkpoint", "-1"]) == 2

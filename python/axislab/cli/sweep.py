@@ -46,6 +46,32 @@ class _Bar:
             self.bar.close()
 
 
+class _Checkpoint:
+    """Write the rows so far every ``--checkpoint`` seconds (and never more often than ten times the
+    last write took), so that a sweep killed outright (no Ctrl-C) resumes from its last checkpoint."""
+
+    def __init__(self, args):
+        self.args, self.every = args, args.checkpoint
+        self.last, self.cost = time.monotonic(), 0.0
+
+    def __call__(self, snapshot):
+        now = time.monotonic()
+        if now - self.last < max(self.every, 10 * self.cost):
+            return
+        _write(self.args, snapshot().rows())
+        self.last = time.monotonic()
+        self.cost = self.last - now
+
+
+def _write(args, rows):
+    from axislab.contour import sweep_files
+
+    if args.csv_file:
+        sweep_files.write_rows(args.csv_file, rows, "csv")
+    if args.parquet_file:
+        sweep_files.write_rows(args.parquet_file, rows, "parquet")
+
+
 def _check_file(option, path, scenario):
     """Refuse, before any work, an output file that could not be written."""
     if path is None:
@@ -81,6 +107,8 @@ def run(args):
     for option, value in (("--chunk", args.chunk), ("--threads", args.threads)):
         if value is not None and value < 1:
             raise InputError(option, value, "a whole number >= 1")
+    if not args.checkpoint >= 0:
+        raise InputError("--checkpoint", args.checkpoint, "a number of seconds >= 0")
     sw = read(args.scenario)
     done = None
     if args.resume:
@@ -89,14 +117,13 @@ def run(args):
             done = sweep_files.read_rows(args.parquet_file, "parquet")
     bar = _Bar(args.quiet)
     try:
-        report = sweep_report(sw, chunk=args.chunk, threads=args.threads, progress=bar, done=done)
+        report = sweep_report(sw, chunk=args.chunk, threads=args.threads, progress=bar, done=done,
+                              checkpoint=_Checkpoint(args) if (args.csv_file or args.parquet_file) else None)
     finally:
         bar.close()
     rows = report.rows() if (args.csv_file or args.parquet_file) else None
-    if args.csv_file:
-        sweep_files.write_rows(args.csv_file, rows, "csv")
-    if args.parquet_file:
-        sweep_files.write_rows(args.parquet_file, rows, "parquet")
+    if rows is not None:
+        _write(args, rows)
     if report.interrupted:
         print("axislab: interrupted: the finished points are kept" +
               (" and written; rerun with --resume to run the rest" if rows is not None else
@@ -118,6 +145,8 @@ def add_parser(sub, common):
                    help="skip the points already in the --csv/--parquet file (same scenario and seed)")
     p.add_argument("--chunk", type=int, metavar="N", help="points per core call (default sweep.chunk, 1024)")
     p.add_argument("--threads", type=int, metavar="N", help="core threads (default: every core)")
+    p.add_argument("--checkpoint", type=float, default=60.0, metavar="S",
+                   help="with --csv/--parquet: write the finished chunks every S seconds (default 60; 0: every chunk)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     common(p)
     p.set_defaults(func=run)

@@ -333,7 +333,7 @@ def _load_done(done, sw, pairs, values, n):
     return finished, got
 
 
-def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None):
+def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None, checkpoint=None):
     """Run a contour scenario's ``[sweep]``: every point under every listed controller on every path
     (Seethaler 1993, chapter 3's state-line settings; Table 4.1's presets beside the front).
 
@@ -350,6 +350,9 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     done : dict, optional
         Rows written by an earlier run of this sweep (what :meth:`SweepReport.rows` gives, read back):
         their points are not run again.
+    checkpoint : callable, optional
+        ``checkpoint(snapshot)`` after each whole chunk; ``snapshot()`` is the report of the rows so far
+        (the points still to run as ``not_run``, no presets), for a caller that saves it now and then.
 
     Returns
     -------
@@ -412,12 +415,20 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
                     message[key][idx[j]] = m
                 for o in spec.objectives:
                     figs[key][o][idx] = _objective(r, o)
+            if checkpoint:
+                checkpoint(lambda: _report(sw, pairs, values, figs, status, message, 0, presets=False))
     except KeyboardInterrupt:
         interrupted = 130                  # 128 + SIGINT, as a shell reports it
     except SystemExit as e:                # the CLI turns SIGTERM into SystemExit(128 + 15)
         if not isinstance(e.code, int) or e.code < 128:
             raise
         interrupted = e.code
+    return _report(sw, pairs, values, figs, status, message, interrupted, presets=not interrupted)
+
+
+def _report(sw, pairs, values, figs, status, message, interrupted, presets=True):
+    """The report of the rows as they stand (a snapshot shares the arrays; ``presets`` runs them)."""
+    sc, spec = sw.scenario, sw.spec
     results = []
     for path in sc.paths:
         names = [c.name for p, c in pairs if p is path]
@@ -427,5 +438,5 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
         results.append(SweepResult(
             path, names, spec, values, {c: figs[(path.name, c)] for c in names},
             {c: status[(path.name, c)] for c in names}, {c: message[(path.name, c)] for c in names},
-            _presets(sc.machine, path, spec.objectives, tol) if not interrupted else [], tol))
+            _presets(sc.machine, path, spec.objectives, tol) if presets else [], tol))
     return SweepReport("sweep", sw.source, sc.title, results, sweep_id=sw.sweep_id, interrupted=interrupted)
