@@ -439,3 +439,12 @@ def test_random_sweep_heat_maps_bin_the_draws(data):
     t = res.figures_by["velocity spline"]["traverse_time"]
     j = int(np.argmax(t))
     assert image[iy[j], ix[j]] == min(t[(ix == ix[j]) & (iy == iy[j])])
+
+
+def test_a_long_front_is_printed_evenly_with_its_ends(example, monkeypatch):
+    monkeypatch.setattr(sweep_mod, "MAX_SHOWN", 5)
+    text = example.results[0].table()
+    assert "(5 of the front's 22 rows, evenly along it" in text
+    body = text.split("Pareto front")[1].split("Table 4.1")[0].splitlines()[3:8]
+    assert body[0].split()[:3] == ["velocity", "feedforward", "106"]      # the fastest row
+    assert body[-1].split()[:3] == ["velocity", "spline", "1"]            # the closest to the path

@@ -29,6 +29,9 @@ HEADERS = {"traverse_time": "time [s]", "max_path_error": "max err [BLU]", "rms_
            "peak_current": "peak [A]", "saturated_time": "saturated [s]", "hold_time": "hold [s]",
            "settle_time": "settle [s]", "stop_error": "stop err [BLU]", "eta": "eta [1/s]"}
 
+#: The most rows of the front the table prints (a large random sweep's front has hundreds).
+MAX_SHOWN = 40
+
 #: The status of a point that did not run (the sweep was interrupted before its chunk).
 NOT_RUN = "not_run"
 
@@ -190,8 +193,14 @@ class SweepResult(Result):
         front = self.pareto()
         a, b = self.spec.pareto[:2]
         lines.append(f"Pareto front of {a} against {b} ({len(front)} of {int(counts.get('ok', 0))} ok rows):")
-        rows = [dict(self._row(r), point=str(self._row(r)["point"])) for r in front]
+        shown = front
+        if len(front) > MAX_SHOWN:          # evenly along the front, both ends kept
+            shown = front[np.unique(np.linspace(0, len(front) - 1, MAX_SHOWN).round().astype(int))]
+        rows = [dict(self._row(r), point=str(self._row(r)["point"])) for r in shown]
         lines.append(text_table(rows, self._columns()) if rows else "  (no ok point)")
+        if len(shown) < len(front):
+            lines.append(f"({len(shown)} of the front's {len(front)} rows, evenly along it; every one in --json's "
+                         "pareto and the rows of --csv)")
         if self.presets:
             fa, fb = self.row_objective(a)[front], self.row_objective(b)[front]
             prow = []
