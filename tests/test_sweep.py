@@ -448,3 +448,15 @@ def test_a_long_front_is_printed_evenly_with_its_ends(example, monkeypatch):
     body = text.split("Pareto front")[1].split("Table 4.1")[0].splitlines()[3:8]
     assert body[0].split()[:3] == ["velocity", "feedforward", "106"]      # the fastest row
     assert body[-1].split()[:3] == ["velocity", "spline", "1"]            # the closest to the path
+
+
+def test_resume_refuses_a_file_without_the_sweeps_columns(data, tmp_path):
+    d = _with_sweep(data, method="random", samples=4, seed=1,
+                    parameters={"controller.delta_static": {"from": "0 BLU", "to": "80 BLU"}})
+    r = _report(d)
+    rows = r.rows()
+    del rows["hold_time_s"]
+    f = tmp_path / "a.csv"
+    write_rows(f, rows, "csv")
+    with pytest.raises(InputError, match="--resume = 'hold_time_s': expected a file with every column"):
+        _report(d, done=read_rows(f, "csv"))

@@ -319,6 +319,10 @@ def _load_done(done, sw, pairs, values, n):
     if ids and ids != {sw.sweep_id}:
         raise InputError("--resume", sorted(ids)[0], f"a file written by this sweep (sweep_id {sw.sweep_id}): the "
                          "scenario or axislab changed since; remove the file or write another")
+    need = [p.column for p in sw.spec.parameters] + [o + OBJECTIVES[o] for o in sw.spec.objectives]
+    for k in need:
+        if k not in done:
+            raise InputError("--resume", k, f"a file with every column of this sweep ({', '.join(need)})")
     got = {}
     key = list(zip(np.asarray(done["path"]).astype(str), np.asarray(done["controller"]).astype(str),
                    np.asarray(done["point"]).astype(int)))
