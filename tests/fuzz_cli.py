@@ -39,6 +39,7 @@ TARGETS = {
     "ubc-mismatched-gains.toml": [["contour", "{}"]],
     "ubc-gcode.toml": [["contour", "{}"]],
     "compare-thesis.toml": [["compare", "{}"]],
+    "sweep-corner.toml": [["sweep", "{}", "--quiet"]],
     "bender-design.toml": [["design", "loop", "{}"], ["design", "discretize", "{}"], ["design", "card", "{}"]],
     "bender-tach-response.csv": [["design", "identify", "{}", "--real-poles", "1", "--complex-poles", "1",
                                   "--complex-zeros", "1"]],
