@@ -65,6 +65,28 @@ def test_corner_optimum_meets_20_blu_and_no_dense_grid_point_is_faster(corner):
     assert opt["traverse_time_s"] < 0.45
 
 
+def test_corner_numbers_of_docs(corner):
+    # docs/sweep.md, "The 500 RPM corner within 20 BLU"; the 3366-point grid is the test above's.
+    res = corner.results[0]
+    opt, half, coarse = res.point(res.best), res.point(res.half_best), res.point(res.coarse_best)
+    assert opt["traverse_time_s"] == pytest.approx(0.3965) and opt["max_path_error_blu"] == pytest.approx(19.90, abs=0.005)
+    assert (round(opt["controller.delta_static_blu"], 2), round(opt["controller.allowance"], 3),
+            opt["controller.velocity_average"]) == (1.98, 1.127, 4.0)
+    assert half["traverse_time_s"] == pytest.approx(0.4435) and half["max_path_error_blu"] == pytest.approx(9.70, abs=0.005)
+    assert coarse["traverse_time_s"] == pytest.approx(0.476) and coarse["max_path_error_blu"] == pytest.approx(14.23, abs=0.005)
+    assert (len(res.runs), len(res.half_runs)) == (1024, 1024)
+    assert 100 * (res.time_growth_ratio() - 1) == pytest.approx(11.9, abs=0.05)
+    r, ok = _grid(read(CORNER), "velocity spline", np.linspace(0, 80, 33), np.linspace(0.25, 1.5, 51))
+    for tol, t in ((20.0, 0.403), (10.0, 0.4565)):
+        meet = ok & (r["max_path_error"] <= tol)
+        assert np.min(r["traverse_time"][meet]) == pytest.approx(t)
+    # Table 4.1's velocity spline (δ 10, allowance 1.25, 2 periods): 78.57 BLU, beyond 20.
+    path, c = next((p, c) for p, c in read(CORNER).scenario.runs() if c.name == "velocity spline")
+    m, q, c = point_setup(read(CORNER).scenario.machine, path, c, {"delta_static": 10.0, "allowance": 1.25,
+                                                                    "velocity_average": 2})
+    assert m.run(q, c).to_dict()["max_path_error_blu"] == pytest.approx(78.57, abs=0.005)
+
+
 def test_half_tolerance_is_no_faster_and_meets_10_blu(corner):
     for res in corner.results:
         if res.best is None:
@@ -81,6 +103,7 @@ def test_feedforward_cannot_meet_20_blu_over_the_range(corner):
     assert res.controller == "velocity feedforward" and res.status == "no_feasible_point"
     r, ok = _grid(read(CORNER), "velocity feedforward", np.linspace(0, 80, 17), np.linspace(0.25, 1.5, 26))
     assert np.min(r["max_path_error"][ok]) > 20.0
+    assert np.min(r["max_path_error"][ok]) == pytest.approx(48.4, abs=0.05)     # docs/sweep.md
     assert corner.exit_code == 0                          # the velocity spline meets it on the path
 
 
@@ -134,6 +157,13 @@ def test_gcode_part_in_um():
     again = _rerun(sw, res, res.best)
     assert again["status"] == "ok" and again["max_path_error_um"] <= 10.0 + 1e-9
     assert d["half_optimum"]["traverse_time_s"] >= d["optimum"]["traverse_time_s"]
+    # docs/sweep.md, "A G-code part within 10 µm"
+    assert (d["coarse_optimum"]["traverse_time_s"], d["optimum"]["traverse_time_s"],
+            d["half_optimum"]["traverse_time_s"]) == pytest.approx((9.2885, 9.2875, 9.406))
+    assert (d["optimum"]["max_path_error_um"], d["half_optimum"]["max_path_error_um"]) == pytest.approx(
+        (9.946, 4.931), abs=0.0005)
+    assert 100 * (res.time_growth_ratio() - 1) == pytest.approx(1.3, abs=0.05)
+    assert (d["runs"], d["half_runs"]) == (256, 256)
 
 
 @pytest.mark.parametrize("tune, params, where", [
