@@ -644,6 +644,7 @@ def parse(data, where="scenario", base="."):
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
     doc.raw("sweep", None)      # axislab sweep's table (docs/sweep.md): read there, not run here
+    doc.raw("tune", None)       # axislab tune's table (docs/sweep.md, Tuning): read there
     doc.done()
     return ContourScenario(title, machine, paths, controllers, tolerances, program_axes, program_delta)
 
