@@ -132,7 +132,28 @@ def test_time_budget_respected_when_binding(tmp_path):
     assert free.point(free.best)["traverse_time_s"] > 0.3
     opt = held.point(held.best)
     assert opt["traverse_time_s"] <= 0.3 and opt["max_path_error_blu"] <= 250.0
+    assert opt["rms_path_error_blu"] > free.point(free.best)["rms_path_error_blu"]
     assert len(held.runs) <= 192 and len(held.half_runs) <= 192
+
+
+def test_peak_current_budget_no_run_meets_it(tmp_path, capsys):
+    # The 500 RPM corner saturates the 10 A amplifier (Table 4.2's Imax) at every setting of the range:
+    # with a 9.5 A budget no run meets it, a row says so and the command exits 3.
+    sw = read(CORNER)
+    r, ok = _grid(sw, "velocity spline", np.linspace(0, 80, 9), np.linspace(0.25, 1.5, 6))
+    assert np.min(r["peak_current"][ok]) > 9.5
+    f = _write(tmp_path, 'tolerance = "250 BLU"\npeak_current = "9.5 A"\ncontrollers = ["velocity spline"]\n'
+               'coarse = 16\nbudget = 64\n')
+    res = tune_report(f).results[0]
+    assert res.status == "no_feasible_point" and res.best is None
+    assert all(p > 9.5 for p in res.record.figs["peak_current"])
+    assert main(["tune", f, "--quiet"]) == 3
+    assert "none meets it" in capsys.readouterr().out
+
+
+def test_contour_runs_a_tune_scenario_at_its_own_settings(capsys):
+    assert main(["contour", str(CORNER)]) == 0
+    assert "velocity spline" in capsys.readouterr().out
 
 
 def test_same_seed_same_result(tmp_path):

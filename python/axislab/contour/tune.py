@@ -283,7 +283,13 @@ class TuneResult(Result):
             name = leaf if leaves.count(leaf) == 1 else p.key
             cols.append((f"{name} [{p.unit}]" if p.unit else name, p.column, general(4)))
         cols += [("time [s]", "traverse_time_s", general(4)), (f"max err [{u}]", "err", general(4)),
-                 ("peak [A]", "peak_current_a", general(4)), ("status", "status", str)]
+                 ("peak [A]", "peak_current_a", general(4))]
+        if s.objective not in ("traverse_time", "peak_current"):
+            from axislab.contour.sweep_spec import OBJECTIVES
+
+            col = s.objective + OBJECTIVES[s.objective]
+            cols.append((col, col, general(4)))
+        cols.append(("status", "status", str))
         head = f"{self.path.name}, {self.controller}: minimise {s.objective}"
         if s.peak_current is not None:
             head += f", peak current <= {s.peak_current:g} A"
