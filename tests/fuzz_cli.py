@@ -40,6 +40,7 @@ TARGETS = {
     "ubc-gcode.toml": [["contour", "{}"]],
     "compare-thesis.toml": [["compare", "{}"]],
     "sweep-corner.toml": [["sweep", "{}", "--quiet"]],
+    "tune-corner.toml": [["tune", "{}", "--quiet"]],
     "bender-design.toml": [["design", "loop", "{}"], ["design", "discretize", "{}"], ["design", "card", "{}"]],
     "bender-tach-response.csv": [["design", "identify", "{}", "--real-poles", "1", "--complex-poles", "1",
                                   "--complex-zeros", "1"]],

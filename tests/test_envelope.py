@@ -29,6 +29,8 @@ COMMANDS = [
     (["bend", "bend-45.toml"], None),
     (["magnet", "clamp-magnet.toml"], None),
     (["locate", "locate-casing.toml"], None),
+    (["sweep", "sweep-corner.toml", "--quiet"], 0),
+    (["tune", "tune-gcode.toml", "--quiet"], None),
     (["examples"], 0),
 ]
 
