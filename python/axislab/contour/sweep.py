@@ -12,6 +12,7 @@ From Python::
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -346,7 +347,62 @@ def _load_done(done, sw, pairs, values, n):
     return finished, got
 
 
-def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None, checkpoint=None):
+def _pairs(sw):
+    """The (path, controller) runs of every point, in the scenario's order."""
+    spec = sw.spec
+    return [(p, c) for p, c in sw.scenario.runs() if spec.controllers is None or c.name in spec.controllers]
+
+
+class ChunkJob:
+    """What a chunk needs besides its points: the sweep scenario, the core's threads and whether the
+    master-path error is asked for. Picklable (a cluster ships it to each worker once)."""
+
+    def __init__(self, sw, threads, master):
+        self.sw, self.threads, self.master = sw, threads, master
+        self._pairs = None
+
+    def __getstate__(self):
+        return {"sw": self.sw, "threads": self.threads, "master": self.master}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state, _pairs=None)
+
+    @property
+    def pairs(self):
+        if self._pairs is None:
+            self._pairs = _pairs(self.sw)
+        return self._pairs
+
+    def run_pair(self, k, cols):
+        """The ``k``-th pair's batch on the points ``cols``: the figures the sweep keeps."""
+        from axislab.contour.batch import run_batch
+
+        p, c = self.pairs[k]
+        sc = self.sw.scenario
+        r = run_batch(sc.machine, p, c, cols, threads=self.threads, tolerance=sc.tolerance(p),
+                      master_error=self.master)
+        return {"status": r["status"], "invalid": r["invalid"], **{o: r[o] for o in self.sw.spec.objectives}}
+
+    def __call__(self, cols):
+        """Every pair's batch on the points ``cols``."""
+        return [self.run_pair(k, cols) for k in range(len(self.pairs))]
+
+
+class LocalChunks:
+    """The chunks in this process, one after another (each batch on ``threads`` cores)."""
+
+    def run(self, job, chunks, step):
+        """Yield ``(idx, [figures per pair])`` for each ``(idx, cols)`` of ``chunks``, calling
+        ``step(runs)`` after each batch."""
+        for idx, cols in chunks:
+            out = []
+            for k in range(len(job.pairs)):
+                out.append(job.run_pair(k, cols))
+                step(len(idx))
+            yield idx, out
+
+
+def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None, checkpoint=None, executor=None):
     """Run a contour scenario's ``[sweep]``: every point under every listed controller on every path
     (Seethaler 1993, chapter 3's state-line settings; Table 4.1's presets beside the front).
 
@@ -366,6 +422,9 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     checkpoint : callable, optional
         ``checkpoint(snapshot)`` after each whole chunk; ``snapshot()`` is the report of the rows so far
         (the points still to run as ``not_run``, no presets), for a caller that saves it now and then.
+    executor : optional
+        Where the chunks run: :class:`LocalChunks` (the default: here, one after another) or
+        :class:`axislab.contour.sweep_dask.DaskChunks` (on a Dask cluster); the figures are the same.
 
     Returns
     -------
@@ -381,12 +440,11 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     >>> res.n_points, res.controllers
     (108, ['velocity spline', 'velocity feedforward'])
     """
-    from axislab.contour.batch import run_batch
     from axislab.contour.sampling import points
 
     sw = scenario if isinstance(scenario, SweepScenario) else read(scenario)
     sc, spec = sw.scenario, sw.spec
-    pairs = [(p, c) for p, c in sc.runs() if spec.controllers is None or c.name in spec.controllers]
+    pairs = _pairs(sw)
     columns = points([p.spec for p in spec.parameters], spec.method, samples=spec.samples, seed=spec.seed)
     values = {p.key: col for p, col in zip(spec.parameters, columns)}
     n = len(columns[0])
@@ -409,27 +467,30 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     size = chunk or spec.chunk
     total, ran = len(todo) * len(pairs), 0
     interrupted = 0
+
+    def step(runs):
+        nonlocal ran
+        ran += runs
+        if progress:
+            progress(ran, total)
+
+    job = ChunkJob(sw, threads, master)
+    chunks = ((idx, {name: values[prm.key][idx] for prm in spec.parameters for name in prm.names})
+              for idx in (todo[a:a + size] for a in range(0, len(todo), size)))
     try:
-        for start in range(0, len(todo), size):
-            idx = todo[start:start + size]
-            cols = {name: values[prm.key][idx] for prm in spec.parameters for name in prm.names}
-            out = []
-            for p, c in pairs:
-                out.append(run_batch(sc.machine, p, c, cols, threads=threads, tolerance=sc.tolerance(p),
-                                     master_error=master))
-                ran += len(idx)
-                if progress:
-                    progress(ran, total)
-            # A chunk is kept whole (every pair), so that a resumed sweep skips whole points.
-            for (p, c), r in zip(pairs, out):
-                key = (p.name, c.name)
-                status[key][idx] = r["status"]
-                for j, m in r["invalid"].items():
-                    message[key][idx[j]] = m
-                for o in spec.objectives:
-                    figs[key][o][idx] = _objective(r, o)
-            if checkpoint:
-                checkpoint(lambda: _report(sw, pairs, values, figs, status, message, 0, presets=False))
+        # A chunk is kept whole (every pair), so that a resumed sweep skips whole points; chunks may
+        # come back in any order (a cluster's), each is stored at its own points.
+        with contextlib.closing((executor or LocalChunks()).run(job, chunks, step)) as finished_chunks:
+            for idx, out in finished_chunks:
+                for (p, c), r in zip(pairs, out):
+                    key = (p.name, c.name)
+                    status[key][idx] = r["status"]
+                    for j, m in r["invalid"].items():
+                        message[key][idx[j]] = m
+                    for o in spec.objectives:
+                        figs[key][o][idx] = _objective(r, o)
+                if checkpoint:
+                    checkpoint(lambda: _report(sw, pairs, values, figs, status, message, 0, presets=False))
     except KeyboardInterrupt:
         interrupted = 130                  # 128 + SIGINT, as a shell reports it
     except SystemExit as e:                # the CLI turns SIGTERM into SystemExit(128 + 15)
