@@ -109,18 +109,35 @@ def run(args):
             raise InputError(option, value, "a whole number >= 1")
     if not args.checkpoint >= 0:
         raise InputError("--checkpoint", args.checkpoint, "a number of seconds >= 0")
+    if args.workers is not None:
+        if args.dask != "local":
+            raise InputError("--workers", args.workers, "--dask local as well (the worker processes it starts)")
+        if args.workers < 1:
+            raise InputError("--workers", args.workers, "a whole number >= 1")
+    if args.dask is not None:
+        from axislab.contour.sweep_dask import need_distributed
+
+        need_distributed("--dask")
     sw = read(args.scenario)
     done = None
     if args.resume:
         done = (sweep_files.read_rows(args.csv_file, "csv") if args.csv_file else None)
         if done is None and args.parquet_file:
             done = sweep_files.read_rows(args.parquet_file, "parquet")
+    executor = None
+    if args.dask is not None:                  # docs/sweep.md "On a cluster"
+        from axislab.contour.sweep_dask import DaskChunks
+
+        executor = DaskChunks.connect(args.dask, workers=args.workers)
     bar = _Bar(args.quiet)
     try:
         report = sweep_report(sw, chunk=args.chunk, threads=args.threads, progress=bar, done=done,
-                              checkpoint=_Checkpoint(args) if (args.csv_file or args.parquet_file) else None)
+                              checkpoint=_Checkpoint(args) if (args.csv_file or args.parquet_file) else None,
+                              executor=executor)
     finally:
         bar.close()
+        if executor is not None:
+            executor.close()
     rows = report.rows() if (args.csv_file or args.parquet_file) else None
     if rows is not None:
         _write(args, rows)
@@ -147,6 +164,10 @@ def add_parser(sub, common):
     p.add_argument("--threads", type=int, metavar="N", help="core threads (default: every core)")
     p.add_argument("--checkpoint", type=float, default=60.0, metavar="S",
                    help="with --csv/--parquet: write the finished chunks every S seconds (default 60; 0: every chunk)")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run the chunks on a Dask cluster: 'local' (a LocalCluster of processes on this machine) "
+                        "or a running scheduler's tcp://HOST:PORT (needs pip install \"axislab[dask]\")")
+    p.add_argument("--workers", type=int, metavar="N", help="with --dask local: worker processes (default: one per core)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     common(p)
     p.set_defaults(func=run)
