@@ -24,7 +24,7 @@ from axislab.exceptions import InputError
 #: Seconds to wait for a scheduler to answer and for its first worker.
 CONNECT_TIMEOUT = 20.0
 
-_ADDRESS = re.compile(r"^(tcp|tls)://[^\s/:]+:\d{1,5}$")
+_ADDRESS = re.compile(r"^tcp://[^\s/:]+:\d{1,5}$")
 
 
 def need_distributed(option="--dask"):
