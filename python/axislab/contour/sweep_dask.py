@@ -16,8 +16,10 @@ From Python::
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
+import signal
 
 from axislab.exceptions import InputError
 
@@ -43,6 +45,19 @@ def cores():
         return len(os.sched_getaffinity(0))
     except AttributeError:                       # not Linux
         return os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def _sigint_ignored():
+    try:
+        old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:                            # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 def _version():
@@ -84,8 +99,11 @@ class DaskChunks:
 
         if address == "local":
             n = workers or cores()
-            cluster = LocalCluster(n_workers=n, threads_per_worker=max(1, cores() // n), processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+            # The worker processes inherit SIGINT ignored: a terminal's Ctrl-C (sent to the whole process
+            # group) is this process's to handle, which cancels the tasks and closes the cluster.
+            with _sigint_ignored():
+                cluster = LocalCluster(n_workers=n, threads_per_worker=max(1, cores() // n), processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
             client = Client(cluster)
             ex = cls(client, window, (client, cluster))
         else:
