@@ -164,3 +164,41 @@ def test_dask_not_installed_exits_2_naming_the_option_and_the_install(tmp_path, 
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--dask" in err[0] and 'pip install "axislab[dask]"' in err[0]
     assert not out.exists()
+
+
+def test_a_terminals_ctrl_c_on_dask_local_exits_130_with_the_finished_chunks_written(tmp_path):
+    """SIGINT to the whole process group (what a terminal's Ctrl-C sends, the workers included) once
+    the first checkpoint is written: exit 130, one line on stderr (no worker's traceback), the rows
+    written with the rest not_run."""
+    pytest.importorskip("distributed")
+    import os
+    import signal
+    import subprocess
+    import time
+
+    big = tmp_path / "big.toml"          # 400 x 100 x 2 = 80000 points: minutes, far from done at the signal
+    big.write_text(pathlib.Path(EXAMPLE).read_text().replace("steps = 9 }", "steps = 400 }")
+                   .replace("steps = 6 }", "steps = 100 }"))
+    rows = tmp_path / "rows.csv"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    p = subprocess.Popen([sys.executable, "-m", "axislab", "sweep", str(big), "--csv", str(rows), "--chunk", "256",
+                          "--checkpoint", "0", "--dask", "local", "--workers", "2"], env=env, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not rows.exists() and p.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert rows.exists(), "no checkpoint written"
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 130, err
+    assert err.strip().splitlines() == ["axislab: interrupted: the finished points are kept and written; "
+                                        "rerun with --resume to run the rest"]
+    assert "did not run" in out
+    back = read_rows(rows, "csv")
+    status = np.asarray(back["status"]).astype(str)
+    assert len(status) == 160000 and 0 < np.sum(status == "not_run") < 160000
