@@ -80,7 +80,7 @@ def main():
     print(f"  local backend ({cores()} threads per batch): {t_local:.2f} s ({1e6 * t_local / args.points:.1f} us/point)")
 
     t0 = time.perf_counter()
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     client = Client(cluster)
     client.wait_for_workers(args.workers)

@@ -31,7 +31,7 @@ def cluster():
 
     from axislab.contour.sweep_dask import DaskChunks
 
-    c = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    c = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                  silence_logs=logging.ERROR)
     client = distributed.Client(c)
     yield c, DaskChunks(client)
@@ -202,3 +202,27 @@ def test_a_terminals_ctrl_c_on_dask_local_exits_130_with_the_finished_chunks_wri
     back = read_rows(rows, "csv")
     status = np.asarray(back["status"]).astype(str)
     assert len(status) == 160000 and 0 < np.sum(status == "not_run") < 160000
+
+
+def test_a_scheduler_without_workers_or_with_another_axislab_exits_2(cluster, tmp_path, capsys, monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    import logging
+
+    from axislab.contour import sweep_dask
+
+    monkeypatch.setattr(sweep_dask, "CONNECT_TIMEOUT", 1.0)
+    out = tmp_path / "rows.csv"
+    with distributed.LocalCluster(n_workers=0, processes=False, protocol="tcp", dashboard_address=":0",
+                                  silence_logs=logging.ERROR) as empty:
+        assert main(["sweep", EXAMPLE, "--csv", str(out), "--dask", empty.scheduler_address]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "expected a scheduler with workers that have axislab" in err[0], err
+    # The workers' axislab (the real one, imported there) differs from this process's (patched here).
+    import axislab
+
+    monkeypatch.setattr(axislab, "__version__", "0.0.0-other")
+    c, _ = cluster
+    assert main(["sweep", EXAMPLE, "--csv", str(out), "--dask", c.scheduler_address]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "expected workers with axislab 0.0.0-other, as here (worker tcp://" in err[0], err
+    assert not out.exists()

@@ -103,7 +103,7 @@ class DaskChunks:
             # group) is this process's to handle, which cancels the tasks and closes the cluster.
             with _sigint_ignored():
                 cluster = LocalCluster(n_workers=n, threads_per_worker=max(1, cores() // n), processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
+                                       dashboard_address=":0", silence_logs=logging.ERROR)
             client = Client(cluster)
             ex = cls(client, window, (client, cluster))
         else:
