@@ -148,7 +148,7 @@ class DaskChunks:
 
     def threads(self):
         """Worker threads of the cluster (each runs one chunk at a time)."""
-        return sum(w["nthreads"] for w in self.client.scheduler_info()["workers"].values()) or 1
+        return sum(self.client.nthreads().values()) or 1
 
     def run(self, job, chunks, step):
         """Yield ``(idx, [figures per pair])`` for each ``(idx, cols)`` of ``chunks`` as the tasks
@@ -160,27 +160,28 @@ class DaskChunks:
         if job.threads is None:                   # the cluster's threads run the chunks: one core each
             job = type(job)(job.sw, 1, job.master)
         shipped = client.scatter(job, broadcast=True, hash=False)
-        window = self.window or 4 * self.threads()
         pending, done = {}, as_completed()
         todo = iter(chunks)
 
-        def submit():
+        def top_up():
+            # The window follows the cluster's size (an adaptive or jobqueue cluster grows as it goes).
+            window = self.window or 4 * self.threads()
             for idx, cols in todo:
                 f = client.submit(_run, shipped, cols, pure=False)
                 pending[f] = idx
                 done.add(f)
-                return
+                if len(pending) >= window:
+                    return
 
         try:
-            for _ in range(window):
-                submit()
+            top_up()
             for f in done:
                 out = f.result()
                 idx = pending.pop(f)
                 f.release()
                 step(len(idx) * len(out))
                 yield idx, out
-                submit()
+                top_up()
         finally:
             if pending:
                 client.cancel(list(pending))
