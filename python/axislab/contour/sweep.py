@@ -443,7 +443,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     from axislab.contour.sampling import points
 
     sw = scenario if isinstance(scenario, SweepScenario) else read(scenario)
-    sc, spec = sw.scenario, sw.spec
+    spec = sw.spec
     pairs = _pairs(sw)
     columns = points([p.spec for p in spec.parameters], spec.method, samples=spec.samples, seed=spec.seed)
     values = {p.key: col for p, col in zip(spec.parameters, columns)}

@@ -89,9 +89,30 @@ class DaskChunks:
 
     @classmethod
     def connect(cls, address, workers=None, window=None):
-        """``address`` ``"local"``: a LocalCluster of ``workers`` processes (default one per core) with
-        the cores shared out as threads; or a running scheduler's ``tcp://HOST:PORT``. Bad input, no
-        scheduler, no worker or a worker without this axislab: :class:`InputError` naming ``--dask``."""
+        """Connect to a cluster for a sweep (what ``axislab sweep --dask`` does).
+
+        Parameters
+        ----------
+        address : str
+            ``"local"``: a LocalCluster of ``workers`` processes on this machine, the cores shared out
+            among them as threads; or a running scheduler's ``tcp://HOST:PORT``.
+        workers : int, optional
+            With ``"local"``: worker processes (default one per core).
+        window : int, optional
+            As :class:`DaskChunks`.
+
+        Returns
+        -------
+        DaskChunks
+            Owning the client (and the LocalCluster): close it, or use it in a ``with`` block.
+
+        Raises
+        ------
+        InputError
+            Naming ``--dask`` (or ``--workers``): dask.distributed not installed, a malformed address,
+            no scheduler or no worker answering within :data:`CONNECT_TIMEOUT`, or workers whose
+            axislab is not this version (their figures could differ).
+        """
         need_distributed()
         import logging
 
@@ -123,7 +144,7 @@ class DaskChunks:
         except Exception as e:                    # no worker, or one that cannot import axislab
             ex.close()
             raise InputError("--dask", address, f"a scheduler with workers that have axislab {_version()} "
-                             f"installed ({type(e).__name__}: {e})") from None
+                             f"installed ({type(e).__name__}: {(str(e).splitlines() or [''])[0]})") from None
         bad = {w: v for w, v in versions.items() if v != _version()}
         if bad:
             ex.close()
