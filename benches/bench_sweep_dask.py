@@ -8,7 +8,8 @@ Printed:
 
   * the local backend's wall time (every core in each batch) and the Dask backend's (``--workers``
     processes of one thread, each chunk's batch on one core), without and with the cluster's start, and
-    their ratio;
+    their ratio, and the CPU time this process (the client and the LocalCluster's scheduler) took
+    meanwhile, on the same cores as the workers;
   * the cost of one chunk on one core (the best of three);
   * the scheduler's overhead per task: the wall time per task of ``--tasks`` empty tasks on the same
     cluster (the scheduler's throughput, which bounds how many workers it can keep busy);
@@ -87,12 +88,14 @@ def main():
     t_start = time.perf_counter() - t0
     try:
         ex = DaskChunks(client)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         on_dask = sweep_mod.sweep_report(sw, executor=ex)
-        t_dask = time.perf_counter() - t0
+        t_dask, c_here = time.perf_counter() - t0, time.process_time() - c0
         ratio = t_dask / t_local
         print(f"  Dask backend ({args.workers} workers x 1 thread): {t_dask:.2f} s, {t_dask + t_start:.2f} s "
               f"with the cluster's start ({t_start:.2f} s)")
+        print(f"  CPU of this process (client and the LocalCluster's scheduler) during the Dask sweep: {c_here:.2f} s "
+              f"({100 * c_here / (2 * t_dask):.0f} % of two cores' wall time)")
         print(f"  ratio Dask / local: {ratio:.3f} ({(t_dask + t_start) / t_local:.3f} with the start); aim <= "
               f"{AIM_RATIO}: {'met' if ratio <= AIM_RATIO else 'NOT met'}; load average {os.getloadavg()[0]:.2f}")
         lr, dr = local.rows(), on_dask.rows()
