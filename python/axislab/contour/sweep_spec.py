@@ -199,6 +199,27 @@ def _spec(key, raw, unit, kind, method):
     return ("range", lo, hi, steps, step)
 
 
+def parse_controllers(t, scenario, table):
+    """The ``controllers`` key of a ``[sweep]`` or ``[tune]`` table: the names of the scenario's controllers
+    to run (``None``: all), none of them cross-coupled (the batch runs lead-lag filters and PID laws)."""
+    controllers = None
+    if t.has("controllers"):
+        controllers = t.raw("controllers")
+        names = [c.name for c in scenario.controllers]
+        if not isinstance(controllers, list) or not controllers:
+            raise ScenarioError(f"{table}.controllers", controllers,
+                                "a non-empty list of controller names: " + ", ".join(names))
+        for i, c in enumerate(controllers):
+            if c not in names:
+                raise ScenarioError(f"{table}.controllers[{i}]", c, "one of the scenario's controllers: " + ", ".join(names))
+        controllers = tuple(dict.fromkeys(controllers))
+    for c in scenario.controllers:
+        if (controllers is None or c.name in controllers) and c.cross_coupling is not None:
+            raise ScenarioError(f"{table}.controllers", c.name, "controllers without cross-coupled control (the batch "
+                                f"runs lead-lag filters and PID laws); list the others in {table}.controllers")
+    return controllers
+
+
 def parse_sweep(raw, data, scenario):
     """The :class:`SweepSpec` of the ``[sweep]`` table ``raw`` of the scenario (the file's dict ``data``,
     and ``scenario`` as parsed); every error names its key, the value and what was expected."""
@@ -240,20 +261,7 @@ def parse_sweep(raw, data, scenario):
             raise ScenarioError(f"sweep.pareto[{i}]", o, "one of " + ", ".join(OBJECTIVES))
     # The front's objectives are always recorded.
     objectives = tuple(dict.fromkeys([*pareto, *objectives]))
-    controllers = None
-    if t.has("controllers"):
-        controllers = t.raw("controllers")
-        names = [c.name for c in scenario.controllers]
-        if not isinstance(controllers, list) or not controllers:
-            raise ScenarioError("sweep.controllers", controllers, "a non-empty list of controller names: " + ", ".join(names))
-        for i, c in enumerate(controllers):
-            if c not in names:
-                raise ScenarioError(f"sweep.controllers[{i}]", c, "one of the scenario's controllers: " + ", ".join(names))
-        controllers = tuple(dict.fromkeys(controllers))
-    for c in scenario.controllers:
-        if (controllers is None or c.name in controllers) and c.cross_coupling is not None:
-            raise ScenarioError("sweep.controllers", c.name, "controllers without cross-coupled control (the batch "
-                                "runs lead-lag filters and PID laws); list the others in sweep.controllers")
+    controllers = parse_controllers(t, scenario, "sweep")
     keys = [p.key for p in params]
     heatmap = t.raw("heatmap", keys[:2] if len(keys) >= 2 else [])
     if not isinstance(heatmap, list) or (heatmap and (len(heatmap) != 2 or len(set(heatmap)) != 2)):

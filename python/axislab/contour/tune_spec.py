@@ -116,20 +116,7 @@ def parse_tune(raw, data, scenario):
                 raise ScenarioError(f"tune.parameters.{key!r}", key, f"a key other than {taken[n]!r} (both set {n})")
             taken[n] = key
         params.append(sweep_spec.Parameter(key, names, punit, kind, spec))
-    controllers = None
-    names = [c.name for c in scenario.controllers]
-    if t.has("controllers"):
-        controllers = t.raw("controllers")
-        if not isinstance(controllers, list) or not controllers:
-            raise ScenarioError("tune.controllers", controllers, "a non-empty list of controller names: " + ", ".join(names))
-        for i, c in enumerate(controllers):
-            if c not in names:
-                raise ScenarioError(f"tune.controllers[{i}]", c, "one of the scenario's controllers: " + ", ".join(names))
-        controllers = tuple(dict.fromkeys(controllers))
-    for c in scenario.controllers:
-        if (controllers is None or c.name in controllers) and c.cross_coupling is not None:
-            raise ScenarioError("tune.controllers", c.name, "controllers without cross-coupled control (the batch "
-                                "runs lead-lag filters and PID laws); list the others in tune.controllers")
+    controllers = sweep_spec.parse_controllers(t, scenario, "tune")
     t.done()
     return TuneSpec(tuple(params), tolerance, unit, factor, peak, max_time, objective, seed, coarse, budget,
                     controllers)
