@@ -20,10 +20,59 @@ pub const LEAF: usize = 8;
 const WINDOW: usize = 1;
 
 /// Squared distance from `p` to the segment `a`–`b` (to `a` if the segment has no length). This one
-/// formula is used by every search, so that they agree exactly.
+/// formula is used by every search, so that they agree exactly: the segment's direction `b − a` and the
+/// reciprocal of its squared length are computed by [`segment_terms`] (the tree computes them once per
+/// segment, the exhaustive search per pair: the same bits) and the distance by [`terms_distance2`].
 #[inline(always)]
 pub fn segment_distance2(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
-    distance2::<0>(p, a, b)
+    let n = p.len();
+    let mut terms = [0.0f64; MAX_TERMS + 1];
+    if n <= MAX_TERMS {
+        let inv = segment_terms(a, b, &mut terms[..n]);
+        terms_distance2::<0>(p, a, &terms[..n], inv)
+    } else {
+        let mut s = vec![0.0; n];
+        let inv = segment_terms(a, b, &mut s);
+        terms_distance2::<0>(p, a, &s, inv)
+    }
+}
+
+/// Coordinates of a segment whose terms [`segment_distance2`] keeps on the stack.
+const MAX_TERMS: usize = 8;
+
+/// The direction `b − a` of a segment into `s`, and the reciprocal of its squared length (0 for a segment
+/// of no length, or one so short that the reciprocal overflows: the distance is then to `a`, within the
+/// segment's length, below 1e-154).
+#[inline(always)]
+pub fn segment_terms(a: &[f64], b: &[f64], s: &mut [f64]) -> f64 {
+    let mut ss = 0.0;
+    for k in 0..s.len() {
+        s[k] = b[k] - a[k];
+        ss += s[k] * s[k];
+    }
+    let inv = 1.0 / ss;
+    if ss > 0.0 && inv.is_finite() {
+        inv
+    } else {
+        0.0
+    }
+}
+
+/// The larger of two finite numbers: one `maxsd`, where `f64::max` also orders NaNs (every coordinate a
+/// search sees has been checked finite, so the answers agree).
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `x` if positive, else 0 (see [`fmax`]).
+#[inline(always)]
+fn pos(x: f64) -> f64 {
+    fmax(x, 0.0)
 }
 
 /// The length of a row: `N`, known at compile time for the common dimensions, or `n` when `N` is 0.
@@ -36,25 +85,50 @@ fn dim<const N: usize>(n: usize) -> usize {
     }
 }
 
-/// [`segment_distance2`] with the row length `N` fixed (0: the slices' length); the operations and their
+/// Squared distance from `p` to the segment from `a` along `s` (`inv` the reciprocal of `|s|²`, from
+/// [`segment_terms`]), with the row length `N` fixed (0: the slices' length); the operations and their
 /// order do not depend on `N`, so neither does the result.
 #[inline(always)]
-fn distance2<const N: usize>(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
+fn terms_distance2<const N: usize>(p: &[f64], a: &[f64], s: &[f64], inv: f64) -> f64 {
     let n = dim::<N>(p.len());
-    let (p, a, b) = (&p[..n], &a[..n], &b[..n]);
-    let (mut ds, mut ss) = (0.0, 0.0);
+    let (p, a, s) = (&p[..n], &a[..n], &s[..n]);
+    let mut ds = 0.0;
     for k in 0..n {
-        let s = b[k] - a[k];
-        ds += (p[k] - a[k]) * s;
-        ss += s * s;
+        ds += (p[k] - a[k]) * s[k];
     }
-    let t = if ss > 0.0 { (ds / ss).clamp(0.0, 1.0) } else { 0.0 };
+    let t = ds * inv;
+    // `clamp(0, 1)` for the finite `t` the terms give (the same values; no NaN ordering on the way).
+    let t = if t < 0.0 {
+        0.0
+    } else if t > 1.0 {
+        1.0
+    } else {
+        t
+    };
     let mut d2 = 0.0;
     for k in 0..n {
-        let d = p[k] - (a[k] + t * (b[k] - a[k]));
+        let d = p[k] - (a[k] + t * s[k]);
         d2 += d * d;
     }
     d2
+}
+
+/// `(a, q)`: the coordinate of `p` along the unit vector `u` from `o`, and its distance from that line
+/// (the perpendicular part formed explicitly, not as a difference of squares, so that it keeps its
+/// precision near the line).
+#[inline(always)]
+fn along_across(p: &[f64], o: &[f64], u: &[f64]) -> (f64, f64) {
+    let n = u.len();
+    let mut a = 0.0;
+    for k in 0..n {
+        a += (p[k] - o[k]) * u[k];
+    }
+    let mut q2 = 0.0;
+    for k in 0..n {
+        let w = (p[k] - o[k]) - a * u[k];
+        q2 += w * w;
+    }
+    (a, q2.sqrt())
 }
 
 /// One entry of a search's stack: a node's box distance², its level and its index in the level.
@@ -65,7 +139,6 @@ pub type Pending = (f64, u32, usize);
 pub struct SegmentTree<'a> {
     path: &'a [f64],
     n: usize,
-    vertices: usize,
     segments: usize,
     /// Per node, `n` lower then `n` upper bounds; level 0 (the leaves) first.
     boxes: Vec<f64>,
@@ -73,6 +146,15 @@ pub struct SegmentTree<'a> {
     level_start: Vec<usize>,
     /// Absolute rounding margin [path units] added to the best distance before a node is skipped.
     slack: f64,
+    /// Per segment, its direction `b − a` (`n` values) and the reciprocal of its squared length
+    /// ([`segment_terms`]).
+    terms: Vec<f64>,
+    /// Per leaf, a box along its chord ([`SegmentTree::strip_distance2`]): the origin (`n` values), the
+    /// chord's unit direction `u` (`n`), the range of the vertices' coordinates along `u` and the largest
+    /// distance of a vertex from the chord's line (3 values).
+    strips: Vec<f64>,
+    /// Per segment, the range of its two vertices' coordinates along its leaf's `u`.
+    spans: Vec<f64>,
 }
 
 impl<'a> SegmentTree<'a> {
@@ -120,18 +202,47 @@ impl<'a> SegmentTree<'a> {
             }
         }
         let slack = 64.0 * n as f64 * f64::EPSILON * scale;
-        Self { path, n, vertices, segments, boxes, level_start, slack }
+        let mut terms = vec![0.0; segments * (n + 1)];
+        for (sg, t) in terms.chunks_exact_mut(n + 1).enumerate() {
+            t[n] = segment_terms(vertex(sg), vertex(sg + 1), &mut t[..n]);
+        }
+        let mut strips = vec![0.0; leaves * (2 * n + 3)];
+        for (leaf, st) in strips.chunks_exact_mut(2 * n + 3).enumerate() {
+            let (v0, v1) = (leaf * LEAF, ((leaf + 1) * LEAF).min(segments));
+            let (o, rest) = st.split_at_mut(n);
+            let (u, range) = rest.split_at_mut(n);
+            o.copy_from_slice(vertex(v0));
+            let mut len2 = 0.0;
+            for k in 0..n {
+                u[k] = vertex(v1)[k] - o[k];
+                len2 += u[k] * u[k];
+            }
+            let len = len2.sqrt();
+            for x in u.iter_mut() {
+                *x = if len > 0.0 && len.is_finite() { *x / len } else { 0.0 };
+            }
+            let (mut lo, mut hi, mut r) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+            for v in v0..=v1 {
+                let (a, q) = along_across(vertex(v), o, u);
+                lo = lo.min(a);
+                hi = hi.max(a);
+                r = r.max(q);
+            }
+            range.copy_from_slice(&[lo, hi, r]);
+        }
+        let mut spans = vec![0.0; 2 * segments];
+        for (sg, sp) in spans.chunks_exact_mut(2).enumerate() {
+            let st = &strips[(sg / LEAF) * (2 * n + 3)..(sg / LEAF + 1) * (2 * n + 3)];
+            let (a0, _) = along_across(vertex(sg), &st[..n], &st[n..2 * n]);
+            let (a1, _) = along_across(vertex(sg + 1), &st[..n], &st[n..2 * n]);
+            sp.copy_from_slice(&[a0.min(a1), a0.max(a1)]);
+        }
+        Self { path, n, segments, boxes, level_start, slack, terms, strips, spans }
     }
 
     /// Number of segments (a single-point path has one, of no length).
     pub fn segments(&self) -> usize {
         self.segments
-    }
-
-    #[inline(always)]
-    fn vertex(&self, i: usize) -> &[f64] {
-        let i = i.min(self.vertices - 1);
-        &self.path[i * self.n..i * self.n + self.n]
     }
 
     #[inline(always)]
@@ -141,10 +252,48 @@ impl<'a> SegmentTree<'a> {
         let (lo, hi, p) = (&b[..n], &b[n..2 * n], &p[..n]);
         let mut lb = 0.0;
         for k in 0..n {
-            let d = (lo[k] - p[k]).max(p[k] - hi[k]).max(0.0);
+            let d = pos(fmax(lo[k] - p[k], p[k] - hi[k]));
             lb += d * d;
         }
         lb
+    }
+
+    /// [`SegmentTree::scan`] of the segments of `leaf` that may be nearer than `bound` (the skip distance
+    /// of `best`, updated with it), judged from the box along the leaf's chord: every point of a segment
+    /// lies (as a convex combination of its vertices) within its vertices' range `[lo, hi]` along `u` and
+    /// within the leaf's `r` of the chord's line, so its distance from `p` is at least
+    /// `√(gap² + (q − r)²)`, `gap` the distance of `p`'s coordinate along `u` from the range and `q` its
+    /// distance from the line. Of a leaf of nearly collinear segments (a straight stretch of a sampled
+    /// reference, at any angle, where a box along the axes of a diagonal stretch is as wide as it is long)
+    /// only the segment under `p`'s foot on the line and its neighbours are measured. Rounding in `a` and
+    /// `q` is a few `ε` times the coordinates, within the skip's margin ([`SegmentTree::new`]).
+    #[inline(always)]
+    fn scan_leaf<const N: usize>(&self, p: &[f64], leaf: usize, best: &mut f64, at: &mut usize, bound: &mut f64) {
+        let n = dim::<N>(self.n);
+        let st = &self.strips[leaf * (2 * n + 3)..(leaf + 1) * (2 * n + 3)];
+        let (a, q) = along_across(&p[..n], &st[..n], &st[n..2 * n]);
+        let (lo, hi, r) = (st[2 * n], st[2 * n + 1], st[2 * n + 2]);
+        let across = pos(q - r);
+        let across2 = across * across;
+        let gap = pos(fmax(lo - a, a - hi));
+        if gap * gap + across2 > *bound {
+            return;
+        }
+        let s0 = leaf * LEAF;
+        let s1 = ((leaf + 1) * LEAF).min(self.segments);
+        for (sg, span) in (s0..s1).zip(self.spans[2 * s0..2 * s1].chunks_exact(2)) {
+            let gap = pos(fmax(span[0] - a, a - span[1]));
+            if gap * gap + across2 > *bound {
+                continue;
+            }
+            let t = &self.terms[sg * (n + 1)..(sg + 1) * (n + 1)];
+            let d = terms_distance2::<N>(p, &self.path[sg * n..(sg + 1) * n], &t[..n], t[n]);
+            if d < *best {
+                *best = d;
+                *at = sg;
+                *bound = self.bound(d);
+            }
+        }
     }
 
     /// The squared distance a box must exceed to be skipped, given the best squared distance so far.
@@ -156,8 +305,11 @@ impl<'a> SegmentTree<'a> {
 
     #[inline(always)]
     fn scan<const N: usize>(&self, p: &[f64], s0: usize, s1: usize, best: &mut f64, at: &mut usize) {
+        let n = dim::<N>(self.n);
         for s in s0..s1 {
-            let d = distance2::<N>(p, self.vertex(s), self.vertex(s + 1));
+            let t = &self.terms[s * (n + 1)..(s + 1) * (n + 1)];
+            // s < segments <= vertices: the start vertex needs no clamping.
+            let d = terms_distance2::<N>(p, &self.path[s * n..(s + 1) * n], &t[..n], t[n]);
             if d < *best {
                 *best = d;
                 *at = s;
@@ -196,11 +348,7 @@ impl<'a> SegmentTree<'a> {
                 continue;
             }
             if level == 0 {
-                let before = best;
-                self.scan::<N>(p, i * LEAF, ((i + 1) * LEAF).min(self.segments), &mut best, &mut at);
-                if best < before {
-                    bound = self.bound(best);
-                }
+                self.scan_leaf::<N>(p, i, &mut best, &mut at, &mut bound);
                 continue;
             }
             let below = self.level_start[level as usize - 1];
@@ -266,10 +414,10 @@ impl<'a> SegmentTree<'a> {
             out[i] = best;
             at[i] = a;
             bound[i] = self.bound(best);
-            reach = reach.max(bound[i]);
+            reach = fmax(reach, bound[i]);
             for k in 0..n.min(MAX_BOX_DIMS) {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
+                lo[k] = -fmax(-lo[k], -p[k]);
+                hi[k] = fmax(hi[k], p[k]);
             }
         }
         // The leaves that may hold a nearer segment for some point of the batch. (Beyond MAX_BOX_DIMS
@@ -309,13 +457,9 @@ impl<'a> SegmentTree<'a> {
             }
             let (mut best, mut a) = (out[i], at[i]);
             for &leaf in leaves.iter() {
-                if self.box_distance2::<N>(leaf, p) > bound[i] {
-                    continue;
-                }
-                let before = best;
-                self.scan::<N>(p, leaf * LEAF, ((leaf + 1) * LEAF).min(self.segments), &mut best, &mut a);
-                if best < before {
-                    bound[i] = self.bound(best);
+                // The box along the axes first: it costs no square root and rejects the far leaves.
+                if self.box_distance2::<N>(leaf, p) <= bound[i] {
+                    self.scan_leaf::<N>(p, leaf, &mut best, &mut a, &mut bound[i]);
                 }
             }
             out[i] = best;
@@ -334,7 +478,7 @@ impl<'a> SegmentTree<'a> {
         let b = &self.boxes[node * 2 * n..(node + 1) * 2 * n];
         let mut lb = 0.0;
         for k in 0..n.min(MAX_BOX_DIMS) {
-            let d = (b[k] - hi[k]).max(lo[k] - b[n + k]).max(0.0);
+            let d = pos(fmax(b[k] - hi[k], lo[k] - b[n + k]));
             lb += d * d;
         }
         lb

@@ -170,9 +170,54 @@ pub struct DcServo {
     clamped: bool,
     /// State `[ω (rad/s), θ (BLU), I (A)]`.
     state: [f64; 3],
-    /// The bits of `(volts, h, ω, θ)` at which the last ideal RK2 step found Heun's rule at a fixed point
-    /// (see [`Self::step_ideal_rk2`]), if it did.
-    fixed_point: Option<[u64; 4]>,
+    /// The bits of `(volts, dt, ω, θ)` and the substeps at which the last ideal RK2 step found itself at a
+    /// fixed point (see [`Self::step_ideal_rk2`]), if it did.
+    fixed_point: Option<([u64; 4], usize)>,
+    /// The substeps of the ideal RK2 step composed into one linear map, for the `(dt, substeps)` it was
+    /// made for (see [`Composed`]); made on the first step.
+    composed: Option<Composed>,
+}
+
+/// `substeps` Heun substeps of the unsaturated ideal plant, `ω' = α (V − κ ω)`, `θ' = Ke ω`, composed
+/// into one affine map of `(ω, θ, V)`: a substep of length `h` is `ω ← p ω + r V`,
+/// `θ ← θ + q ω + s V` with `g = h α κ`, `p = 1 − g + g²/2`, `r = h α (1 − g/2)`, `q = h Ke (1 − g/2)`,
+/// `s = h² α Ke / 2` (Heun's two stages written out), and the map is that substep applied `substeps`
+/// times. It is exact arithmetic's Heun rule, so it differs from stepping the substeps one by one by
+/// rounding only, and it takes two multiply-adds on the dependency chain where the substeps take six
+/// stages with a division each.
+///
+/// It holds while no stage saturates the amplifier. For `0 ≤ g < 2` (checked when it is made) every
+/// stage's current `Ka (V − κ ω)` has the first stage's sign and at most its magnitude: the substeps move
+/// ω monotonically towards `V/κ` (`0 < p < 1`), and a predictor stage is `1 − g` of the way from
+/// there. So a step whose first current is within the limit is unsaturated throughout. A step saturated
+/// throughout has a constant acceleration `a`, where Heun's rule is exact: `ω ← ω + ΔT a`,
+/// `θ ← θ + Ke (ΔT ω + a ΔT²/2)`. A step that crosses the limit is integrated substep by substep.
+#[derive(Debug, Clone, Copy)]
+struct Composed {
+    /// `(dt, substeps)` the map is for, as bits.
+    key: (u64, usize),
+    /// `ω ← w_w ω + w_v V`, `θ ← θ + t_w ω + t_v V`; None when `g` is outside `[0, 2)`.
+    map: Option<[f64; 4]>,
+}
+
+impl Composed {
+    fn new(p: &DcServoParams, dt: f64, substeps: usize) -> Self {
+        let h = dt / substeps as f64;
+        let alpha = p.torque_constant * p.amplifier_gain / p.inertia;
+        let g = h * alpha * p.tach_gain;
+        let map = (g.is_finite() && (0.0..2.0).contains(&g)).then(|| {
+            let (sp, sr) = (1.0 - g + 0.5 * g * g, h * alpha * (1.0 - 0.5 * g));
+            let (sq, ss) = (h * p.encoder_gain * (1.0 - 0.5 * g), 0.5 * h * h * alpha * p.encoder_gain);
+            // Apply the substep `substeps` times to the map (identity to start).
+            let (mut ww, mut wv, mut tw, mut tv) = (1.0, 0.0, 0.0, 0.0);
+            for _ in 0..substeps {
+                (tw, tv) = (tw + sq * ww, tv + sq * wv + ss);
+                (ww, wv) = (sp * ww, sp * wv + sr);
+            }
+            [ww, wv, tw, tv]
+        });
+        Composed { key: (dt.to_bits(), substeps), map }
+    }
 }
 
 impl DcServo {
@@ -198,7 +243,7 @@ impl DcServo {
             Some(c) => ((c - theta0).signum(), false),
             None => (0.0, false),
         };
-        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0], fixed_point: None })
+        Ok(Self { p, disturbance, clamp, clamp_direction, clamped, state: [0.0, theta0, 0.0], fixed_point: None, composed: None })
     }
 
     /// Angular velocity ω [rad/s].
@@ -250,16 +295,17 @@ impl DcServo {
         }
     }
 
-    /// The thesis's case, written out: ideal current amplifier, no disturbance, Heun's rule on `[ω, θ]`.
-    /// The arithmetic is that of [`Self::step_general`] with the disturbance and current states removed.
+    /// The thesis's case: ideal current amplifier, no disturbance, Heun's rule on `[ω, θ]` in `substeps`
+    /// substeps. A step whose amplifier does not saturate is one affine map ([`Composed`]); one that
+    /// does is integrated substep by substep, with the arithmetic of [`Self::step_general`] without the
+    /// disturbance and current states.
     ///
     /// An axis left at rest decays towards ω = 0 through the subnormal numbers, where every operation costs
-    /// a microcode assist (about a hundred cycles), and settles on a subnormal ω that Heun's rule maps onto
-    /// itself (`ω + h ω' == ω` once `h ω'` is below half its last place), leaving θ unchanged: an idle axis
-    /// then cost ten times a moving one. The rule is a pure function of `(volts, h, ω, θ)`, so once a
-    /// step's first substep returns its input bit for bit every later substep does too, and a later step
-    /// from the same bits with the same volts and `h` returns them unchanged: both are skipped, with
-    /// bit-identical results.
+    /// a microcode assist (about a hundred cycles), and settles on a subnormal ω that the step maps onto
+    /// itself (`p ω == ω` once `(1 − p) ω` is below half its last place), leaving θ unchanged: an idle
+    /// axis would then cost many times a moving one. The step is a pure function of
+    /// `(volts, dt, substeps, ω, θ)`, so a step that returns its input bit for bit is remembered and a later
+    /// step from the same bits with the same volts, `dt` and substeps is skipped, with bit-identical results.
     /// (`fixed_point` only ever describes the step just taken, so the current kept is the one it computed.)
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
@@ -270,25 +316,49 @@ impl DcServo {
             None => {
                 // Compared word by word with the registers (building the key as an array and comparing
                 // it whole stalls on store forwarding, a fifth of an idle axis's step).
-                if let Some([v0, h0, w0, th0]) = self.fixed_point {
-                    if v0 == volts.to_bits() && h0 == h.to_bits() && w0 == w.to_bits() && th0 == th.to_bits() {
+                if let Some(([v0, d0, w0, th0], m0)) = self.fixed_point {
+                    if v0 == volts.to_bits() && d0 == dt.to_bits() && w0 == w.to_bits() && th0 == th.to_bits() && m0 == substeps {
                         return; // the state, current included, is what this step would compute
                     }
                 }
                 self.fixed_point = None;
-                // Only the first substep is compared (a step that reaches the fixed point part-way is
-                // caught by the next one's first substep), so a moving axis pays one comparison a step.
-                if substeps > 0 {
-                    let (w1, th1) = self.heun(volts, h, w, th);
-                    if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
-                        self.fixed_point = Some([volts.to_bits(), h.to_bits(), w.to_bits(), th.to_bits()]);
-                    } else {
-                        (w, th) = (w1, th1);
-                        for _ in 1..substeps {
-                            (w, th) = self.heun(volts, h, w, th);
-                        }
+                let key = (dt.to_bits(), substeps);
+                let map = match self.composed {
+                    Some(c) if c.key == key => c.map,
+                    _ => {
+                        let c = Composed::new(&self.p, dt, substeps);
+                        self.composed = Some(c);
+                        c.map
                     }
+                };
+                let (ka, ktsa, imax) = (self.p.amplifier_gain, self.p.tach_gain, self.p.current_limit);
+                let first = (volts - ktsa * w) * ka;
+                // At the limit the acceleration is constant; the stages' currents are affine in the stage
+                // (ω moves by h a each), so if the first and the last stage are past the limit on the same
+                // side, every stage is, and the substeps sum to the closed form below.
+                let sat = first.signum() * imax;
+                let accel = self.p.torque_constant * sat / self.p.inertia;
+                let (w_end, saturated) = if first.abs() > imax && map.is_some() {
+                    let w_end = w + dt * accel;
+                    (w_end, (volts - ktsa * w_end) * ka * first.signum() >= imax)
+                } else {
+                    (w, false)
+                };
+                let (w1, th1) = match map {
+                    Some([ww, wv, tw, tv]) if first.abs() <= imax => (ww * w + wv * volts, th + (tw * w + tv * volts)),
+                    Some(_) if saturated => (w_end, th + self.p.encoder_gain * (dt * w + 0.5 * accel * dt * dt)),
+                    _ => {
+                        let (mut w1, mut th1) = (w, th);
+                        for _ in 0..substeps {
+                            (w1, th1) = self.heun(volts, h, w1, th1);
+                        }
+                        (w1, th1)
+                    }
+                };
+                if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
+                    self.fixed_point = Some(([volts.to_bits(), dt.to_bits(), w.to_bits(), th.to_bits()], substeps));
                 }
+                (w, th) = (w1, th1);
             }
             Some(c) => {
                 for _ in 0..substeps {
@@ -408,26 +478,94 @@ mod tests {
         }
         assert!((a.theta() - b.theta()).abs() < 1e-9 * b.theta().abs().max(1.0));
         assert!((a.omega() - b.omega()).abs() < 1e-9 * b.omega().abs().max(1.0));
-        assert_eq!(a.current(), b.current());
+        assert!((a.current() - b.current()).abs() < 1e-9 * THESIS_AXIS.current_limit);
+    }
+
+    /// Three plain Heun substeps (the thesis's program's RK2), the reference of the composed step.
+    fn heun3(s: &DcServo, volts: f64, dt: f64, w: f64, th: f64) -> (f64, f64) {
+        let (mut w, mut th) = (w, th);
+        for _ in 0..3 {
+            (w, th) = s.heun(volts, dt / 3.0, w, th);
+        }
+        (w, th)
+    }
+
+    /// The unclamped currents `Ka (V − κ ω)` of the six stages of three Heun substeps.
+    fn stage_currents(volts: f64, dt: f64, w: f64) -> Vec<f64> {
+        let p = THESIS_AXIS;
+        let (h, mut w) = (dt / 3.0, w);
+        let current = |w: f64| (volts - p.tach_gain * w) * p.amplifier_gain;
+        let accel = |w: f64| p.torque_constant * current(w).clamp(-p.current_limit, p.current_limit) / p.inertia;
+        let mut out = vec![];
+        for _ in 0..3 {
+            let w1 = w + h * accel(w);
+            out.extend([current(w), current(w1)]);
+            w += 0.5 * h * (accel(w) + accel(w1));
+        }
+        out
+    }
+
+    #[test]
+    fn composed_step_is_heun_substeps_up_to_rounding() {
+        // A driven axis, from rest through saturation (0.3 V and 10 V ask 4 A and 136 A at rest) and back.
+        // A step whose six stages are all within the current limit, or all past it on one side, is within
+        // a few roundings of three Heun substeps; a step that crosses the limit is those substeps exactly.
+        let mut s = DcServo::new(thesis(), -500.0, None, None, "x").unwrap();
+        let (dt, imax) = (5e-4, THESIS_AXIS.current_limit);
+        let (mut within, mut beyond, mut crossing) = (0, 0, 0);
+        for k in 0..2000 {
+            let volts = [0.3, 10.0, -0.05, 0.0][(k / 500) % 4] + 1e-3 * (k % 7) as f64;
+            let (w, th) = (s.omega(), s.theta());
+            let (w3, th3) = heun3(&s, volts, dt, w, th);
+            let stages = stage_currents(volts, dt, w);
+            s.step(volts, k as f64 * dt, dt, 3, Method::Rk2);
+            let close = |x: f64, r: f64| (x - r).abs() <= 1e-12 * r.abs().max(1.0);
+            if stages.iter().all(|i| i.abs() <= imax) || stages.iter().all(|i| *i > imax) || stages.iter().all(|i| *i < -imax) {
+                if stages[0].abs() <= imax {
+                    within += 1;
+                } else {
+                    beyond += 1;
+                }
+                assert!(close(s.omega(), w3) && close(s.theta(), th3), "step {k}: ({}, {}) vs ({w3}, {th3})", s.omega(), s.theta());
+            } else {
+                crossing += 1;
+                assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (w3.to_bits(), th3.to_bits()), "step {k}");
+            }
+            assert_eq!(s.current().to_bits(), s.commanded_current(volts, s.omega()).to_bits(), "step {k}");
+        }
+        assert!(within > 1000 && beyond > 100 && crossing >= 2, "{within} within, {beyond} beyond, {crossing} crossing");
+    }
+
+    #[test]
+    fn composed_step_refuses_a_stiff_substep() {
+        // g = h α κ ≥ 2 (a tachometer gain 40 times the thesis's at ΔT = 2 ms): the substeps no longer move
+        // ω monotonically, so the map is not made and every step is integrated substep by substep.
+        let p = DcServoParams { tach_gain: 40.0 * THESIS_AXIS.tach_gain, ..THESIS_AXIS };
+        assert!(Composed::new(&p, 2e-3, 3).map.is_none());
+        assert!(Composed::new(&THESIS_AXIS, 2e-3, 3).map.is_some());
+        let mut s = DcServo::new(p, 0.0, None, None, "x").unwrap();
+        let (w3, th3) = heun3(&s, 0.01, 2e-3, 0.0, 0.0);
+        s.step(0.01, 0.0, 2e-3, 3, Method::Rk2);
+        assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (w3.to_bits(), th3.to_bits()));
     }
 
     #[test]
     fn an_idle_axis_skips_only_steps_that_change_nothing() {
-        // Driven, then left at 0 V: ω decays through the subnormal numbers onto a fixed point of Heun's
-        // rule. Every step must give the bits that three plain Heun substeps give, and the shortcut must
-        // have been taken (a subnormal ω is reached, and held).
+        // Driven, then left at 0 V: ω decays through the subnormal numbers onto a fixed point of the step.
+        // Every step must give the bits the same step gives without the shortcut (a copy whose memory of
+        // the fixed point is wiped), and the shortcut must have been taken (a subnormal ω is reached, and
+        // held).
         let mut s = DcServo::new(thesis(), -500.0, None, None, "z").unwrap();
-        let h = 5e-4 / 3.0;
-        let (mut w, mut th) = (s.omega(), s.theta());
+        let mut fresh = s.clone();
         for k in 0..40_000 {
             let volts = if k < 40 { 0.3 } else { 0.0 };
             s.step(volts, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
-            for _ in 0..3 {
-                (w, th) = s.heun(volts, h, w, th);
-            }
-            assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (w.to_bits(), th.to_bits()), "step {k}");
-            assert_eq!(s.current().to_bits(), s.commanded_current(volts, w).to_bits(), "step {k}");
+            fresh.fixed_point = None;
+            fresh.step(volts, k as f64 * 5e-4, 5e-4, 3, Method::Rk2);
+            assert_eq!((s.omega().to_bits(), s.theta().to_bits()), (fresh.omega().to_bits(), fresh.theta().to_bits()), "step {k}");
+            assert_eq!(s.current().to_bits(), s.commanded_current(volts, s.omega()).to_bits(), "step {k}");
         }
+        let w = s.omega();
         assert!(s.fixed_point.is_some());
         assert!(w != 0.0 && w.abs() < f64::MIN_POSITIVE, "ω = {w:e} is not subnormal");
         // A new command leaves the fixed point at once.
