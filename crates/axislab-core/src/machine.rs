@@ -277,9 +277,38 @@ fn run_checked(
     cfg: &MachineConfig,
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
-    let na = axes.len();
+    // The axis count fixed at compile time for the common machines, so that the per-axis loops of a row
+    // unroll and index without bounds checks; the arithmetic, and so the run, is the same for any `N`.
+    match axes.len() {
+        2 => run_axes::<2>(axes, refs, n_ref, cfg, coupling),
+        3 => run_axes::<3>(axes, refs, n_ref, cfg, coupling),
+        _ => run_axes::<0>(axes, refs, n_ref, cfg, coupling),
+    }
+}
+
+/// The number of axes: `N`, or the slices' count when `N` is 0.
+#[inline(always)]
+fn axes_n<const N: usize>(na: usize) -> usize {
+    if N == 0 {
+        na
+    } else {
+        N
+    }
+}
+
+/// [`run_checked`] for `N` axes (0: any number).
+fn run_axes<const N: usize>(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    n_ref: usize,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
+    let na = axes_n::<N>(axes.len());
+    let axes = &axes[..na];
     let dt = cfg.slave_period;
-    let (mut plants, mut filters) = slaves(axes, &refs, cfg)?;
+    let (mut plant_vec, mut filter_vec) = slaves(axes, &refs, cfg)?;
+    let (plants, filters) = (&mut plant_vec[..na], &mut filter_vec[..na]);
     let mut ccc = match coupling {
         Some(c) => {
             validate_coupling(c, n_ref, na)?;
@@ -302,8 +331,8 @@ fn run_checked(
     let max_steps = (cfg.max_time / dt).ceil() as usize;
     let cap = (n_ref.saturating_add(settle_steps).saturating_add(1)).min(max_steps.saturating_add(1)).min(rows as usize);
     let mut run = Run::with_capacity(na, cap);
-    let mut sign_v = vec![0.0f64; na];
-    let mut measured = vec![0.0f64; na];
+    let (mut sign_vec, mut measured_vec) = (vec![0.0f64; na], vec![0.0f64; na]);
+    let (sign_v, measured) = (&mut sign_vec[..na], &mut measured_vec[..na]);
     let last = n_ref - 1;
     let mut idx = 0usize;
     let mut held_for = 0usize;
@@ -315,7 +344,7 @@ fn run_checked(
         for i in 0..na {
             measured[i] = axes[i].encoder.measure(plants[i].theta());
         }
-        let holder = line_holder(axes, &refs, cfg, &measured, &mut sign_v, idx, finished_at.is_some());
+        let holder = line_holder::<N>(axes, &refs, cfg, measured, sign_v, idx, finished_at.is_some());
         let line_high = holder.is_none();
         if finished_at.is_none() {
             if line_high {
@@ -339,7 +368,7 @@ fn run_checked(
             if k >= f.saturating_add(settle_steps) {
                 // Record the final instant (a divergence found there sets the status itself), then stop.
                 let now = Instant { idx, t, line_high, at_rest: true };
-                let _ = record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, false);
+                let _ = record_row::<N>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, false);
                 break;
             }
         }
@@ -348,7 +377,7 @@ fn run_checked(
             break;
         }
         let now = Instant { idx, t, line_high, at_rest: finished_at.is_some() };
-        if record_row(&mut run, axes, &refs, &mut plants, &mut filters, &mut ccc, &measured, now, cfg, true).is_err() {
+        if record_row::<N>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, true).is_err() {
             break;
         }
         k += 1;
@@ -378,7 +407,7 @@ fn slaves(axes: &[AxisConfig], refs: &References<'_>, cfg: &MachineConfig) -> Re
 /// The first axis that holds the state line low on the sample `idx` currently issued (Seethaler 1993,
 /// eqs 3.12-3.15; `errflag.m`), or None when the line is high. `sign_v` keeps each axis's last sign of
 /// velocity; once the reference is traversed (`at_rest`) it stands still and its velocity is zero.
-fn line_holder(
+fn line_holder<const N: usize>(
     axes: &[AxisConfig],
     refs: &References<'_>,
     cfg: &MachineConfig,
@@ -387,7 +416,8 @@ fn line_holder(
     idx: usize,
     at_rest: bool,
 ) -> Option<usize> {
-    let na = axes.len();
+    let na = axes_n::<N>(axes.len());
+    let (axes, measured, sign_v) = (&axes[..na], &measured[..na], &mut sign_v[..na]);
     let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     let mut holder = None;
     for i in 0..na {
@@ -417,7 +447,7 @@ struct Instant {
 /// the plants over the next period. A divergence sets the status and returns `Err(())` without recording.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn record_row(
+fn record_row<const N: usize>(
     run: &mut Run,
     axes: &[AxisConfig],
     refs: &References<'_>,
@@ -430,7 +460,8 @@ fn record_row(
     advance: bool,
 ) -> std::result::Result<(), ()> {
     let Instant { idx, t, line_high, at_rest } = now;
-    let na = axes.len();
+    let na = axes_n::<N>(axes.len());
+    let (axes, plants, filters, measured) = (&axes[..na], &mut plants[..na], &mut filters[..na], &measured[..na]);
     let base = run.position.len();
     let (position, velocity) = (&refs.position[idx * na..][..na], &refs.velocity[idx * na..][..na]);
     // The contour error and its PID's correction, shared out along the coupling coefficients.

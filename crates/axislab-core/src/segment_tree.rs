@@ -155,6 +155,9 @@ pub struct SegmentTree<'a> {
     strips: Vec<f64>,
     /// Per segment, the range of its two vertices' coordinates along its leaf's `u`.
     spans: Vec<f64>,
+    /// Per leaf, whether its segments' spans rise with the segment (both ends in order): a straight or
+    /// gently bent stretch traversed one way, where the spans near a point are found by bisection.
+    ordered: Vec<bool>,
 }
 
 impl<'a> SegmentTree<'a> {
@@ -237,7 +240,13 @@ impl<'a> SegmentTree<'a> {
             let (a1, _) = along_across(vertex(sg + 1), &st[..n], &st[n..2 * n]);
             sp.copy_from_slice(&[a0.min(a1), a0.max(a1)]);
         }
-        Self { path, n, segments, boxes, level_start, slack, terms, strips, spans }
+        let ordered = (0..leaves)
+            .map(|leaf| {
+                let sp = &spans[2 * leaf * LEAF..2 * ((leaf + 1) * LEAF).min(segments)];
+                sp.chunks_exact(2).zip(sp.chunks_exact(2).skip(1)).all(|(x, y)| x[0] <= y[0] && x[1] <= y[1])
+            })
+            .collect();
+        Self { path, n, segments, boxes, level_start, slack, terms, strips, spans, ordered }
     }
 
     /// Number of segments (a single-point path has one, of no length).
@@ -279,11 +288,35 @@ impl<'a> SegmentTree<'a> {
         if gap * gap + across2 > *bound {
             return;
         }
-        let s0 = leaf * LEAF;
+        let mut s0 = leaf * LEAF;
         let s1 = ((leaf + 1) * LEAF).min(self.segments);
+        let ordered = self.ordered[leaf];
+        if ordered {
+            // The spans that end before `a` by more than the bound allows come first: skip them by
+            // bisection (their skip test is the same one the loop below makes).
+            let spans = &self.spans[2 * s0..2 * s1];
+            let behind = |k: usize| {
+                let g = a - spans[2 * k + 1];
+                g > 0.0 && g * g + across2 > *bound
+            };
+            let (mut lo, mut hi) = (0, s1 - s0);
+            while lo < hi {
+                let mid = (lo + hi) / 2;
+                if behind(mid) {
+                    lo = mid + 1;
+                } else {
+                    hi = mid;
+                }
+            }
+            s0 += lo;
+        }
         for (sg, span) in (s0..s1).zip(self.spans[2 * s0..2 * s1].chunks_exact(2)) {
             let gap = pos(fmax(span[0] - a, a - span[1]));
             if gap * gap + across2 > *bound {
+                // In an ordered leaf a span that starts beyond the bound's reach ends the search.
+                if ordered && span[0] > a {
+                    break;
+                }
                 continue;
             }
             let t = &self.terms[sg * (n + 1)..(sg + 1) * (n + 1)];
@@ -409,7 +442,9 @@ impl<'a> SegmentTree<'a> {
         for i in 0..count {
             let p = &points[i * n..(i + 1) * n];
             let (mut best, mut a) = (f64::INFINITY, h);
-            self.scan::<N>(p, h.saturating_sub(WINDOW), (h + WINDOW + 1).min(self.segments), &mut best, &mut a);
+            // The hint's segment and the next: a run moves forward along its reference, about a segment
+            // a row, so the nearest is one of these two (any other is found below, only slower).
+            self.scan::<N>(p, h, (h + 2).min(self.segments), &mut best, &mut a);
             h = a;
             out[i] = best;
             at[i] = a;

@@ -309,7 +309,6 @@ impl DcServo {
     /// (`fixed_point` only ever describes the step just taken, so the current kept is the one it computed.)
     #[inline]
     fn step_ideal_rk2(&mut self, volts: f64, dt: f64, substeps: usize) {
-        let h = dt / substeps as f64;
         let (mut w, mut th) = (self.state[0], self.state[1]);
         match self.clamp {
             // No clamp: the loop carries nothing but the state (fewer live registers, no spills).
@@ -333,27 +332,9 @@ impl DcServo {
                 };
                 let (ka, ktsa, imax) = (self.p.amplifier_gain, self.p.tach_gain, self.p.current_limit);
                 let first = (volts - ktsa * w) * ka;
-                // At the limit the acceleration is constant; the stages' currents are affine in the stage
-                // (ω moves by h a each), so if the first and the last stage are past the limit on the same
-                // side, every stage is, and the substeps sum to the closed form below.
-                let sat = first.signum() * imax;
-                let accel = self.p.torque_constant * sat / self.p.inertia;
-                let (w_end, saturated) = if first.abs() > imax && map.is_some() {
-                    let w_end = w + dt * accel;
-                    (w_end, (volts - ktsa * w_end) * ka * first.signum() >= imax)
-                } else {
-                    (w, false)
-                };
                 let (w1, th1) = match map {
                     Some([ww, wv, tw, tv]) if first.abs() <= imax => (ww * w + wv * volts, th + (tw * w + tv * volts)),
-                    Some(_) if saturated => (w_end, th + self.p.encoder_gain * (dt * w + 0.5 * accel * dt * dt)),
-                    _ => {
-                        let (mut w1, mut th1) = (w, th);
-                        for _ in 0..substeps {
-                            (w1, th1) = self.heun(volts, h, w1, th1);
-                        }
-                        (w1, th1)
-                    }
+                    _ => self.step_at_limit(volts, dt, substeps, w, th, first, map.is_some()),
                 };
                 if w1.to_bits() == w.to_bits() && th1.to_bits() == th.to_bits() {
                     self.fixed_point = Some(([volts.to_bits(), dt.to_bits(), w.to_bits(), th.to_bits()], substeps));
@@ -361,6 +342,7 @@ impl DcServo {
                 (w, th) = (w1, th1);
             }
             Some(c) => {
+                let h = dt / substeps as f64;
                 for _ in 0..substeps {
                     (w, th) = self.heun(volts, h, w, th);
                     if (th - c) * self.clamp_direction >= 0.0 {
@@ -373,6 +355,29 @@ impl DcServo {
             }
         }
         self.state = [w, th, self.commanded_current(volts, w)];
+    }
+
+    /// `(ω, θ)` after an ideal RK2 step whose first stage's current `first` is past the limit (or whose
+    /// substeps cannot be composed, `composed` false). At the limit the acceleration is constant; the
+    /// stages' currents are affine in the stage (ω moves by `h a` each), so if the first and the last stage
+    /// are past the limit on the same side every stage is, and the substeps sum to Heun's exact answer for
+    /// a constant acceleration. A step that crosses the limit takes its substeps one by one.
+    #[allow(clippy::too_many_arguments)]
+    fn step_at_limit(&self, volts: f64, dt: f64, substeps: usize, w: f64, th: f64, first: f64, composed: bool) -> (f64, f64) {
+        let (ka, ktsa, imax) = (self.p.amplifier_gain, self.p.tach_gain, self.p.current_limit);
+        if composed {
+            let accel = self.p.torque_constant * (first.signum() * imax) / self.p.inertia;
+            let w_end = w + dt * accel;
+            if (volts - ktsa * w_end) * ka * first.signum() >= imax {
+                return (w_end, th + self.p.encoder_gain * (dt * w + 0.5 * accel * dt * dt));
+            }
+        }
+        let h = dt / substeps as f64;
+        let (mut w1, mut th1) = (w, th);
+        for _ in 0..substeps {
+            (w1, th1) = self.heun(volts, h, w1, th1);
+        }
+        (w1, th1)
     }
 
     /// One Heun step of `dω/dt = Kt sat(Ka (V - Ktsa ω))/Je`, `dθ/dt = Ke ω`.
