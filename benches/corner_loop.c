@@ -7,7 +7,10 @@
  *
  * Row k (t = k*dT) measures floor(theta), forms e = R[min(k+1, n-1)] - m (the core releases the next
  * sample before it closes the loop), runs the lead-lag filter and the D/A, records the row, and (except
- * on the last row) integrates the plant over dT by Heun's rule in 3 substeps. Every row stores
+ * on the last row) integrates the plant over dT by Heun's rule in 3 substeps, as the core does: a step
+ * whose first stage is within the current limit is the substeps composed into one affine map, one that is
+ * past the limit throughout is Heun's exact answer for a constant acceleration, and one that crosses the
+ * limit takes the substeps one by one (axislab_core::axis::dc_servo::Composed). Every row stores
  * time, reference, position, error, filter output, voltage and current into preallocated arrays
  * (axes interleaved, row*2 + axis, as the core does).
  *
@@ -53,9 +56,27 @@ static inline double clampd(double x, double lo, double hi) { return x < lo ? lo
 
 static inline double icmd(double v, double omega) { return clampd((v - KTSA * omega) * KA, -IMAX, IMAX); }
 
-static void run(const double *R, int64_t n, Rec *r) {
-    double omega[NA], theta[NA], cur[NA], eprev[NA], oprev[NA];
+/* The composed map of SUBSTEPS Heun substeps of the unsaturated plant, made as the core makes it. */
+static void compose(double map[4]) {
     const double h = DT / (double)SUBSTEPS;
+    const double alpha = KT * KA / JE, g = h * alpha * KTSA;
+    const double sp = 1.0 - g + 0.5 * g * g, sr = h * alpha * (1.0 - 0.5 * g);
+    const double sq = h * KE * (1.0 - 0.5 * g), ss = 0.5 * h * h * alpha * KE;
+    double ww = 1.0, wv = 0.0, tw = 0.0, tv = 0.0;
+    for (int s = 0; s < SUBSTEPS; s++) {
+        double tw1 = tw + sq * ww, tv1 = tv + sq * wv + ss;
+        double ww1 = sp * ww, wv1 = sp * wv + sr;
+        ww = ww1, wv = wv1, tw = tw1, tv = tv1;
+    }
+    map[0] = ww, map[1] = wv, map[2] = tw, map[3] = tv;
+}
+
+static inline double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : (signbit(x) ? -1.0 : 1.0)); }
+
+static void run(const double *R, int64_t n, Rec *r) {
+    double omega[NA], theta[NA], cur[NA], eprev[NA], oprev[NA], map[4];
+    const double h = DT / (double)SUBSTEPS;
+    compose(map);
     for (int i = 0; i < NA; i++) {
         omega[i] = 0.0;
         theta[i] = R[i];
@@ -83,15 +104,29 @@ static void run(const double *R, int64_t n, Rec *r) {
             r->cur[j] = cur[i];
             if (k + 1 < n) {
                 double w = omega[i], th = theta[i];
-                for (int s = 0; s < SUBSTEPS; s++) {
-                    const double k1w = KT * icmd(v, w) / JE, k1t = KE * w;
-                    const double w2 = w + h * k1w;
-                    const double k2w = KT * icmd(v, w2) / JE, k2t = KE * w2;
-                    w += 0.5 * h * (k1w + k2w);
-                    th += 0.5 * h * (k1t + k2t);
+                const double first = (v - KTSA * w) * KA;
+                if (fabs(first) <= IMAX) {
+                    omega[i] = map[0] * w + map[1] * v;
+                    theta[i] = th + (map[2] * w + map[3] * v);
+                } else {
+                    const double accel = KT * (sgn(first) * IMAX) / JE, w_end = w + DT * accel;
+                    if ((v - KTSA * w_end) * KA * sgn(first) >= IMAX) {
+                        omega[i] = w_end;
+                        theta[i] = th + KE * (DT * w + 0.5 * accel * DT * DT);
+                    } else {
+                        for (int s = 0; s < SUBSTEPS; s++) {
+                            const double k1w = KT * icmd(v, w) / JE;
+                            const double w2 = w + h * k1w;
+                            const double k2w = KT * icmd(v, w2) / JE;
+                            const double w1 = w + 0.5 * h * (k1w + k2w);
+                            th = th + 0.5 * h * (KE * w + KE * w2);
+                            w = w1;
+                        }
+                        omega[i] = w;
+                        theta[i] = th;
+                    }
                 }
-                omega[i] = w;
-                theta[i] = th;
+                w = omega[i];
                 cur[i] = icmd(v, w);
             }
         }

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 
 use crate::error::{invalid, Error, Result};
 use crate::feed_hold::{Allowance, Criterion};
-use crate::machine::{simulate_rows, AxisConfig, MachineConfig, References, Run, Status};
+use crate::machine::{simulate_rows_for_figures, AxisConfig, MachineConfig, References, Run, Status};
 use crate::metrics::distance_to_polyline;
 use crate::segment_tree::{SegmentTree, BATCH};
 
@@ -409,7 +409,7 @@ fn run_point(
         a.feedforward_lag = points.feedforward_lag[j];
     }
     let cfg = MachineConfig { criterion, slave_period: reference.slave_period, max_time: reference.max_time, ..*config };
-    let run = simulate_rows(axes, reference.refs, &cfg, None)?;
+    let run = simulate_rows_for_figures(axes, reference.refs, &cfg, None)?;
     let (slave, master) = &indices[k];
     let master = master.as_ref().map(|m| move |position: &[f64]| m.distances(position, na));
     judge(&run, axes, &cfg, reference.path, judging, |position| slave.distances(position, na), master)

@@ -254,7 +254,7 @@ pub fn simulate_coupled(
     let n_ref = validate(axes, refs, cfg)?;
     let (position, velocity) = interleave(refs);
     let refs = References { n_axes: axes.len(), position: &position, velocity: &velocity };
-    run_checked(axes, refs, n_ref, cfg, coupling)
+    run_checked::<true>(axes, refs, n_ref, cfg, coupling)
 }
 
 /// [`simulate_coupled`] over references borrowed as rows (a `(samples, axes)` array, not copied): the
@@ -266,11 +266,25 @@ pub fn simulate_rows(
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
     let n_ref = validate_rows(axes, &refs, cfg)?;
-    run_checked(axes, refs, n_ref, cfg, coupling)
+    run_checked::<true>(axes, refs, n_ref, cfg, coupling)
+}
+
+/// [`simulate_rows`] recording only what a run's figures are computed from: time, position, following
+/// error and current, with the status and times; `filter_output`, `voltage`, `reference_index` and
+/// `state_line` are left empty. Every recorded value is the one [`simulate_rows`] records, bit for bit
+/// (the arithmetic is the same; a batch of many runs only skips storing what it never reads).
+pub fn simulate_rows_for_figures(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
+    let n_ref = validate_rows(axes, &refs, cfg)?;
+    run_checked::<false>(axes, refs, n_ref, cfg, coupling)
 }
 
 /// The run of [`simulate_rows`] once the settings, the axes and the `n_ref` reference rows are checked.
-fn run_checked(
+fn run_checked<const FULL: bool>(
     axes: &[AxisConfig],
     refs: References<'_>,
     n_ref: usize,
@@ -280,9 +294,9 @@ fn run_checked(
     // The axis count fixed at compile time for the common machines, so that the per-axis loops of a row
     // unroll and index without bounds checks; the arithmetic, and so the run, is the same for any `N`.
     match axes.len() {
-        2 => run_axes::<2>(axes, refs, n_ref, cfg, coupling),
-        3 => run_axes::<3>(axes, refs, n_ref, cfg, coupling),
-        _ => run_axes::<0>(axes, refs, n_ref, cfg, coupling),
+        2 => run_axes::<2, FULL>(axes, refs, n_ref, cfg, coupling),
+        3 => run_axes::<3, FULL>(axes, refs, n_ref, cfg, coupling),
+        _ => run_axes::<0, FULL>(axes, refs, n_ref, cfg, coupling),
     }
 }
 
@@ -296,8 +310,8 @@ fn axes_n<const N: usize>(na: usize) -> usize {
     }
 }
 
-/// [`run_checked`] for `N` axes (0: any number).
-fn run_axes<const N: usize>(
+/// [`run_checked`] for `N` axes (0: any number), recording every column if `FULL`.
+fn run_axes<const N: usize, const FULL: bool>(
     axes: &[AxisConfig],
     refs: References<'_>,
     n_ref: usize,
@@ -368,7 +382,7 @@ fn run_axes<const N: usize>(
             if k >= f.saturating_add(settle_steps) {
                 // Record the final instant (a divergence found there sets the status itself), then stop.
                 let now = Instant { idx, t, line_high, at_rest: true };
-                let _ = record_row::<N>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, false);
+                let _ = record_row::<N, FULL>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, false);
                 break;
             }
         }
@@ -377,7 +391,7 @@ fn run_axes<const N: usize>(
             break;
         }
         let now = Instant { idx, t, line_high, at_rest: finished_at.is_some() };
-        if record_row::<N>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, true).is_err() {
+        if record_row::<N, FULL>(&mut run, axes, &refs, plants, filters, &mut ccc, measured, now, cfg, true).is_err() {
             break;
         }
         k += 1;
@@ -433,6 +447,9 @@ fn line_holder<const N: usize>(
     holder
 }
 
+/// Most axes of a run recorded for its figures only ([`simulate_rows_for_figures`]).
+const LEAN_AXES: usize = 8;
+
 /// One slave instant: the reference sample issued, the time, the state line, and whether the last
 /// sample has been issued (then the reference stands still and its velocity is zero).
 #[derive(Clone, Copy)]
@@ -447,7 +464,7 @@ struct Instant {
 /// the plants over the next period. A divergence sets the status and returns `Err(())` without recording.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn record_row<const N: usize>(
+fn record_row<const N: usize, const FULL: bool>(
     run: &mut Run,
     axes: &[AxisConfig],
     refs: &References<'_>,
@@ -479,6 +496,10 @@ fn record_row<const N: usize>(
         }
         None => None,
     };
+    // Without the full record the row's voltages wait here for the plants (machines of up to
+    // LEAN_AXES axes; a larger one is recorded in full).
+    let lean = !FULL && na <= LEAN_AXES;
+    let mut row_volts = [0.0f64; LEAN_AXES];
     for i in 0..na {
         let e = position[i] - measured[i];
         let v = if at_rest { 0.0 } else { velocity[i] };
@@ -507,16 +528,22 @@ fn record_row<const N: usize>(
         }
         run.position.push(theta);
         run.error.push(e);
-        run.filter_output.push(o);
-        run.voltage.push(volts);
+        if lean {
+            row_volts[i] = volts;
+        } else {
+            run.filter_output.push(o);
+            run.voltage.push(volts);
+        }
         run.current.push(current);
     }
     run.time.push(t);
-    run.reference_index.push(idx as u32);
-    run.state_line.push(line_high as u8);
+    if !lean {
+        run.reference_index.push(idx as u32);
+        run.state_line.push(line_high as u8);
+    }
     if advance {
         for i in 0..na {
-            let volts = run.voltage[base + i];
+            let volts = if lean { row_volts[i] } else { run.voltage[base + i] };
             plants[i].step(volts, t, cfg.slave_period, cfg.substeps, cfg.method);
         }
     }

@@ -7,7 +7,7 @@ use axislab_core::batch::{figures, run_batch, BatchPoints, BatchReference, Batch
 use axislab_core::feed_hold::{Allowance, Criterion};
 use axislab_core::integrate::Method;
 use axislab_core::interp::{interpolate, PositionSpline};
-use axislab_core::machine::{simulate_rows, AxisConfig, MachineConfig, References};
+use axislab_core::machine::{simulate_rows, simulate_rows_for_figures, AxisConfig, MachineConfig, References};
 use axislab_core::metrics::distance_to_polyline_exhaustive;
 use proptest::prelude::*;
 
@@ -179,6 +179,31 @@ proptest! {
         }
         let refused: Vec<usize> = two.invalid.iter().map(|(k, _)| *k).collect();
         prop_assert_eq!(refused, invalid);
+    }
+}
+
+#[test]
+fn a_run_for_figures_records_the_full_runs_columns() {
+    // With and without settling, and with a 20 ms hold timeout at δ = 0: the columns a
+    // run for figures keeps are the full run's, bit for bit, and the others are left empty.
+    let (p, v) = corner_rows(533.0);
+    for (settle, hold, delta) in [(0.0, 1.0, 10.0), (0.3, 1.0, 10.0), (0.0, 0.02, 0.0)] {
+        let mut axes = [axis("x"), axis("y")];
+        for a in &mut axes {
+            a.allowance.delta_static = delta;
+        }
+        let refs = References { n_axes: 2, position: &p, velocity: &v };
+        let full = simulate_rows(&axes, refs, &config(settle, hold), None).unwrap();
+        let lean = simulate_rows_for_figures(&axes, refs, &config(settle, hold), None).unwrap();
+        assert!(!full.time.is_empty());
+        assert_eq!(format!("{:?}", (full.status, full.traverse_time, full.hold_time)),
+                   format!("{:?}", (lean.status, lean.traverse_time, lean.hold_time)));
+        for (a, b) in [(&full.time, &lean.time), (&full.position, &lean.position), (&full.error, &lean.error),
+                       (&full.current, &lean.current)] {
+            assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        }
+        assert!(lean.voltage.is_empty() && lean.filter_output.is_empty());
+        assert!(lean.reference_index.is_empty() && lean.state_line.is_empty());
     }
 }
 
