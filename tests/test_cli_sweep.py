@@ -209,7 +209,10 @@ def test_checkpoint_keeps_the_chunks_of_a_sweep_that_dies(tmp_path, capsys, monk
     monkeypatch.setattr(batch, "run_batch", dies)
     f = tmp_path / "rows.csv"
     assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "30", "--checkpoint", "0"]) == 1
-    assert f.read_text().count(",not_run,") == (108 - 60) * 2
+    # Two chunks of 30 finished before the fifth call (a chunk is a call per controller); the first is
+    # always written, the second only if it came more than ten times the first write's cost later (the
+    # checkpoint's rate limit), which depends on this machine's speed.
+    assert f.read_text().count(",not_run,") in ((108 - 30) * 2, (108 - 60) * 2)
     monkeypatch.setattr(batch, "run_batch", real)
     assert main(["sweep", EXAMPLE, "--csv", str(f), "--chunk", "30", "--resume"]) == 0
     assert ",not_run," not in f.read_text()

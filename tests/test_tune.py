@@ -211,3 +211,34 @@ def test_cli_example_runs(capsys):
     assert main(["tune", str(GCODE), "--quiet"]) == 0
     out = capsys.readouterr().out
     assert "optimum" in out and "tolerance / 2" in out
+
+
+def test_ctrl_c_reports_the_finished_runs(tmp_path, capsys, monkeypatch):
+    """Ctrl-C in the middle of the first search: exit 130, the core calls that finished are reported
+    (their best setting within the tolerance, its figures as the batch gave them) and the JSON says
+    interrupted; nothing after the interrupt runs."""
+    import json
+
+    from axislab.contour import batch
+
+    real, calls = batch.run_batch, []
+
+    def interrupted(*a, **kw):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+
+    monkeypatch.setattr(batch, "run_batch", interrupted)
+    assert main(["tune", str(CORNER), "--quiet", "--json"]) == 130
+    assert len(calls) == 3
+    cap = capsys.readouterr()
+    assert "interrupted" in cap.err and "Traceback" not in cap.err
+    d = json.loads(cap.out)["results"]
+    assert len(d) == 1 and d[0]["status"] == "interrupted" and d[0]["half_runs"] == 0
+    # Two core calls finished: the coarse sweep's points and one generation of the same size.
+    sw = read(CORNER)
+    assert d[0]["runs"] == len(d[0]["evaluations"]) == 2 * sw.spec.coarse
+    best = d[0]["optimum"]
+    ok = [e for e in d[0]["evaluations"] if e["status"] == "ok" and e["max_path_error_blu"] <= 20.0]
+    assert best is not None and best["traverse_time_s"] == min(e["traverse_time_s"] for e in ok)

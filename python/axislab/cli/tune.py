@@ -2,6 +2,8 @@
 and path, the settings with the shortest traverse time that meet a path tolerance, and the same for
 half of it, by differential evolution seeded with a coarse Sobol sweep through the core's batch entry."""
 
+import sys
+
 from axislab.exceptions import InputError
 
 
@@ -20,9 +22,13 @@ def run(args):
         bar(min(done[0], total), total)
 
     try:
-        return tune_report(sw, threads=args.threads, progress=progress)
+        report = tune_report(sw, threads=args.threads, progress=progress)
     finally:
         bar.close()
+    if report.interrupted:
+        print(f"axislab: interrupted: the {sum(r.record.runs for r in report.results)} finished runs are "
+              "reported", file=sys.stderr)
+    return report
 
 
 def add_parser(sub, common):

@@ -140,6 +140,12 @@ class _Evaluator:
             self.progress(len(r["status"]))
         return np.arange(start, self.runs)
 
+    def trim(self):
+        """Drop the settings and figures of a core call whose recording an interrupt cut short (its
+        status, recorded last, is what counts a run)."""
+        for col in (*self.values.values(), *self.figs.values()):
+            del col[self.runs:]
+
     def score(self, idx, tolerance):
         """The objective of each run that meets the tolerance and budgets; above it, a penalty."""
         spec = self.sw.spec
@@ -205,6 +211,7 @@ class TuneResult(Result):
     best: int | None
     half_best: int | None
     coarse_best: int | None
+    complete: bool = True
 
     @property
     def name(self):
@@ -212,7 +219,10 @@ class TuneResult(Result):
 
     @property
     def status(self):
-        """``ok`` when some setting meets the tolerance and budgets, else ``no_feasible_point``."""
+        """``ok`` when some setting meets the tolerance and budgets, else ``no_feasible_point``;
+        ``interrupted`` when the searches were cut short (the runs they finished are kept)."""
+        if not self.complete:
+            return "interrupted"
         return "ok" if self.best is not None else "no_feasible_point"
 
     def _unit_error(self, blu):
@@ -237,8 +247,9 @@ class TuneResult(Result):
         return d
 
     def time_growth_ratio(self):
-        """The optimum's objective at half the tolerance over that at the tolerance, or None."""
-        if self.best is None or self.half_best is None:
+        """The optimum's objective at half the tolerance over that at the tolerance, or None (also
+        when the searches were interrupted: their optima are not the searches' answers)."""
+        if self.best is None or self.half_best is None or not self.complete:
             return None
         o = self.record.figs[self.spec.objective]
         return o[self.half_best] / o[self.best]
@@ -301,6 +312,9 @@ class TuneResult(Result):
             lines.append(f"halving the tolerance: {s.objective} x {g:.4g} ({100 * (g - 1):+.1f} %)")
         lines.append(f"runs: {len(self.runs)} for the tolerance ({s.coarse} coarse), {len(self.half_runs)} for half "
                      "of it; the optimum is the best run of both searches that meets the tolerance")
+        if not self.complete:
+            lines.append(f"interrupted: the searches stopped after {self.record.runs} runs; the rows are the best "
+                         "of the runs finished")
         return "\n".join(lines)
 
     def figures(self):
@@ -334,12 +348,18 @@ class TuneResult(Result):
 
 @dataclasses.dataclass(eq=False)
 class TuneReport(Report):
-    """The tuning's results, one :class:`TuneResult` per controller and path."""
+    """The tuning's results, one :class:`TuneResult` per controller and path; ``interrupted`` the exit
+    code of a tuning cut short (130 Ctrl-C, 143 SIGTERM), whose results are the runs finished."""
+
+    interrupted: int = 0
 
     @property
     def exit_code(self):
         """0 when on every path some controller meets the tolerance (a controller that cannot is a
-        result: its row says so); 3 when on some path none does."""
+        result: its row says so); 3 when on some path none does; 130 or 143 when interrupted (the
+        finished runs are reported first)."""
+        if self.interrupted:
+            return self.interrupted
         paths = {}
         for r in self.results:
             paths[r.path.name] = paths.get(r.path.name, False) or r.ok
@@ -376,19 +396,38 @@ def tune_report(scenario, *, threads=None, progress=None):
     """
     sw = scenario if isinstance(scenario, TuneScenario) else read(scenario)
     spec = sw.spec
-    results = []
+    results, interrupted = [], 0
     for path, c in sw.scenario.runs():
         if spec.controllers is not None and c.name not in spec.controllers:
             continue
         ev = _Evaluator(sw, path, c, threads, progress)
-        runs = _search(ev, spec.tolerance)
-        half_runs = _search(ev, spec.tolerance / 2)
+        searched = []                  # the finished searches' runs
+        try:
+            searched.append(_search(ev, spec.tolerance))
+            searched.append(_search(ev, spec.tolerance / 2))
+        except KeyboardInterrupt:
+            interrupted = 130          # 128 + SIGINT, as a shell reports it
+        except SystemExit as e:        # the CLI turns SIGTERM into SystemExit(128 + 15)
+            if not isinstance(e.code, int) or e.code < 128:
+                raise
+            interrupted = e.code
+        ev.trim()
+        if interrupted and not ev.runs:
+            break
+        # A search cut short keeps the runs it finished (each core call's are recorded whole).
+        if len(searched) < 2:
+            searched.append(np.arange(sum(len(r) for r in searched), ev.runs))   # the search cut short
+        if len(searched) < 2:
+            searched.append(np.arange(ev.runs, ev.runs))                         # the one not begun
+        runs, half_runs = searched
         coarse = runs[:min(spec.coarse, len(runs))]
         # Every run meeting half the tolerance meets the tolerance: the optimum is the best of both
         # searches, so that the time at half the tolerance is never below it.
         results.append(TuneResult(path, c.name, spec, ev, runs, half_runs, ev.best(spec.tolerance),
-                                  ev.best(spec.tolerance / 2), ev.best(spec.tolerance, coarse)))
-    return TuneReport("tune", sw.source, sw.scenario.title, results)
+                                  ev.best(spec.tolerance / 2), ev.best(spec.tolerance, coarse), complete=not interrupted))
+        if interrupted:
+            break
+    return TuneReport("tune", sw.source, sw.scenario.title, results, interrupted=interrupted)
 
 
 def total_runs(sw):
