@@ -440,6 +440,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     >>> res.n_points, res.controllers
     (108, ['velocity spline', 'velocity feedforward'])
     """
+    from axislab.contour.interruption import Interruption
     from axislab.contour.sampling import points
 
     sw = scenario if isinstance(scenario, SweepScenario) else read(scenario)
@@ -466,7 +467,6 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     todo = np.flatnonzero(~finished)
     size = chunk or spec.chunk
     total, ran = len(todo) * len(pairs), 0
-    interrupted = 0
 
     def step(runs):
         nonlocal ran
@@ -477,7 +477,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
     job = ChunkJob(sw, threads, master)
     chunks = ((idx, {name: values[prm.key][idx] for prm in spec.parameters for name in prm.names})
               for idx in (todo[a:a + size] for a in range(0, len(todo), size)))
-    try:
+    with Interruption() as stop:
         # A chunk is kept whole (every pair), so that a resumed sweep skips whole points; chunks may
         # come back in any order (a cluster's), each is stored at its own points.
         with contextlib.closing((executor or LocalChunks()).run(job, chunks, step)) as finished_chunks:
@@ -491,12 +491,7 @@ def sweep_report(scenario, *, chunk=None, threads=None, progress=None, done=None
                         figs[key][o][idx] = _objective(r, o)
                 if checkpoint:
                     checkpoint(lambda: _report(sw, pairs, values, figs, status, message, 0, presets=False))
-    except KeyboardInterrupt:
-        interrupted = 130                  # 128 + SIGINT, as a shell reports it
-    except SystemExit as e:                # the CLI turns SIGTERM into SystemExit(128 + 15)
-        if not isinstance(e.code, int) or e.code < 128:
-            raise
-        interrupted = e.code
+    interrupted = stop.code
     return _report(sw, pairs, values, figs, status, message, interrupted, presets=not interrupted)
 
 

@@ -394,6 +394,8 @@ def tune_report(scenario, *, threads=None, progress=None):
     >>> res.status, res.point(res.best)["max_path_error_blu"] <= 20.0
     ('ok', True)
     """
+    from axislab.contour.interruption import Interruption
+
     sw = scenario if isinstance(scenario, TuneScenario) else read(scenario)
     spec = sw.spec
     results, interrupted = [], 0
@@ -402,15 +404,10 @@ def tune_report(scenario, *, threads=None, progress=None):
             continue
         ev = _Evaluator(sw, path, c, threads, progress)
         searched = []                  # the finished searches' runs
-        try:
+        with Interruption() as stop:
             searched.append(_search(ev, spec.tolerance))
             searched.append(_search(ev, spec.tolerance / 2))
-        except KeyboardInterrupt:
-            interrupted = 130          # 128 + SIGINT, as a shell reports it
-        except SystemExit as e:        # the CLI turns SIGTERM into SystemExit(128 + 15)
-            if not isinstance(e.code, int) or e.code < 128:
-                raise
-            interrupted = e.code
+        interrupted = stop.code
         ev.trim()
         if interrupted and not ev.runs:
             break
