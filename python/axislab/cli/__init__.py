@@ -18,7 +18,8 @@ from axislab import __version__
 from axislab.exceptions import InputError
 
 #: The subcommands, each a module of this package with ``add_parser(sub)``.
-SUBCOMMANDS = ("contour", "compare", "sweep", "tune", "design", "size", "actuator", "bend", "magnet", "locate", "examples")
+SUBCOMMANDS = ("contour", "compare", "sweep", "tune", "report", "design", "size", "actuator", "bend", "magnet", "locate",
+               "examples")
 
 EXIT_CODES = """exit codes:
   0  every result ok

@@ -1,0 +1,109 @@
+"""``axislab report SCENARIO -o REPORT.html``: a scenario's results as one self-contained interactive
+HTML page (docs/report.md). The scenario's tables decide its kind: a contour scenario (``[machine]``,
+``[[path]]`` and ``[[controller]]`` of the state line's kinds) or a compare scenario (a ``[[controller]]``
+of a reference kind: P, PID, CCC, ZPETC, IKF, planned feed) gives the contour page."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+
+from axislab.exceptions import InputError
+from axislab.results import Result
+
+#: The scenario kinds a report covers so far, and the tables that mark each.
+KINDS = ("contour", "compare")
+
+
+def kind(data):
+    """The kind of the scenario whose TOML dict is ``data``: ``"compare"``, ``"contour"``; refused
+    (naming what it found) for any other."""
+    from axislab.contour.compare import REFERENCE_KINDS
+
+    controllers = data.get("controller")
+    if "machine" in data and "path" in data and isinstance(controllers, list):
+        if any(isinstance(c, dict) and c.get("kind") in REFERENCE_KINDS for c in controllers):
+            return "compare"
+        return "contour"
+    tables = ", ".join(sorted(k for k, v in data.items() if isinstance(v, (dict, list)))) or "none"
+    raise InputError("scenario", f"tables {tables}", "a contour or compare scenario ([machine], [[path]] and "
+                     "[[controller]]): the report covers those kinds so far (docs/report.md)")
+
+
+def build(path, progress=None):
+    """The report's page (:class:`axislab.report.page.Page`) for the scenario file ``path``."""
+    from axislab import __version__
+    from axislab.report.page import Page
+    data = _load(path)
+    k = kind(data)
+    if k == "compare":
+        from axislab.contour.compare import compare_report
+
+        report = compare_report(path, progress=progress)
+    else:
+        from axislab.contour.report import contour_report
+
+        report = contour_report(path, progress=progress)
+    page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({k} scenario)")
+    from axislab.report import contour_page
+
+    contour_page.sections(page, report, progress=progress)
+    return page, report
+
+
+@dataclasses.dataclass(eq=False)
+class PageFile(Result):
+    """The page written: ``file``, the scenario's ``kind``, its ``runs`` and ``failed`` (runs that are not
+    ok: they are on the page, with their status), the ``figure_count`` drawn, ``size_bytes`` and ``seconds``
+    it took (running the scenario and drawing the page)."""
+
+    file: str
+    kind: str
+    runs: int
+    failed: int
+    figure_count: int
+    size_bytes: int
+    seconds: float
+
+    @property
+    def name(self):
+        """``report`` (the result's name in file names)."""
+        return "report"
+
+    def to_dict(self):
+        """Keys: ``file``, ``kind``, ``runs``, ``failed_runs``, ``figures``, ``size_bytes``, ``time_s``."""
+        return {"file": self.file, "kind": self.kind, "runs": self.runs, "failed_runs": self.failed,
+                "figures": self.figure_count, "size_bytes": self.size_bytes, "time_s": self.seconds}
+
+    def table(self):
+        """One line: what was written, its size, and how long it took."""
+        return (f"wrote {self.file}: {self.size_bytes / 1e6:.1f} MB, {self.figure_count} figures of {self.runs} runs "
+                f"({self.failed} not ok) in {self.seconds:.1f} s; open it in a browser, it needs no network")
+
+
+def write(path, out, progress=None):
+    """Write the report of the scenario ``path`` to ``out`` (whole or not at all: a temporary file is
+    renamed into place); returns ``(PageFile, the scenario's report)``."""
+    import time
+
+    t0 = time.perf_counter()
+    page, report = build(path, progress)
+    text = page.html()
+    tmp = f"{out}.tmp-{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    runs = [r for r in report.results]
+    done = PageFile(str(out), kind(_load(path)), len(runs), sum(not r.ok for r in runs), page.figures,
+                    os.path.getsize(out), time.perf_counter() - t0)
+    return done, report
+
+
+def _load(path):
+    from axislab.scenario import load
+
+    return load(path)

@@ -1,0 +1,175 @@
+"""The sections of a contour or compare report: for each path, the X-Y paths of every run over the
+programmed path, the path error drawn as a colour along the part with its largest errors listed, and
+each run's following error, current and state line against time on linked axes; then the results table.
+Long series are thinned by :func:`axislab.report.decimate.envelope` (every peak kept)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from axislab.report.decimate import envelope
+
+#: Columns of samples a path's trace keeps the extremes of (a wide screen's pixels, twice over for zoom).
+COLUMNS = 2000
+
+#: Columns of a time series (its panels are a screen wide; a zoom to a tenth still shows every sample
+#: of a corner run).
+TIME_COLUMNS = 1000
+
+#: Distinct colours (plotly's Dark24 order) with dashes that change once they repeat: 24 × 4 styles.
+COLOURS = ("#2E91E5", "#E15F99", "#1CA71C", "#FB0D0D", "#DA16FF", "#222A2A", "#B68100", "#750D86", "#EB663B",
+           "#511CFB", "#00A08B", "#FB00D1", "#FC0080", "#B2828D", "#6C7C32", "#778AAE", "#862A16", "#A777F1",
+           "#620042", "#1616A7", "#DA60CA", "#6C4516", "#0D2A63", "#AF0038")
+DASHES = ("solid", "dash", "dot", "dashdot")
+
+
+def style(i):
+    """``(colour, dash)`` of run ``i``: no two of the first 96 runs alike, and neighbours differ in both
+    once there are more than 24."""
+    return COLOURS[i % len(COLOURS)], DASHES[(i // len(COLOURS) + i) % len(DASHES)] if i >= len(COLOURS) else "solid"
+
+
+def _runs(report):
+    """The report's runs that ran (a compare row whose controller could not be built has no series)."""
+    return [r for r in report.results if hasattr(r, "position")]
+
+
+def sections(page, report, worst=5, progress=None):
+    """Add the report's sections to ``page``; ``progress(i, n, label)`` after each figure."""
+    runs = _runs(report)
+    _results_table(page, report)
+    paths = list(dict.fromkeys(r.path.name for r in runs))
+    total, done = 2 * len(paths) + len(runs), 0
+
+    def drawn(label):
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, total, f"drawing {label}")
+
+    for path_name in paths:
+        mine = [(i, r) for i, r in enumerate(runs) if r.path.name == path_name]
+        page.heading(f"Path: {path_name}")
+        _xy(page, mine)
+        drawn(f"{path_name}: paths")
+        for i, r in mine:
+            _error_along(page, i, r, worst)
+            drawn(f"{path_name}: {r.controller.name}")
+        _time_series(page, mine)
+        drawn(f"{path_name}: time series")
+
+
+def _results_table(page, report):
+    from axislab.contour.run import RUN_COLUMNS, RUN_NOTE
+
+    page.heading("Results")
+    rows = [r.to_dict() for r in report.results]
+    cols = [(head, key) for head, key, _ in RUN_COLUMNS if any(d.get(key) is not None for d in rows)]
+    page.table([h for h, _ in cols], [[d.get(k) for _, k in cols] for d in rows])
+    page.text(RUN_NOTE.replace("\n", " "), cls="note")
+
+
+def _xy(page, mine):
+    import plotly.graph_objects as go
+
+    fig = go.Figure()
+    r0 = mine[0][1]
+    m = np.asarray(r0.master, float)
+    fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="lines", name="programmed (master samples)",
+                             line=dict(color="#999", width=3)))
+    for i, r in mine:
+        pos = np.asarray(r.position, float)
+        e = np.asarray(r.path_error, float)
+        k = np.unique(np.concatenate([envelope(pos[:, 0], COLUMNS), envelope(pos[:, 1], COLUMNS), envelope(e, COLUMNS)]))
+        colour, dash = style(i)
+        fig.add_trace(go.Scatter(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="lines",
+                                 name=r.controller.name, line=dict(color=colour, dash=dash, width=1.5)))
+    a = r0.axis_names
+    fig.update_layout(title=f"{r0.path.name}: the path of every run (drag to zoom, click a legend entry to hide it)",
+                      xaxis_title=f"{a[0]} [BLU]", yaxis_title=f"{a[1]} [BLU]" if len(a) > 1 else "",
+                      yaxis=dict(scaleanchor="x", scaleratio=1), legend=dict(font=dict(size=10)))
+    page.figure(fig, height=620)
+
+
+def _error_along(page, i, r, worst):
+    """The path error as a colour along the part (BLU, and µm where the machine says what a BLU is), the
+    largest errors marked and listed with their time, place and G-code line."""
+    import plotly.graph_objects as go
+
+    pos = np.asarray(r.position, float)
+    e = np.asarray(r.path_error, float)
+    if not len(e):
+        return
+    k = np.unique(np.concatenate([envelope(e, COLUMNS // 2), envelope(pos[:, 0], COLUMNS // 4)]))
+    um = r.path_error_um if r.blu_per_mm else None
+    unit = "BLU" + (" (colour bar), µm in the hover" if um is not None else "")
+    extra = dict(customdata=um[k].astype(np.float32), hovertemplate="%{marker.color:.4g} BLU, %{customdata:.4g} µm"
+                 "<extra></extra>") if um is not None else dict(hovertemplate="%{marker.color:.4g} BLU<extra></extra>")
+    fig = go.Figure()
+    fig.add_trace(go.Scatter(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="markers",
+                             name="path error", **extra,
+                             marker=dict(size=4, color=e[k].astype(np.float32), colorscale="Turbo",
+                                         colorbar=dict(title="BLU"), showscale=True)))
+    top = _largest(e, worst)
+    fig.add_trace(go.Scatter(x=pos[top, 0], y=pos[top, 1], mode="markers+text", name=f"{len(top)} largest",
+                             text=[str(n + 1) for n in range(len(top))], textposition="top center",
+                             marker=dict(size=11, symbol="circle-open", color="black", line=dict(width=2))))
+    fig.update_layout(title=f"{r.controller.name} on {r.path.name}: path error along the part [{unit}]",
+                      yaxis=dict(scaleanchor="x", scaleratio=1), showlegend=False)
+    page.heading(r.controller.name, level=3)
+    page.figure(fig, height=480)
+    rows = []
+    line_at = getattr(r.path, "line_at", None)
+    for n, j in enumerate(top):
+        line = line_at(r.master_period, int(r.master_index[j])) if line_at is not None else None
+        rows.append([n + 1, float(r.time[j]), float(pos[j, 0]), float(pos[j, 1]), float(e[j]),
+                     float(um[j]) if um is not None else None, line])
+    page.table(["#", "time [s]", f"{r.axis_names[0]} [BLU]", f"{r.axis_names[1]} [BLU]", "error [BLU]",
+                "error [µm]", "G-code line"], rows)
+
+
+def _largest(e, most):
+    """Rows of the ``most`` largest local maxima of ``e`` (largest first), a few samples apart."""
+    e = np.asarray(e, float)
+    peaks = np.flatnonzero((e >= np.r_[-np.inf, e[:-1]]) & (e >= np.r_[e[1:], -np.inf]))
+    out = []
+    for j in peaks[np.argsort(-e[peaks], kind="stable")]:
+        if all(abs(int(j) - o) > 20 for o in out):
+            out.append(int(j))
+        if len(out) == most:
+            break
+    return np.array(out, int)
+
+
+def _time_series(page, mine):
+    """Following error and current of each axis and the state line, against time, on linked x axes."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    r0 = mine[0][1]
+    names = r0.axis_names
+    titles = [f"{a}: following error [BLU]" for a in names] + [f"{a}: current [A]" for a in names] + ["state line"]
+    fig = make_subplots(rows=len(titles), cols=1, shared_xaxes=True, subplot_titles=titles, vertical_spacing=0.03)
+    for i, r in mine:
+        colour, dash = style(i)
+        t = np.asarray(r.time, float)
+        for a in range(len(names)):
+            for row, col in ((1 + a, r.error[:, a]), (1 + len(names) + a, r.current[:, a])):
+                k = envelope(col, TIME_COLUMNS)
+                fig.add_trace(go.Scatter(x=t[k].astype(np.float32), y=np.asarray(col)[k].astype(np.float32),
+                                         mode="lines", name=r.controller.name, legendgroup=r.controller.name,
+                                         showlegend=(row == 1), line=dict(color=colour, dash=dash, width=1)),
+                              row=row, col=1)
+        s = np.asarray(r.state_line, float)
+        k = envelope(s, TIME_COLUMNS)
+        fig.add_trace(go.Scatter(x=t[k].astype(np.float32), y=s[k].astype(np.float32), mode="lines",
+                                 name=r.controller.name, legendgroup=r.controller.name, showlegend=False,
+                                 line=dict(color=colour, dash=dash, width=1, shape="hv")), row=len(titles), col=1)
+    for a, limit in enumerate(r0.current_limits):
+        if limit:
+            for sgn in (1, -1):
+                fig.add_hline(y=sgn * limit, line=dict(color="#c00", width=1, dash="dot"), row=1 + len(names) + a, col=1)
+    fig.update_xaxes(title_text="time [s]", row=len(titles), col=1)
+    fig.update_layout(title=f"{r0.path.name}: every run against time (zoom one panel, all follow)",
+                      legend=dict(font=dict(size=10)))
+    page.figure(fig, height=170 * len(titles) + 120)

@@ -1,0 +1,51 @@
+"""The report's decimation (axislab.report.decimate.envelope): long series thinned to the min/max of
+pixel columns, with every peak kept where a screen can show it."""
+
+import numpy as np
+import pytest
+
+from axislab.report.decimate import envelope
+
+
+def _series():
+    rng = np.random.default_rng(7)
+    t = np.linspace(0, 10, 50_001)
+    chatter = np.where(np.arange(len(t)) % 2, 1.0, -1.0)             # a limit cycle: a peak every other sample
+    return {
+        "noise": rng.normal(size=30_001),
+        "chatter on a ramp": t + 0.3 * chatter,
+        "path error with spikes": np.abs(np.sin(3 * t)) * 5 + (rng.random(len(t)) < 1e-3) * 40,
+        "steps": np.floor(t),
+    }
+
+
+@pytest.mark.parametrize("name", list(_series()))
+@pytest.mark.parametrize("columns", [1, 7, 500, 2000])
+def test_every_column_keeps_its_extremes_and_every_peak_is_covered(name, columns):
+    y = _series()[name]
+    k = envelope(y, columns)
+    assert len(k) <= 2 * columns + 2 and np.all(np.diff(k) > 0) and k[0] == 0 and k[-1] == len(y) - 1
+    # The columns, computed here independently of the code under test: equal runs of samples.
+    edges = np.linspace(0, len(y), columns + 1).astype(int)
+    for a, b in zip(edges[:-1], edges[1:]):
+        mine = k[(k >= a) & (k < b)]
+        assert y[mine].max() == y[a:b].max() and y[mine].min() == y[a:b].min()
+    # Every local maximum lies below a kept sample of its own column (so the drawn envelope covers it).
+    peaks = np.flatnonzero((y[1:-1] >= y[:-2]) & (y[1:-1] >= y[2:])) + 1
+    col = np.searchsorted(edges, peaks, side="right") - 1
+    top = np.array([y[k[(k >= edges[c]) & (k < edges[c + 1])]].max() for c in range(columns)])
+    assert np.all(y[peaks] <= top[col])
+    assert y[k].max() == y.max() and y[k].min() == y.min()
+
+
+def test_a_short_series_is_kept_whole():
+    y = np.arange(10.0)
+    assert envelope(y, columns=4).tolist() == list(range(10))
+    assert len(envelope(np.arange(11.0), columns=4)) < 11
+
+
+def test_the_isolated_spike_survives_a_thousandfold_thinning():
+    y = np.zeros(1_000_000)
+    y[123_457] = 1.0
+    k = envelope(y, columns=500)
+    assert 123_457 in k and len(k) <= 1002

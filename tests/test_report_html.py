@@ -1,0 +1,97 @@
+"""``axislab report SCENARIO -o REPORT.html`` (docs/report.md): one self-contained page, offline, with
+the contour and compare sections; bad input refused before any work."""
+
+import json
+import os
+import re
+
+import pytest
+
+from axislab import examples
+from axislab.cli import main
+
+GCODE = examples.path("ubc-gcode.toml")
+COMPARE = examples.path("compare-thesis.toml")
+
+
+@pytest.fixture(scope="module")
+def gcode_page(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report") / "gcode.html"
+    assert main(["report", str(GCODE), "-o", str(out)]) == 0
+    return out.read_text(encoding="utf-8")
+
+
+def _figures(text):
+    return [json.loads(f) for f in re.findall(r'const f=(\{.*?\});Plotly.newPlot\(', text)]
+
+
+def test_the_page_is_self_contained(gcode_page):
+    # No resource fetched from anywhere: no src= or href= to a URL, and plotly.js inlined once.
+    assert not re.search(r'<(script|link|img)[^>]+(src|href)=', gcode_page)
+    assert gcode_page.count("Plotly.newPlot(") == len(re.findall(r'data-axislab-figure', gcode_page))
+    assert len(re.findall(r"plotly\.js v\d", gcode_page)) == 1
+
+
+def test_the_gcode_page_has_its_sections(gcode_page):
+    from axislab.contour.report import contour_report
+
+    report = contour_report(GCODE)
+    runs = [r for r in report.results if hasattr(r, "position")]
+    figs = _figures(gcode_page)
+    # One X-Y figure and one time-series figure per path, one path-error figure per run.
+    assert len(figs) == 2 * len({r.path.name for r in runs}) + len(runs)
+    xy = figs[0]["data"]
+    first = [r for r in runs if r.path.name == runs[0].path.name]
+    assert [t["name"] for t in xy[1:]] == [r.controller.name for r in first]
+    # Each run's own colour and style, in the X-Y and the time series alike.
+    styles = [(t["line"]["color"], t["line"].get("dash", "solid")) for t in xy[1:]]
+    assert len(set(styles)) == len(styles)
+    # The results table: a row per run with its max error as axislab computes it.
+    for r in runs:
+        assert f'data-v="{r.max_path_error!r}"' in gcode_page
+    # The largest errors listed with their G-code line.
+    assert "G-code line" in gcode_page
+
+
+def test_compare_thesis_fits_in_10_mb(tmp_path):
+    out = tmp_path / "compare.html"
+    assert main(["report", str(COMPARE), "-o", str(out)]) == 0
+    size = os.path.getsize(out)
+    assert size <= 10e6, f"{size / 1e6:.2f} MB"
+    text = out.read_text(encoding="utf-8")
+    # Eleven controllers on three paths, each in a style of its own.
+    xy = [f for f in _figures(text) if f["layout"]["title"]["text"].endswith("(drag to zoom, click a legend entry to hide it)")]
+    assert len(xy) == 3
+    for f in xy:
+        runs = f["data"][1:]
+        assert len({(t["line"]["color"], t["line"].get("dash", "solid")) for t in runs}) == len(runs)
+
+
+@pytest.mark.parametrize("argv, where", [
+    (["report", "missing.toml", "-o", "x.html"], "missing.toml"),
+    (["report", str(examples.path("bend-45.toml")), "-o", "{tmp}/x.html"], "scenario"),
+    (["report", str(GCODE), "-o", "{tmp}/no/such/folder/x.html"], "-o"),
+    (["report", str(GCODE), "-o", "{tmp}"], "-o"),
+    (["report", str(GCODE)], "-o"),
+])
+def test_bad_input_exits_2_and_writes_nothing(argv, where, tmp_path, capsys):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    try:
+        code = main(argv)
+    except SystemExit as e:            # argparse's own refusal (a missing -o)
+        code = e.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert where in err and "Traceback" not in err
+    assert not list(tmp_path.glob("*.html")) and not list(tmp_path.glob("*.tmp-*"))
+
+
+
+def test_json_says_what_was_written(tmp_path, capsys):
+    out = tmp_path / "g.html"
+    assert main(["report", str(GCODE), "-o", str(out), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["command"] == "report" and len(d["results"]) == 1
+    r = d["results"][0]
+    assert r["file"] == str(out) and r["kind"] == "contour" and r["size_bytes"] == os.path.getsize(out)
+    assert r["figures"] == len(_figures(out.read_text(encoding="utf-8"))) and r["runs"] == 4
