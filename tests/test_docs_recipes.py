@@ -2,8 +2,8 @@
 
 Commands are taken from ``sh`` code blocks and from inline code that starts with ``axislab `` and names
 an example (not those with a placeholder such as ``SCENARIO`` or ``DIR``); each must exit 0 or 3 (3: a run that is, as the
-docs say, not ok), never 1 (a bug) or 2 (bad input). ``--out``/``--csv`` folders go to a temporary
-folder. Python blocks of one page run in order in one namespace, from the repository's root, as a
+docs say, not ok), never 1 (a bug) or 2 (bad input). ``--out``/``--csv`` folders and ``-o`` files go to
+a temporary folder. Python blocks of one page run in order in one namespace, from the repository's root, as a
 reader pasting them would.
 """
 
@@ -63,6 +63,8 @@ def test_command_runs_as_written(page, command, at_root, tmp_path):
     for i, a in enumerate(argv[:-1]):
         if a in ("--out", "--csv"):
             argv[i + 1] = str(tmp_path / a.strip("-"))
+        elif a in ("-o", "--output"):          # a file written (axislab report): its name, in tmp_path
+            argv[i + 1] = str(tmp_path / pathlib.Path(argv[i + 1]).name)
     if argv and argv[0] == "examples" and len(argv) > 1:
         argv[1] = str(tmp_path / "examples-copy")
     err = io.StringIO()
