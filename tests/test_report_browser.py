@@ -25,7 +25,7 @@ pytestmark = pytest.mark.skipif(
     reason="needs headless Chromium and its driver (apt-get install chromium chromium-driver) and selenium "
            "(pip install '.[test]')")
 
-PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml"}
+PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml"}
 
 
 @pytest.fixture(scope="module")
@@ -68,8 +68,9 @@ def test_no_console_errors_and_every_plot_drawn(page, tmp_path):
     figures = d.execute_script("""
         return Array.from(document.querySelectorAll('[data-axislab-figure]')).map(e => {
           const svg = e.querySelector('svg.main-svg'), box = e.getBoundingClientRect();
-          return [e.id, !!svg, box.width, box.height, e.querySelectorAll('.scatterlayer .trace').length,
-                  (e.data || []).length];
+          // A scatter trace is a group of the scatter layer; a heat map, an image in the heat-map layer.
+          const drawn = e.querySelectorAll('.scatterlayer .trace').length + e.querySelectorAll('.heatmaplayer image').length;
+          return [e.id, !!svg, box.width, box.height, drawn, (e.data || []).length];
         });""")
     assert figures
     for fid, svg, w, h, drawn, traces in figures:

@@ -95,3 +95,47 @@ def test_json_says_what_was_written(tmp_path, capsys):
     r = d["results"][0]
     assert r["file"] == str(out) and r["kind"] == "contour" and r["size_bytes"] == os.path.getsize(out)
     assert r["figures"] == len(_figures(out.read_text(encoding="utf-8"))) and r["runs"] == 4
+
+
+def test_the_sweep_page_has_its_front_presets_and_heat_maps(tmp_path):
+    import numpy as np
+
+    from axislab.contour.sweep import sweep_report
+
+    sweep = examples.path("sweep-corner.toml")
+    out = tmp_path / "s.html"
+    assert main(["report", str(sweep), "-o", str(out)]) == 0
+    figs = _figures(out.read_text(encoding="utf-8"))
+    res = sweep_report(sweep).results[0]
+    front, heat = figs[0]["data"], figs[1:]
+    names = [t["name"] for t in front]
+    assert names[:2] == [f"{c} (108 ok points)" for c in res.controllers]
+    line = next(t for t in front if t["name"].startswith("Pareto front"))
+    assert len(_array(line["x"])) == len(res.pareto())
+    # Hover: each point's settings, one column per swept parameter.
+    assert all(p.column in front[0]["hovertemplate"] for p in res.spec.parameters)
+    stars = next(t for t in front if t["name"].startswith("Table 4.1 presets"))
+    assert sum(len(s.split(" = ")) for s in stars["text"]) == len(res.presets)
+    # A heat map per objective; each cell the best value of the objective over the other parameter, as
+    # computed here from the sweep's rows.
+    assert len(heat) == len(res.spec.objectives)
+    kx, ky = res.spec.heatmap
+    vx, vy = np.asarray(res.values[kx]), np.asarray(res.values[ky])
+    z = _array(heat[0]["data"][0]["z"])
+    c0 = res.controllers[0]
+    t = np.where(res.status_by[c0] == "ok", res.figures_by[c0][res.spec.objectives[0]], np.nan)
+    for j, y in enumerate(np.unique(vy)):
+        for i, x in enumerate(np.unique(vx)):
+            assert np.isclose(z[j][i], np.nanmin(t[(vx == x) & (vy == y)]))
+
+
+def _array(v):
+    """A plotly JSON array: a list, or the binary form ``{"dtype", "bdata"[, "shape"]}``."""
+    import base64
+
+    import numpy as np
+
+    if isinstance(v, dict):
+        a = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"])
+        return a.reshape([int(n) for n in str(v["shape"]).split(",")]) if "shape" in v else a
+    return np.asarray(v)

@@ -11,7 +11,8 @@ from axislab.plot import figure
 MAX_CELLS = 16
 
 
-def _label(name):
+def objective_label(name):
+    """An objective's name with its unit suffix (``traverse_time`` -> ``traverse_time_s``)."""
     return name + OBJECTIVES.get(name, "")
 
 
@@ -33,15 +34,15 @@ def pareto_figure(result):
         ax.plot(xa[front], xb[front], "ko", ms=3)
     at = {}
     for p in result.presets:          # presets on one point (absolute error and velocity spline) share a label
-        pa, pb = p.get(_label(a)), p.get(_label(b))
+        pa, pb = p.get(objective_label(a)), p.get(objective_label(b))
         if pa is not None and pb is not None and np.isfinite(pa) and np.isfinite(pb):
             at.setdefault((pa, pb), []).append(p["controller"])
     for (pa, pb), names in at.items():
         ax.plot(pa, pb, "*", ms=12, mec="k", mfc="gold")
         ax.annotate(" = ".join(names), (pa, pb), textcoords="offset points", xytext=(6, 4), fontsize=7)
     ax.plot([], [], "*", ms=12, mec="k", mfc="gold", label="Table 4.1 presets (nominal settings)")
-    ax.set_xlabel(_label(a))
-    ax.set_ylabel(_label(b))
+    ax.set_xlabel(objective_label(a))
+    ax.set_ylabel(objective_label(b))
     if len(front) and np.nanmin(xb[front]) > 0:
         ax.set_yscale("log")            # the front spans decades of path error
     ax.set_title(f"{result.path.name}: {a} against {b}")
@@ -50,8 +51,9 @@ def pareto_figure(result):
     return fig
 
 
-def _cells(x):
-    """``(edges or None, labels, index of each value)`` for one heat-map axis."""
+def heatmap_cells(x):
+    """``(cells, index of each value)`` for one heat-map axis: the distinct values when there are at most
+    :data:`MAX_CELLS` of them, else the centres of that many equal bins."""
     u = np.unique(x)
     if len(u) <= MAX_CELLS:
         return u, np.searchsorted(u, x)
@@ -60,15 +62,13 @@ def _cells(x):
     return centres, np.clip(np.searchsorted(edges, x, side="right") - 1, 0, MAX_CELLS - 1)
 
 
-def heatmap_figure(result, objective):
-    """``objective`` over the two ``spec.heatmap`` parameters, one panel per controller: each cell the
-    best (smallest) value over the other parameters among its ok points; blank where none is ok."""
+def heatmap_grids(result, objective):
+    """``(x cells, y cells, grids, (lo, hi), x parameter, y parameter)``: for each controller, the grid of
+    ``objective`` over the two ``spec.heatmap`` parameters, each cell the best (smallest) value over the
+    other parameters among its ok points (NaN where none is ok), and the range over all grids."""
     kx, ky = result.spec.heatmap
-    cx, ix = _cells(result.values[kx])
-    cy, iy = _cells(result.values[ky])
-    m = len(result.controllers)
-    fig = figure(4.2 * m + 1.0, 4.0)
-    axes = fig.subplots(1, m, squeeze=False)[0]
+    cx, ix = heatmap_cells(result.values[kx])
+    cy, iy = heatmap_cells(result.values[ky])
     grids = []
     for c in result.controllers:
         v = np.where(result.status_by[c] == "ok", result.figures_by[c][objective], np.nan)
@@ -79,6 +79,16 @@ def heatmap_figure(result, objective):
     lo, hi = (float(finite.min()), float(finite.max())) if len(finite) else (0.0, 1.0)
     px = [p for p in result.spec.parameters if p.key == kx][0]
     py = [p for p in result.spec.parameters if p.key == ky][0]
+    return cx, cy, grids, (lo, hi), px, py
+
+
+def heatmap_figure(result, objective):
+    """``objective`` over the two ``spec.heatmap`` parameters, one panel per controller: each cell the
+    best (smallest) value over the other parameters among its ok points; blank where none is ok."""
+    cx, cy, grids, (lo, hi), px, py = heatmap_grids(result, objective)
+    m = len(result.controllers)
+    fig = figure(4.2 * m + 1.0, 4.0)
+    axes = fig.subplots(1, m, squeeze=False)[0]
     for ax, c, g in zip(axes, result.controllers, grids):
         im = ax.imshow(g, origin="lower", aspect="auto", vmin=lo, vmax=hi, cmap="viridis")
         ax.set_xticks(range(len(cx)), [f"{x:.3g}" for x in cx], fontsize=7, rotation=45)
@@ -86,8 +96,8 @@ def heatmap_figure(result, objective):
         ax.set_xlabel(px.column)
         ax.set_ylabel(py.column)
         ax.set_title(c, fontsize=9)
-    fig.colorbar(im, ax=list(axes), label=_label(objective) + " (best over the other parameters)")
-    fig.suptitle(f"{result.path.name}: {_label(objective)}", fontsize=10)
+    fig.colorbar(im, ax=list(axes), label=objective_label(objective) + " (best over the other parameters)")
+    fig.suptitle(f"{result.path.name}: {objective_label(objective)}", fontsize=10)
     return fig
 
 

@@ -1,7 +1,8 @@
 """``axislab report SCENARIO -o REPORT.html``: a scenario's results as one self-contained interactive
 HTML page (docs/report.md). The scenario's tables decide its kind: a contour scenario (``[machine]``,
 ``[[path]]`` and ``[[controller]]`` of the state line's kinds) or a compare scenario (a ``[[controller]]``
-of a reference kind: P, PID, CCC, ZPETC, IKF, planned feed) gives the contour page."""
+of a reference kind: P, PID, CCC, ZPETC, IKF, planned feed) gives the contour page; one with a
+``[sweep]`` table, the sweep page."""
 
 from __future__ import annotations
 
@@ -11,23 +12,26 @@ import os
 from axislab.exceptions import InputError
 from axislab.results import Result
 
-#: The scenario kinds a report covers so far, and the tables that mark each.
-KINDS = ("contour", "compare")
+#: The scenario kinds a report covers so far.
+KINDS = ("contour", "compare", "sweep")
 
 
 def kind(data):
-    """The kind of the scenario whose TOML dict is ``data``: ``"compare"``, ``"contour"``; refused
-    (naming what it found) for any other."""
+    """The kind of the scenario whose TOML dict is ``data``: ``"sweep"``, ``"compare"``, ``"contour"``;
+    refused (naming what it found) for any other."""
     from axislab.contour.compare import REFERENCE_KINDS
 
     controllers = data.get("controller")
     if "machine" in data and "path" in data and isinstance(controllers, list):
+        if "sweep" in data:
+            return "sweep"
         if any(isinstance(c, dict) and c.get("kind") in REFERENCE_KINDS for c in controllers):
             return "compare"
         return "contour"
     tables = ", ".join(sorted(k for k, v in data.items() if isinstance(v, (dict, list)))) or "none"
-    raise InputError("scenario", f"tables {tables}", "a contour or compare scenario ([machine], [[path]] and "
-                     "[[controller]]): the report covers those kinds so far (docs/report.md)")
+    raise InputError("scenario", f"tables {tables}", "a contour, compare or sweep scenario ([machine], [[path]] "
+                     "and [[controller]], and [sweep] for a sweep): the report covers those kinds so far "
+                     "(docs/report.md)")
 
 
 def build(path, progress=None):
@@ -36,7 +40,12 @@ def build(path, progress=None):
     from axislab.report.page import Page
     data = _load(path)
     k = kind(data)
-    if k == "compare":
+    if k == "sweep":
+        from axislab.contour.sweep import sweep_report
+        from axislab.report import sweep_page
+
+        report = sweep_report(path, progress=None if progress is None else (lambda i, n: progress(i, n, "runs")))
+    elif k == "compare":
         from axislab.contour.compare import compare_report
 
         report = compare_report(path, progress=progress)
@@ -45,9 +54,12 @@ def build(path, progress=None):
 
         report = contour_report(path, progress=progress)
     page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({k} scenario)")
-    from axislab.report import contour_page
+    if k == "sweep":
+        sweep_page.sections(page, report, progress=progress)
+    else:
+        from axislab.report import contour_page
 
-    contour_page.sections(page, report, progress=progress)
+        contour_page.sections(page, report, progress=progress)
     return page, report
 
 
@@ -97,10 +109,20 @@ def write(path, out, progress=None):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
-    runs = [r for r in report.results]
-    done = PageFile(str(out), kind(_load(path)), len(runs), sum(not r.ok for r in runs), page.figures,
-                    os.path.getsize(out), time.perf_counter() - t0)
+    runs, failed = _counts(report)
+    done = PageFile(str(out), kind(_load(path)), runs, failed, page.figures, os.path.getsize(out),
+                    time.perf_counter() - t0)
     return done, report
+
+
+def _counts(report):
+    """``(runs, runs not ok)`` of a report: a sweep's rows (point × controller), else its results."""
+    runs = failed = 0
+    for r in report.results:
+        st = r.row_status() if hasattr(r, "row_status") else [r.status]
+        runs += len(st)
+        failed += sum(s != "ok" for s in st)
+    return runs, int(failed)
 
 
 def _load(path):

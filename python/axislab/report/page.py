@@ -48,6 +48,10 @@ class Page:
         c = f' class="{cls}"' if cls else ""
         self.parts.append(f"<p{c}>{html.escape(text)}</p>")
 
+    def pre(self, text):
+        """Preformatted text (a table as the CLI prints it)."""
+        self.parts.append(f"<pre>{html.escape(text)}</pre>")
+
     def table(self, columns, rows):
         """A table sortable by its headers: ``columns`` the header texts, ``rows`` lists of cells (a
         number sorts as a number and is shown with up to 6 significant digits; None is blank)."""
