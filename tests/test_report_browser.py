@@ -1,7 +1,7 @@
 """The HTML report in a real browser: headless Chromium from the system's packages (``chromium`` and
-``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report opens with no
-console error, draws every plot, zooms its path when dragged, and hides a run when its legend entry is
-clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
+``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report (a compare, a G-code
+part, a sweep, a loop design) opens with no console error, draws every plot, zooms its first plot when
+dragged, and hides a run (a controller, a curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
 are taken so). Skipped, with the reason, where no browser is installed."""
 
 import os
@@ -25,7 +25,8 @@ pytestmark = pytest.mark.skipif(
     reason="needs headless Chromium and its driver (apt-get install chromium chromium-driver) and selenium "
            "(pip install '.[test]')")
 
-PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml"}
+PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml",
+         "design": "bender-design.toml"}
 
 
 @pytest.fixture(scope="module")
@@ -108,11 +109,13 @@ def test_a_legend_click_hides_its_run(page):
     d.refresh()                          # a fresh page, whatever the tests before did to it
     fig = d.find_element("id", "axislab-fig-1")
     d.execute_script("arguments[0].scrollIntoView()", fig)
-    visible = lambda: d.execute_script("return arguments[0]._fullData[1].visible", fig)  # noqa: E731
-    assert visible() is True
+    # The second legend entry, and the traces it stands for (a legend group may be several traces).
+    label = fig.find_elements("css selector", ".legend .traces .legendtext")[1].text
+    visible = lambda: d.execute_script(  # noqa: E731
+        "return arguments[0]._fullData.filter(t => t.name === arguments[1]).map(t => t.visible)", fig, label)
+    assert visible() and all(v is True for v in visible()), label
     # plotly waits out its double-click delay (300 ms) before it acts on a single click.
     for want in ("legendonly", True):
         toggle = fig.find_elements("css selector", ".legend .traces .legendtoggle")[1]
         ActionChains(d).move_to_element(toggle).pause(0.2).click().perform()
-        WebDriverWait(d, 5).until(lambda _: visible() == want)
-        assert visible() == want
+        WebDriverWait(d, 5).until(lambda _: all(v == want for v in visible()))

@@ -139,3 +139,48 @@ def _array(v):
         a = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"])
         return a.reshape([int(n) for n in str(v["shape"]).split(",")]) if "shape" in v else a
     return np.asarray(v)
+
+
+def test_the_design_page_marks_its_margins_fits_its_step_and_zooms_its_roots(tmp_path):
+    import numpy as np
+
+    from axislab.design.reports import loop_report
+    from axislab.report.design_page import near_crossover
+
+    design = examples.path("bender-design.toml")
+    out = tmp_path / "d.html"
+    assert main(["report", str(design), "-o", str(out)]) == 0
+    figs = _figures(out.read_text(encoding="utf-8"))
+    designs = loop_report(design).results
+    titles = [f["layout"]["title"]["text"] for f in figs]
+    for d in designs:
+        bode = next(f for f, t in zip(figs, titles) if t.startswith(f"{d.name}: Bode"))
+        if np.isfinite(d.phase_margin_deg) and np.isfinite(d.crossover):
+            pm = next(t for t in bode["data"] if t["name"].startswith("PM = "))
+            assert pm["name"] == f"PM = {d.phase_margin_deg:.1f}°"
+            # The mark spans the phase margin, at the crossover.
+            x, y = _array(pm["x"]), _array(pm["y"])
+            assert np.allclose(x, d.crossover) and np.isclose(y[1] - y[0], d.phase_margin_deg)
+        step = [f for f, t in zip(figs, titles) if t.startswith(f"{d.name}: unit step")]
+        if step and np.isfinite(d.step.settling_time):
+            # The horizon is 2.5 settling times (Oei's 1.9 s settling is shown over 4.8 s, not 26 s).
+            assert np.isclose(_array(step[0]["data"][0]["x"])[-1], 2.5 * d.step.settling_time)
+        roots = np.concatenate([d.closed_loop.poles(), d.closed_loop.zeros()])
+        views = [f for f, t in zip(figs, titles) if t.startswith(f"{d.name}: ") and "roots" in t]
+        assert len(views) == (2 if near_crossover(roots, d.crossover) is not None else 1)
+        (x0, x1), (y0, y1) = views[0]["layout"]["xaxis"]["range"], views[0]["layout"]["yaxis"]["range"]
+        assert np.all((roots.real > x0) & (roots.real < x1) & (roots.imag > y0) & (roots.imag < y1))
+
+
+def test_root_views_hold_their_roots():
+    import numpy as np
+
+    from axislab.report.design_page import near_crossover, root_view
+
+    r = np.array([-0.245, -3, -55 + 260j, -55 - 260j, -1.6 + 2.5j, -1.6 - 2.5j])
+    (x0, x1), (y0, y1) = root_view(r)
+    assert x0 < -55 and x1 > 0 and y0 < -260 and y1 > 260
+    near = near_crossover(r, 2.24)
+    assert sorted(np.abs(near)) == sorted(np.abs(r[np.abs(r) <= 11.2]))
+    assert near_crossover(r[:2], 2.24) is None          # all near: one view
+    assert near_crossover(r, float("nan")) is None

@@ -39,7 +39,7 @@ def add_parser(sub, common):
     p = sub.add_parser("report", help="write one self-contained interactive HTML page of a scenario",
                        description="Run a scenario and write its results as one HTML page with interactive "
                                    "plots (zoom, pan, legends that hide runs), offline: plotly's JavaScript "
-                                   "is inlined (docs/report.md). Contour, compare and sweep scenarios so far.")
+                                   "is inlined (docs/report.md). Contour, compare, sweep and loop-design scenarios so far.")
     p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...)")
     p.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the page to write")
     common(p)

@@ -13,15 +13,17 @@ from axislab.exceptions import InputError
 from axislab.results import Result
 
 #: The scenario kinds a report covers so far.
-KINDS = ("contour", "compare", "sweep")
+KINDS = ("contour", "compare", "sweep", "design")
 
 
 def kind(data):
-    """The kind of the scenario whose TOML dict is ``data``: ``"sweep"``, ``"compare"``, ``"contour"``;
-    refused (naming what it found) for any other."""
+    """The kind of the scenario whose TOML dict is ``data``: ``"design"`` (a ``[plant]`` with ``[[loop]]``
+    designs), ``"sweep"``, ``"compare"``, ``"contour"``; refused (naming what it found) for any other."""
     from axislab.contour.compare import REFERENCE_KINDS
 
     controllers = data.get("controller")
+    if "plant" in data and isinstance(data.get("loop"), list):
+        return "design"
     if "machine" in data and "path" in data and isinstance(controllers, list):
         if "sweep" in data:
             return "sweep"
@@ -30,8 +32,8 @@ def kind(data):
         return "contour"
     tables = ", ".join(sorted(k for k, v in data.items() if isinstance(v, (dict, list)))) or "none"
     raise InputError("scenario", f"tables {tables}", "a contour, compare or sweep scenario ([machine], [[path]] "
-                     "and [[controller]], and [sweep] for a sweep): the report covers those kinds so far "
-                     "(docs/report.md)")
+                     "and [[controller]], and [sweep] for a sweep) or a design scenario ([plant] and [[loop]]): "
+                     "the report covers those kinds so far (docs/report.md)")
 
 
 def build(path, progress=None):
@@ -40,7 +42,11 @@ def build(path, progress=None):
     from axislab.report.page import Page
     data = _load(path)
     k = kind(data)
-    if k == "sweep":
+    if k == "design":
+        from axislab.design.reports import loop_report
+
+        report = loop_report(path)
+    elif k == "sweep":
         from axislab.contour.sweep import sweep_report
         from axislab.report import sweep_page
 
@@ -54,7 +60,11 @@ def build(path, progress=None):
 
         report = contour_report(path, progress=progress)
     page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({k} scenario)")
-    if k == "sweep":
+    if k == "design":
+        from axislab.report import design_page
+
+        design_page.sections(page, report, progress=progress)
+    elif k == "sweep":
         sweep_page.sections(page, report, progress=progress)
     else:
         from axislab.report import contour_page
