@@ -265,8 +265,7 @@ pub fn simulate_rows(
     cfg: &MachineConfig,
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
-    let n_ref = validate_rows(axes, &refs, cfg)?;
-    run_checked::<true>(axes, refs, n_ref, cfg, coupling)
+    rows_run::<true>(axes, refs, cfg, coupling)
 }
 
 /// [`simulate_rows`] recording only what a run's figures are computed from: time, position, following
@@ -279,8 +278,18 @@ pub fn simulate_rows_for_figures(
     cfg: &MachineConfig,
     coupling: Option<&CrossCoupling>,
 ) -> Result<Run> {
+    rows_run::<false>(axes, refs, cfg, coupling)
+}
+
+/// The references checked as rows, then the run, every column recorded if `FULL`.
+fn rows_run<const FULL: bool>(
+    axes: &[AxisConfig],
+    refs: References<'_>,
+    cfg: &MachineConfig,
+    coupling: Option<&CrossCoupling>,
+) -> Result<Run> {
     let n_ref = validate_rows(axes, &refs, cfg)?;
-    run_checked::<false>(axes, refs, n_ref, cfg, coupling)
+    run_checked::<FULL>(axes, refs, n_ref, cfg, coupling)
 }
 
 /// The run of [`simulate_rows`] once the settings, the axes and the `n_ref` reference rows are checked.

@@ -89,6 +89,7 @@ fn dim<const N: usize>(n: usize) -> usize {
 /// [`segment_terms`]), with the row length `N` fixed (0: the slices' length); the operations and their
 /// order do not depend on `N`, so neither does the result.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // clamp's NaN handling is not needed here (finite inputs) and costs
 fn terms_distance2<const N: usize>(p: &[f64], a: &[f64], s: &[f64], inv: f64) -> f64 {
     let n = dim::<N>(p.len());
     let (p, a, s) = (&p[..n], &a[..n], &s[..n]);

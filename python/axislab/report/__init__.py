@@ -37,10 +37,16 @@ def kind(data):
 
 
 def build(path, progress=None):
-    """The report's page (:class:`axislab.report.page.Page`) for the scenario file ``path``."""
+    """The report's page (:class:`axislab.report.page.Page`) and the scenario's report, for the scenario
+    file ``path``."""
+    return _build(path, _load(path), progress)
+
+
+def _build(path, data, progress):
+    """:func:`build` of the scenario ``path`` whose TOML dict is ``data``."""
     from axislab import __version__
     from axislab.report.page import Page
-    data = _load(path)
+
     k = kind(data)
     if k == "design":
         from axislab.design.reports import loop_report
@@ -109,7 +115,8 @@ def write(path, out, progress=None):
     import time
 
     t0 = time.perf_counter()
-    page, report = build(path, progress)
+    data = _load(path)
+    page, report = _build(path, data, progress)
     text = page.html()
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
@@ -120,7 +127,7 @@ def write(path, out, progress=None):
         if os.path.exists(tmp):
             os.remove(tmp)
     runs, failed = _counts(report)
-    done = PageFile(str(out), kind(_load(path)), runs, failed, page.figures, os.path.getsize(out),
+    done = PageFile(str(out), kind(data), runs, failed, page.figures, os.path.getsize(out),
                     time.perf_counter() - t0)
     return done, report
 
