@@ -2,7 +2,7 @@
 HTML page (docs/report.md). The scenario's tables decide its kind: a contour scenario (``[machine]``,
 ``[[path]]`` and ``[[controller]]`` of the state line's kinds) or a compare scenario (a ``[[controller]]``
 of a reference kind: P, PID, CCC, ZPETC, IKF, planned feed) gives the contour page; one with a
-``[sweep]`` table, the sweep page."""
+``[sweep]`` table, the sweep page; each kind's page is a module named in :data:`PAGES`."""
 
 from __future__ import annotations
 
@@ -12,17 +12,23 @@ import os
 from axislab.exceptions import InputError
 from axislab.results import Result
 
-#: The scenario kinds a report covers so far.
-KINDS = ("contour", "compare", "sweep", "design")
+#: The page module (in this package) of each kind of scenario a report covers: each has ``run(path, kind,
+#: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
+PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page"}
+KINDS = tuple(PAGES)
 
 
-def kind(data):
-    """The kind of the scenario whose TOML dict is ``data``: ``"design"`` (a ``[plant]`` with ``[[loop]]``
-    designs), ``"sweep"``, ``"compare"``, ``"contour"``; refused (naming what it found) for any other."""
+def detect(data):
+    """The kind of scenario whose TOML dict is ``data``, by its tables: ``"design"`` (a ``[plant]`` with
+    ``[[loop]]``, ``[discretize]`` or ``[card]``), ``"sweep"``, ``"compare"``, ``"contour"`` (a
+    ``[machine]``, ``[[path]]`` and ``[[controller]]``: a sweep with ``[sweep]``, a compare scenario when a
+    controller is of a reference kind), ``"actuator"`` (``[actuator]``), ``"size"`` (``[load]`` and
+    ``[move]``), ``"magnet"`` (``[core]`` or ``[coil]``), ``"locate"`` (``[casing]``, ``[sensor]`` or
+    ``[[scan]]``), ``"bend"`` (``[material]``, ``[algorithm]``, ``[arm]`` or ``[gauge]``); None for none."""
     from axislab.contour.compare import REFERENCE_KINDS
 
     controllers = data.get("controller")
-    if "plant" in data and isinstance(data.get("loop"), list):
+    if "plant" in data and any(k in data for k in ("loop", "discretize", "card")):
         return "design"
     if "machine" in data and "path" in data and isinstance(controllers, list):
         if "sweep" in data:
@@ -30,10 +36,29 @@ def kind(data):
         if any(isinstance(c, dict) and c.get("kind") in REFERENCE_KINDS for c in controllers):
             return "compare"
         return "contour"
+    if "actuator" in data:
+        return "actuator"
+    if "load" in data and "move" in data:
+        return "size"
+    if "core" in data or "coil" in data:
+        return "magnet"
+    if any(k in data for k in ("casing", "sensor", "scan")):
+        return "locate"
+    if any(k in data for k in ("material", "algorithm", "arm", "gauge")):
+        return "bend"
+    return None
+
+
+def kind(data):
+    """The kind of the scenario whose TOML dict is ``data`` (:func:`detect`), one of :data:`KINDS`;
+    refused, naming the tables found, for a scenario no page covers."""
+    k = detect(data)
+    if k in PAGES:
+        return k
     tables = ", ".join(sorted(k for k, v in data.items() if isinstance(v, (dict, list)))) or "none"
-    raise InputError("scenario", f"tables {tables}", "a contour, compare or sweep scenario ([machine], [[path]] "
-                     "and [[controller]], and [sweep] for a sweep) or a design scenario ([plant] and [[loop]]): "
-                     "the report covers those kinds so far (docs/report.md)")
+    found = f"{k} scenario (tables {tables})" if k else f"tables {tables}"
+    raise InputError("scenario", found, f"a scenario of a kind the report covers ({', '.join(KINDS)}; "
+                     "docs/report.md)")
 
 
 def build(path, progress=None):
@@ -44,38 +69,16 @@ def build(path, progress=None):
 
 def _build(path, data, progress):
     """:func:`build` of the scenario ``path`` whose TOML dict is ``data``."""
+    import importlib
+
     from axislab import __version__
     from axislab.report.page import Page
 
     k = kind(data)
-    if k == "design":
-        from axislab.design.reports import loop_report
-
-        report = loop_report(path)
-    elif k == "sweep":
-        from axislab.contour.sweep import sweep_report
-        from axislab.report import sweep_page
-
-        report = sweep_report(path, progress=None if progress is None else (lambda i, n: progress(i, n, "runs")))
-    elif k == "compare":
-        from axislab.contour.compare import compare_report
-
-        report = compare_report(path, progress=progress)
-    else:
-        from axislab.contour.report import contour_report
-
-        report = contour_report(path, progress=progress)
+    module = importlib.import_module(f"axislab.report.{PAGES[k]}")
+    report = module.run(path, k, progress)
     page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({k} scenario)")
-    if k == "design":
-        from axislab.report import design_page
-
-        design_page.sections(page, report, progress=progress)
-    elif k == "sweep":
-        sweep_page.sections(page, report, progress=progress)
-    else:
-        from axislab.report import contour_page
-
-        contour_page.sections(page, report, progress=progress)
+    module.sections(page, report, progress=progress)
     return page, report
 
 

@@ -34,6 +34,18 @@ def _runs(report):
     return [r for r in report.results if hasattr(r, "position")]
 
 
+def run(path, kind, progress=None):
+    """The scenario's report: :func:`axislab.contour.compare.compare_report` for a compare scenario, else
+    :func:`axislab.contour.report.contour_report`."""
+    if kind == "compare":
+        from axislab.contour.compare import compare_report
+
+        return compare_report(path, progress=progress)
+    from axislab.contour.report import contour_report
+
+    return contour_report(path, progress=progress)
+
+
 def sections(page, report, worst=5, progress=None):
     """Add the report's sections to ``page``; ``progress(i, n, label)`` after each figure."""
     runs = _runs(report)

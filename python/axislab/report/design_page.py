@@ -10,6 +10,13 @@ import math
 import numpy as np
 
 
+def run(path, kind, progress=None):
+    """The design scenario's loop report (:func:`axislab.design.reports.loop_report`)."""
+    from axislab.design.reports import loop_report
+
+    return loop_report(path)
+
+
 def sections(page, report, progress=None):
     """Add the loop report's sections to ``page``; ``progress(i, n, label)`` after each design."""
     from axislab.design.loop_shape import loop_table

@@ -10,6 +10,13 @@ from axislab.contour.sweep_plots import heatmap_grids, objective_label
 from axislab.report.contour_page import style
 
 
+def run(path, kind, progress=None):
+    """The sweep's report (:func:`axislab.contour.sweep.sweep_report`), counting its runs on ``progress``."""
+    from axislab.contour.sweep import sweep_report
+
+    return sweep_report(path, progress=None if progress is None else (lambda i, n: progress(i, n, "runs")))
+
+
 def sections(page, report, progress=None):
     """Add the sweep report's sections to ``page``; ``progress(i, n, label)`` after each figure."""
     results = report.results
