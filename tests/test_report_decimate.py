@@ -4,7 +4,7 @@ pixel columns, with every peak kept where a screen can show it."""
 import numpy as np
 import pytest
 
-from axislab.report.decimate import envelope
+from axislab.report.decimate import band, chatters, envelope
 
 
 def _series():
@@ -49,3 +49,42 @@ def test_the_isolated_spike_survives_a_thousandfold_thinning():
     y[123_457] = 1.0
     k = envelope(y, columns=500)
     assert 123_457 in k and len(k) <= 1002
+
+
+@pytest.mark.parametrize("name", list(_series()))
+def test_the_band_spans_each_columns_samples_and_its_mean(name):
+    y = _series()[name]
+    columns = 300
+    first, low, high, mean = band(y, columns)
+    edges = np.linspace(0, len(y), columns + 1).astype(int)      # independent of the code under test
+    assert first.tolist() == edges[:-1].tolist()
+    for c, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        assert low[c] == y[a:b].min() and high[c] == y[a:b].max() and np.isclose(mean[c], y[a:b].mean())
+
+
+def test_chatter_is_told_from_a_smooth_or_slowly_oscillating_series():
+    t = np.linspace(0.0, 1.0, 20_000)
+    assert not chatters(np.sin(2 * np.pi * 3 * t))                              # smooth
+    assert not chatters(np.sign(np.sin(2 * np.pi * 20 * t)))                    # a switch every 500 samples
+    assert chatters(np.sign(np.sin(2 * np.pi * 3000 * t)))                      # a limit cycle under a pixel
+    assert chatters(np.sin(2 * np.pi * 3 * t) + 0.4 * (-1.0) ** np.arange(t.size))
+    assert not chatters(np.zeros(20_000)) and not chatters(np.arange(100.0) % 2)  # flat; short: drawn whole
+
+
+def test_a_chattering_series_is_drawn_as_a_band_that_holds_it():
+    import plotly.graph_objects as go
+
+    from axislab.report.traces import add_series
+
+    t = np.linspace(0.0, 2.0, 50_000)
+    y = np.sin(2 * np.pi * t) + 0.3 * np.sign(np.sin(2 * np.pi * 4000 * t))
+    fig = go.Figure()
+    assert add_series(fig, t, y, name="u", colour="#2E91E5", columns=1000) == "band"
+    high, low, mid = fig.data
+    assert low.fill == "tonexty" and {tr.legendgroup for tr in fig.data} == {"u"}
+    assert [tr.showlegend for tr in fig.data] == [False, False, True]
+    assert np.isclose(max(high.y), y.max(), rtol=1e-6) and np.isclose(min(low.y), y.min(), rtol=1e-6)
+    assert np.all(np.asarray(low.y) <= np.asarray(mid.y)) and np.all(np.asarray(mid.y) <= np.asarray(high.y))
+    smooth = go.Figure()
+    assert add_series(smooth, t, np.sin(2 * np.pi * t), name="v", colour="#2E91E5") == "line"
+    assert len(smooth.data) == 1

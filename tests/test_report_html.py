@@ -166,7 +166,7 @@ def test_the_design_page_marks_its_margins_fits_its_step_and_zooms_its_roots(tmp
             # The horizon is 2.5 settling times (Oei's 1.9 s settling is shown over 4.8 s, not 26 s).
             assert np.isclose(_array(step[0]["data"][0]["x"])[-1], 2.5 * d.step.settling_time)
         roots = np.concatenate([d.closed_loop.poles(), d.closed_loop.zeros()])
-        views = [f for f, t in zip(figs, titles) if t.startswith(f"{d.name}: ") and "roots" in t]
+        views = [f for f, t in zip(figs, titles) if t.startswith(f"{d.name}: ") and "closed-loop roots" in t]
         assert len(views) == (2 if near_crossover(roots, d.crossover) is not None else 1)
         (x0, x1), (y0, y1) = views[0]["layout"]["xaxis"]["range"], views[0]["layout"]["yaxis"]["range"]
         assert np.all((roots.real > x0) & (roots.real < x1) & (roots.imag > y0) & (roots.imag < y1))

@@ -30,7 +30,9 @@ def run(args):
     from axislab.results import Report
 
     _check_out(args.output, args.scenario)
-    done, report = write(args.scenario, args.output, progress=progress)
+    orders = {k: getattr(args, k) for k in ("real_poles", "complex_poles", "real_zeros", "complex_zeros",
+                                            "integrators", "delay")}
+    done, report = write(args.scenario, args.output, progress=progress, **orders)
     return Report("report", args.scenario, report.title, [done])
 
 
@@ -40,8 +42,16 @@ def add_parser(sub, common):
                        description="Run a scenario and write its results as one HTML page with interactive "
                                    "plots (zoom, pan, legends that hide runs), offline: plotly's JavaScript "
                                    "is inlined (docs/report.md). Contour, compare, sweep and loop-design scenarios so far.")
-    p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...)")
+    p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...), "
+                                    "or a frequency-response CSV to fit (with the fit's structure)")
     p.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the page to write")
+    g = p.add_argument_group("a frequency-response CSV's fit (docs/identify.md)")
+    for k in ("real-poles", "complex-poles", "real-zeros", "complex-zeros"):
+        g.add_argument(f"--{k}", type=int, default=None, metavar="N",
+                       help=f"number of {k.replace('-', ' ')}" + (" (pairs)" if "complex" in k else ""))
+    g.add_argument("--integrators", type=int, default=None, metavar="N",
+                   help="free integrators (negative: differentiators)")
+    g.add_argument("--delay", action="store_true", help="fit a time delay too")
     common(p)
     p.set_defaults(func=run)
     return p

@@ -403,19 +403,41 @@ def discretisation_figure(d, frequencies=None):
     ax_m.legend(loc="best", fontsize="small")
     ax_p.set_ylabel("phase [deg]")
     ax_p.set_xlabel("ω [rad/s] (dotted: Nyquist π/T)")
-    t = np.linspace(0, 2 * np.pi, 361)
-    ax_z.plot(np.cos(t), np.sin(t), color="grey", lw=0.8)
-    ax_z.plot(d.poles.real, np.imag(d.poles), "x", ms=8, label="poles")
-    if d.zeros is not None and len(d.zeros):
-        ax_z.plot(d.zeros.real, np.imag(d.zeros), "o", mfc="none", ms=8, label="zeros")
-    ax_z.axhline(0, color="grey", lw=0.5)
-    ax_z.axvline(0, color="grey", lw=0.5)
-    ax_z.set_aspect("equal", adjustable="datalim")
-    ax_z.set_xlabel("Re z")
-    ax_z.set_ylabel("Im z")
-    ax_z.set_title("z-plane")
-    ax_z.legend(loc="best", fontsize="small")
+    _root_panel(ax_z, d)
     return fig
+
+
+def _root_panel(ax, d):
+    """The z-plane pole-zero map of ``d`` with its unit circle, or, when every pole crowds z = 1
+    (:func:`axislab.design.w_plane.crowded_at_one`), their w-plane images (with the zeros near z = 1) beside the continuous poles."""
+    from axislab.design.w_plane import crowded_at_one, near_one, root_list, to_w
+
+    zeros = d.zeros if d.zeros is not None else np.zeros(0, complex)
+    if crowded_at_one(d.poles):
+        far = zeros[~near_one(zeros)]
+        poles, zeros = to_w(d.poles, d.period), to_w(zeros[near_one(zeros)], d.period)
+        if d.continuous_poles is not None:
+            s = np.asarray(d.continuous_poles, complex)
+            ax.plot(s.real, s.imag, "+", ms=12, color="0.5", label="continuous poles (s)")
+        ax.axvline(0, color="grey", lw=0.8)
+        ax.set_xlabel("Re w [1/s]")
+        ax.set_ylabel("Im w [rad/s]")
+        ax.set_title("w-plane, w = (2/T)(z - 1)/(z + 1)" + (f"\nnot shown: zeros at z = {root_list(far)}" if len(far)
+                                                          else ""), fontsize="medium")
+    else:
+        poles = d.poles
+        t = np.linspace(0, 2 * np.pi, 361)
+        ax.plot(np.cos(t), np.sin(t), color="grey", lw=0.8)
+        ax.axvline(0, color="grey", lw=0.5)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("Re z")
+        ax.set_ylabel("Im z")
+        ax.set_title("z-plane")
+    ax.plot(poles.real, np.imag(poles), "x", ms=8, label="poles")
+    if len(zeros):
+        ax.plot(zeros.real, np.imag(zeros), "o", mfc="none", ms=8, label="zeros")
+    ax.axhline(0, color="grey", lw=0.5)
+    ax.legend(loc="best", fontsize="small")
 
 
 def _trim(p):

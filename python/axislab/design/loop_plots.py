@@ -11,7 +11,7 @@ import numpy as np
 
 from axislab import plot
 from axislab.design._loop_input import grid
-from axislab.design.step_metrics import is_stable, step_times
+from axislab.design.step_metrics import display_times, is_stable
 
 
 def bode_figure(design, omega=None):
@@ -69,7 +69,7 @@ def step_figure(design):
     """
     T = design.closed_loop
     if is_stable(T):
-        t = step_times(T, design.crossover)
+        t = display_times(T, design.step.settling_time, design.crossover)
     else:  # long enough to show the divergence, short enough to stay finite
         t = np.linspace(0.0, 5.0 / max(1e-3, float(np.max(T.poles().real))), 2000)
     y = np.squeeze(control.step_response(T, timepts=t).outputs)

@@ -124,12 +124,48 @@ def step_times(closed_loop, crossover=math.nan):
     >>> float(t[-1]), len(t) >= 1000
     (8.0, True)
     """
-    t_end = step_horizon(closed_loop, crossover)
+    return _times_to(closed_loop, step_horizon(closed_loop, crossover))
+
+
+def _times_to(closed_loop, t_end):
+    """Uniform time points from 0 to ``t_end``, fine enough for the fastest mode that shows."""
     poles, res = step_residues(closed_loop)
     fast = max((abs(p) for p, r in zip(poles, res) if abs(r) > 1e-6), default=1.0)
     # A quarter of the fastest time constant resolves its peak; MAX_POINTS bounds the cost.
     n = int(min(MAX_POINTS, max(1000, math.ceil(t_end * fast / 0.25)))) + 1
     return np.linspace(0.0, t_end, n)
+
+
+def display_horizon(closed_loop, settling_time, crossover=math.nan):
+    """How long a step response is drawn [s]: 2.5 settling times where the loop settles (the plot then
+    shows the approach and a stretch of the final value, not a fixed horizon many times longer), else
+    :func:`step_horizon`.
+
+    Examples
+    --------
+    >>> import control
+    >>> display_horizon(control.tf([1], [1, 1]), 3.9)      # settles (2 %) at 3.9 s
+    9.75
+    >>> display_horizon(control.tf([1], [1, 1]), float("nan"))
+    8.0
+    """
+    if math.isfinite(settling_time) and settling_time > 0:
+        return 2.5 * float(settling_time)
+    return step_horizon(closed_loop, crossover)
+
+
+def display_times(closed_loop, settling_time, crossover=math.nan):
+    """Uniform time points on :func:`display_horizon`, fine enough for the fastest mode that shows (as
+    :func:`step_times`).
+
+    Examples
+    --------
+    >>> import control
+    >>> t = display_times(control.tf([1], [1, 1]), 3.9)
+    >>> float(t[-1]), len(t) >= 1000
+    (9.75, True)
+    """
+    return _times_to(closed_loop, display_horizon(closed_loop, settling_time, crossover))
 
 
 def is_stable(closed_loop):

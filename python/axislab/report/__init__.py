@@ -14,7 +14,8 @@ from axislab.results import Result
 
 #: The page module (in this package) of each kind of scenario a report covers: each has ``run(path, kind,
 #: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
-PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page"}
+PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
+         "identify": "identify_page"}
 KINDS = tuple(PAGES)
 
 
@@ -61,25 +62,43 @@ def kind(data):
                      "docs/report.md)")
 
 
-def build(path, progress=None):
+def build(path, progress=None, **orders):
     """The report's page (:class:`axislab.report.page.Page`) and the scenario's report, for the scenario
-    file ``path``."""
-    return _build(path, _load(path), progress)
+    file ``path``; for a frequency-response CSV, the page of its fit with the structure ``orders``
+    (``real_poles``, ``complex_poles``, ``real_zeros``, ``complex_zeros``, ``integrators``, ``delay``: the
+    keywords of :func:`axislab.identify.identify_report`)."""
+    return _build(path, _load(path), progress, orders)
 
 
-def _build(path, data, progress):
-    """:func:`build` of the scenario ``path`` whose TOML dict is ``data``."""
+def _build(path, data, progress, orders):
+    """:func:`build` of the scenario ``path`` whose TOML dict is ``data`` (None for a CSV)."""
     import importlib
 
     from axislab import __version__
     from axislab.report.page import Page
 
-    k = kind(data)
+    k = _kind(data, orders)
     module = importlib.import_module(f"axislab.report.{PAGES[k]}")
-    report = module.run(path, k, progress)
-    page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({k} scenario)")
+    report = module.run(path, k, progress, **(orders if k == "identify" else {}))
+    what = "a frequency response" if data is None else f"{k} scenario"
+    page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({what})")
     module.sections(page, report, progress=progress)
     return page, report
+
+
+def _kind(data, orders):
+    """The page's kind: ``identify`` for a CSV (``data`` None), else :func:`kind`; a fit's structure is
+    refused for a scenario, which has none to fit."""
+    if data is None:
+        return "identify"
+    given = [k for k, v in orders.items() if v not in (None, False)]
+    if given:
+        from axislab.identify import ORDER_FLAGS
+
+        flag = ORDER_FLAGS.get(given[0], "--" + given[0].replace("_", "-"))
+        raise InputError(flag, orders[given[0]], "no fit structure for a scenario: the fit's options go with a "
+                         "frequency-response CSV (axislab report DATA.csv --real-poles N ...)")
+    return kind(data)
 
 
 @dataclasses.dataclass(eq=False)
@@ -108,18 +127,19 @@ class PageFile(Result):
 
     def table(self):
         """One line: what was written, its size, and how long it took."""
-        return (f"wrote {self.file}: {self.size_bytes / 1e6:.1f} MB, {self.figure_count} figures of {self.runs} runs "
+        return (f"wrote {self.file}: {self.size_bytes / 1e6:.1f} MB, {self.figure_count} figures of {self.runs} run{'s' * (self.runs != 1)} "
                 f"({self.failed} not ok) in {self.seconds:.1f} s; open it in a browser, it needs no network")
 
 
-def write(path, out, progress=None):
-    """Write the report of the scenario ``path`` to ``out`` (whole or not at all: a temporary file is
-    renamed into place); returns ``(PageFile, the scenario's report)``."""
+def write(path, out, progress=None, **orders):
+    """Write the report of the scenario (or frequency-response CSV) ``path`` to ``out`` (whole or not at
+    all: a temporary file is renamed into place); ``orders`` as for :func:`build`; returns ``(PageFile, the
+    scenario's report)``."""
     import time
 
     t0 = time.perf_counter()
     data = _load(path)
-    page, report = _build(path, data, progress)
+    page, report = _build(path, data, progress, orders)
     text = page.html()
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
@@ -130,7 +150,7 @@ def write(path, out, progress=None):
         if os.path.exists(tmp):
             os.remove(tmp)
     runs, failed = _counts(report)
-    done = PageFile(str(out), kind(data), runs, failed, page.figures, os.path.getsize(out),
+    done = PageFile(str(out), _kind(data, orders), runs, failed, page.figures, os.path.getsize(out),
                     time.perf_counter() - t0)
     return done, report
 
@@ -146,6 +166,9 @@ def _counts(report):
 
 
 def _load(path):
+    """The scenario's TOML dict, or None for a ``.csv`` file (a frequency response to fit)."""
     from axislab.scenario import load
 
+    if str(path).lower().endswith(".csv"):
+        return None
     return load(path)

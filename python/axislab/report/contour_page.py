@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from axislab.report.decimate import envelope
+from axislab.report.traces import add_series
 
 #: Columns of samples a path's trace keeps the extremes of (a wide screen's pixels, twice over for zoom).
 COLUMNS = 2000
@@ -164,19 +165,13 @@ def _time_series(page, mine):
     fig = make_subplots(rows=len(titles), cols=1, shared_xaxes=True, subplot_titles=titles, vertical_spacing=0.03)
     for i, r in mine:
         colour, dash = style(i)
-        t = np.asarray(r.time, float)
+        name = r.controller.name
         for a in range(len(names)):
             for row, col in ((1 + a, r.error[:, a]), (1 + len(names) + a, r.current[:, a])):
-                k = envelope(col, TIME_COLUMNS)
-                fig.add_trace(go.Scatter(x=t[k].astype(np.float32), y=np.asarray(col)[k].astype(np.float32),
-                                         mode="lines", name=r.controller.name, legendgroup=r.controller.name,
-                                         showlegend=(row == 1), line=dict(color=colour, dash=dash, width=1)),
-                              row=row, col=1)
-        s = np.asarray(r.state_line, float)
-        k = envelope(s, TIME_COLUMNS)
-        fig.add_trace(go.Scatter(x=t[k].astype(np.float32), y=s[k].astype(np.float32), mode="lines",
-                                 name=r.controller.name, legendgroup=r.controller.name, showlegend=False,
-                                 line=dict(color=colour, dash=dash, width=1, shape="hv")), row=len(titles), col=1)
+                add_series(fig, r.time, col, name=name, colour=colour, dash=dash, columns=TIME_COLUMNS,
+                           showlegend=row == 1, row=row)
+        add_series(fig, r.time, r.state_line, name=name, colour=colour, dash=dash, columns=TIME_COLUMNS,
+                   showlegend=False, row=len(titles), shape="hv")
     for a, limit in enumerate(r0.current_limits):
         if limit:
             for sgn in (1, -1):

@@ -61,3 +61,45 @@ def _first_true(mask, col, columns, order):
     big = len(order)
     cand = np.where(mask, order, big)
     return np.minimum.reduceat(cand, np.searchsorted(col, np.arange(columns)))
+
+
+def band(y, columns=1000):
+    """Per column of ``columns`` runs of consecutive samples of ``y`` (1-D, finite; at least ``2 columns +
+    3`` samples): ``(first, low, high, mean)``, the index of the column's first sample, its smallest,
+    largest and mean value. Drawn as a band from ``low`` to ``high`` with ``mean`` through it, a series
+    that chatters (a limit cycle, a quantised derivative) shows its bounds and its trend instead of a
+    solid block of zigzag; ``high`` is :func:`envelope`'s column maximum, so no peak is lost.
+
+    Examples
+    --------
+    >>> y = np.array([0.0, 4, 0, 4, 0, 4, 1, 3, 1, 3, 1, 3])
+    >>> first, low, high, mean = band(y, columns=2)
+    >>> first.tolist(), low.tolist(), high.tolist(), mean.tolist()
+    ([0, 6], [0.0, 1.0], [4.0, 3.0], [2.0, 2.0])
+    """
+    y = np.asarray(y, float)
+    edges = _edges(len(y), columns)
+    if edges is None:
+        raise ValueError(f"band needs more than {2 * columns + 2} samples (got {len(y)}): draw them all")
+    starts = edges[:-1]
+    return (starts, np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts),
+            np.add.reduceat(y, starts) / np.diff(edges))
+
+
+def chatters(y, columns=1000, share=0.05, depth=0.1):
+    """True when the series swings across more than ``depth`` of its whole range within a single column
+    in more than ``share`` of the columns: drawn as a line it would be a solid block, so :func:`band`
+    should draw it. False for a series short enough to draw whole.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 10_000)
+    >>> chatters(np.sin(6 * t)), chatters(np.sin(6 * t) + 0.5 * (-1.0) ** np.arange(10_000))
+    (False, True)
+    """
+    y = np.asarray(y, float)
+    if _edges(len(y), columns) is None:
+        return False
+    _, low, high, _ = band(y, columns)
+    span = float(y.max() - y.min())
+    return span > 0 and float(np.mean((high - low) > depth * span)) > share

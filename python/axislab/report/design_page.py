@@ -1,23 +1,58 @@
 """The sections of a design report (docs/design.md, ``[[loop]]`` designs of Oei 1996 ch. 3): the designs'
 table, then for each design its Bode plot with the crossover and the margins marked, its closed-loop step
 response over a horizon fitted to its settling time, and its closed-loop roots in the s-plane, the view
-zoomed where the roots are."""
+zoomed where the roots are; then the ``[discretize]`` and ``[card]`` sections of the scenario, where it has
+them."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
+from axislab.results import Report
+
+
+@dataclasses.dataclass(eq=False)
+class DesignParts(Report):
+    """A design scenario's reports, one per table it has: ``parts`` maps ``"loop"``, ``"discretize"`` and
+    ``"card"`` to the :func:`~axislab.design.reports.loop_report`, ``discretize_report`` and ``card_report`` of
+    the scenario; ``results`` are theirs, in that order."""
+
+    parts: dict = dataclasses.field(default_factory=dict)
+
 
 def run(path, kind, progress=None):
-    """The design scenario's loop report (:func:`axislab.design.reports.loop_report`)."""
-    from axislab.design.reports import loop_report
+    """The design scenario's reports: its ``[[loop]]`` designs, ``[discretize]`` and ``[card]``, each that it
+    has (:class:`DesignParts`); the scenario is read once."""
+    from axislab.design import reports
+    from axislab.design.scenario import read
 
-    return loop_report(path)
+    scen = read(path)
+    parts = {}
+    if scen.loops:
+        parts["loop"] = reports.loop_report(scen)
+    if "discretize" in scen.data:
+        parts["discretize"] = reports.discretize_report(scen)
+    if "card" in scen.data:
+        parts["card"] = reports.card_report(scen)
+    results = [r for rep in parts.values() for r in rep.results]
+    return DesignParts("report design", str(path), scen.title, results, parts=parts)
 
 
 def sections(page, report, progress=None):
+    """Add the sections of each part of the design report (:class:`DesignParts`) to ``page``: the loop
+    designs (below), the discretisation (:mod:`axislab.report.discretisation_page`) and the servo card
+    (:mod:`axislab.report.card_page`); ``progress(i, n, label)`` as each is drawn."""
+    from axislab.report import card_page, discretisation_page
+
+    draw = {"loop": loop_sections, "discretize": discretisation_page.sections, "card": card_page.sections}
+    for name, rep in report.parts.items():
+        draw[name](page, rep, progress=progress)
+
+
+def loop_sections(page, report, progress=None):
     """Add the loop report's sections to ``page``; ``progress(i, n, label)`` after each design."""
     from axislab.design.loop_shape import loop_table
 
@@ -69,27 +104,16 @@ def _bode(page, d):
     page.figure(fig, height=560)
 
 
-def horizon(d):
-    """The step plot's horizon [s]: 2.5 settling times where the loop settles (the response then shows its
-    approach and a stretch of its final value), else :func:`axislab.design.step_metrics.step_horizon`."""
-    from axislab.design.step_metrics import step_horizon
-
-    ts = d.step.settling_time
-    if math.isfinite(ts) and ts > 0:
-        return 2.5 * ts
-    return step_horizon(d.closed_loop, d.crossover)
-
-
 def _step(page, d):
     import control
     import plotly.graph_objects as go
 
-    from axislab.design.step_metrics import is_stable
+    from axislab.design.step_metrics import display_horizon, is_stable
 
     if not is_stable(d.closed_loop):
         page.text(f"{d.name}: the closed loop is unstable; no step response is drawn.", cls="note")
         return
-    t = np.linspace(0.0, horizon(d), 2000)
+    t = np.linspace(0.0, display_horizon(d.closed_loop, d.step.settling_time, d.crossover), 2000)
     y = np.squeeze(control.step_response(d.closed_loop, timepts=t).outputs)
     fig = go.Figure(go.Scatter(x=t, y=y, mode="lines", name="y(t)", line=dict(color="#2E91E5")))
     final = 1.0 - d.step.steady_state_error
