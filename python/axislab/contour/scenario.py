@@ -643,6 +643,9 @@ def parse(data, where="scenario", base="."):
     snames = [s.name for s in controllers]
     if len(set(snames)) != len(snames):
         raise ScenarioError(key, snames, "distinct controller names (set name = ...)")
+    from axislab.contour.seed_tables import seed_table
+
+    seed_table(doc.raw("seed", None))   # the seed table it reproduces: checked here, put beside by the report
     doc.raw("sweep", None)      # axislab sweep's table (docs/sweep.md): read there, not run here
     doc.raw("tune", None)       # axislab tune's table (docs/sweep.md, Tuning): read there
     doc.done()

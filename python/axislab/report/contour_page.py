@@ -51,6 +51,7 @@ def sections(page, report, worst=5, progress=None):
     """Add the report's sections to ``page``; ``progress(i, n, label)`` after each figure."""
     runs = _runs(report)
     _results_table(page, report)
+    _beside_the_seed(page, report)
     paths = list(dict.fromkeys(r.path.name for r in runs))
     total, done = 2 * len(paths) + len(runs), 0
 
@@ -70,6 +71,36 @@ def sections(page, report, worst=5, progress=None):
             drawn(f"{path_name}: {r.controller.name}")
         _time_series(page, mine)
         drawn(f"{path_name}: time series")
+
+
+def _beside_the_seed(page, report):
+    """Where the scenario names a seed table (``seed = "Seethaler 1993, Table 4.1"``), the table's numbers
+    beside axislab's, each row with the reason for the difference (:mod:`axislab.contour.seed_tables`)."""
+    from axislab.contour.run import RUN_COLUMNS
+    from axislab.contour.seed_tables import seed_table
+    from axislab.scenario import load
+
+    data = load(report.scenario) if report.scenario else {}
+    table = seed_table(data.get("seed"))
+    if table is None:
+        return
+    # The i-th [[controller]] is the i-th controller the runs name, in order: the table's rows are matched
+    # by the controller's kind, which a run does not keep.
+    names = list(dict.fromkeys(r.controller.name for r in report.results))
+    raw = data.get("controller") or data.get("strategy") or []
+    kinds = dict(zip(names, (c.get("kind") for c in raw))) if len(raw) == len(names) else {}
+    heads = {key: head for head, key, _ in RUN_COLUMNS}
+    rows = []
+    for r in report.results:
+        d = r.to_dict()
+        for row in table.matches(kinds.get(r.controller.name), r.path.name):
+            mine = d.get(row.quantity)
+            ratio = mine / row.value if isinstance(mine, (int, float)) and row.value else None
+            rows.append([r.controller.name, r.path.name, heads.get(row.quantity, row.quantity), row.value, mine,
+                         ratio, row.why])
+    page.heading(f"Beside the seed: {table.title}")
+    page.table(["controller", "path", "quantity", "seed", "axislab", "axislab / seed", "why they differ"], rows)
+    page.text(f"The reasons are worked out in {table.docs}.", cls="note")
 
 
 def _results_table(page, report):
