@@ -16,6 +16,7 @@ from axislab.results import Result
 #: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
 PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page"}
 PAGES["bend"] = "bend_page"
+PAGES["magnet"] = "magnet_page"
 KINDS = tuple(PAGES)
 
 
