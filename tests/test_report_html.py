@@ -69,13 +69,15 @@ def test_compare_thesis_fits_in_10_mb(tmp_path):
 
 @pytest.mark.parametrize("argv, where", [
     (["report", "missing.toml", "-o", "x.html"], "missing.toml"),
-    (["report", str(examples.path("bend-45.toml")), "-o", "{tmp}/x.html"], "scenario"),
+    (["report", "{tmp}/none.toml", "-o", "{tmp}/x.html"], "scenario"),      # tables of no kind
     (["report", str(GCODE), "-o", "{tmp}/no/such/folder/x.html"], "-o"),
     (["report", str(GCODE), "-o", "{tmp}"], "-o"),
     (["report", str(GCODE)], "-o"),
 ])
 def test_bad_input_exits_2_and_writes_nothing(argv, where, tmp_path, capsys):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    # A scenario whose tables are of no kind (every kind has a page or will have one: none stays refused).
+    (tmp_path / "none.toml").write_text('title = "no kind"\n[extra]\nx = 1\n', encoding="utf-8")
     try:
         code = main(argv)
     except SystemExit as e:            # argparse's own refusal (a missing -o)
