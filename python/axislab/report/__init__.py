@@ -14,7 +14,8 @@ from axislab.results import Result
 
 #: The page module (in this package) of each kind of scenario a report covers: each has ``run(path, kind,
 #: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
-PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page"}
+PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
+         "locate": "locate_page"}
 KINDS = tuple(PAGES)
 
 
