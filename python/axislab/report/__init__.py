@@ -15,7 +15,8 @@ from axislab.results import Result
 #: The page module (in this package) of each kind of scenario a report covers: each has ``run(path, kind,
 #: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
 PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
-         "locate": "locate_page"}
+         "locate": "locate_page",
+         "size": "size_page"}
 KINDS = tuple(PAGES)
 
 
