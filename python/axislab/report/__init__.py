@@ -16,7 +16,8 @@ from axislab.results import Result
 #: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
 PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
          "locate": "locate_page",
-         "size": "size_page"}
+         "size": "size_page",
+         "actuator": "actuator_page"}
 KINDS = tuple(PAGES)
 
 

@@ -1,0 +1,232 @@
+"""The sections of an actuator report (docs/actuator.md, Pasch 1984 ch. 3-6): the controller's gains and the
+step table, each step's response (position and set point, speed, the motor's valve and air pressure, the
+brake's coil current, the D/A command and the two torques, on linked time axes), the operating region
+(Figs 24-25), and each study's family of responses with its table. Long series are thinned by
+:func:`axislab.report.decimate.envelope` (every peak kept)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from axislab.report.contour_page import TIME_COLUMNS, style
+from axislab.report.decimate import envelope
+
+#: The panels of a step's response: (title, [(trace name, series attribute, at the samples?)]).
+PANELS = (
+    ("position [counts]", (("position", "position", False), ("set point", "reference", True))),
+    ("speed [rad/s]", (("speed", "speed", False),)),
+    ("motor: valve, air pressure, hold (0-1)", (("valve command", "valve", True), ("air pressure (relative)", "pressure", False),
+                                                ("hold mode", "holding", True))),
+    ("brake: coil current [A]", (("coil current", "coil_current", False),)),
+    ("D/A command (0-255)", (("D/A output", "dac", True),)),
+    ("torque [N·m]", (("motor torque", "motor_torque", False), ("brake torque", "brake_torque", False))),
+)
+#: Each panel's share of the figure's height: the position, the one to read first, gets most.
+ROW_HEIGHTS = (0.3, 0.14, 0.14, 0.14, 0.14, 0.14)
+
+
+def run(path, kind, progress=None):
+    """The actuator scenario's report (:func:`axislab.actuators.report.actuator_report`).
+
+    Parameters
+    ----------
+    path : str or path
+        The scenario file.
+    kind : str
+        Its kind (``"actuator"``; :func:`axislab.report.kind`).
+    progress : callable, optional
+        Not used: the run is short.
+
+    Returns
+    -------
+    axislab.actuators.report.ActuatorReport
+    """
+    from axislab.actuators.report import actuator_report
+
+    return actuator_report(path)
+
+
+def sections(page, report, progress=None):
+    """Add the actuator report's sections to ``page``: the gains, the steps, the operating region, the
+    studies.
+
+    Parameters
+    ----------
+    page : axislab.report.page.Page
+    report : axislab.actuators.report.ActuatorReport
+        From :func:`run`.
+    progress : callable, optional
+        ``progress(i, n, label)``, called after each figure.
+    """
+    from axislab.actuators.report import gains_line
+
+    scen = report.parsed_scenario
+    steps, studies = report.steps, report.studies
+    total, done = len(steps) + 1 + len(studies), 0
+
+    def drawn(label):
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, total, f"drawing {label}")
+
+    page.heading("The controller")
+    page.text(gains_line(scen.actuator, scen.controller))
+    if steps:
+        page.heading("Steps")
+        _step_table(page, steps)
+        for r in steps:
+            page.heading(f"{r.name}: {r.status}", level=3)
+            _step(page, r)
+            drawn(r.name)
+    page.heading("The operating region (Figs 24-25)")
+    _region(page, scen.actuator)
+    drawn("the operating region")
+    for s in studies:
+        page.heading(f"Study: {s.title}" + ("" if s.status == "ok" else f" [{s.status}]"))
+        if s.headline:
+            page.text(s.headline)
+        page.table([h for h, _, _ in s.columns], [[row.get(k) for _, k, _ in s.columns] for row in s.rows])
+        _study(page, s)
+        drawn(s.name)
+
+
+def _step_table(page, steps):
+    from axislab.actuators.step_table import STEP_COLUMNS
+
+    page.table([h for h, _, _ in STEP_COLUMNS], [[r.to_dict()[k] for _, k, _ in STEP_COLUMNS] for r in steps])
+    page.text("ok: ends inside the settling band (the widest of 2 % of the step, the hold band and one count) "
+              "over the run's last 5 %; not_settled: does not; diverged: the core stopped the run.", cls="note")
+
+
+def thinned(t, y):
+    """A series thinned for drawing: :func:`envelope` to :data:`TIME_COLUMNS` columns, every column's
+    extremes kept.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Times and values, equally long.
+
+    Returns
+    -------
+    t, y : numpy.ndarray
+        The kept samples, as float32 (plotly's binary arrays).
+
+    Examples
+    --------
+    >>> t = np.arange(10_000) * 1e-4
+    >>> x, y = thinned(t, np.sin(40 * t))
+    >>> len(y) <= 2002, float(y.max()) == float(np.float32(np.sin(40 * t).max()))
+    (True, True)
+    """
+    y = np.asarray(y, float)
+    k = envelope(y, TIME_COLUMNS)
+    return np.asarray(t, float)[k].astype(np.float32), y[k].astype(np.float32)
+
+
+def _step(page, r):
+    """One step run against time: :data:`PANELS` on linked time axes (zoom one and all follow); the
+    controller's outputs (set point, valve, hold, D/A) held over each sample."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    fig = make_subplots(rows=len(PANELS), cols=1, shared_xaxes=True, row_heights=list(ROW_HEIGHTS),
+                        subplot_titles=[p[0] for p in PANELS], vertical_spacing=0.035)
+    k = 0
+    for row, (_, traces) in enumerate(PANELS, start=1):
+        for name, attr, sampled in traces:
+            t = r.sample_time if sampled else r.time
+            x, y = thinned(t, getattr(r, attr))
+            colour, dash = style(k)
+            fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name,
+                                     line=dict(color=colour, dash="dot" if attr == "reference" else dash, width=1.5,
+                                               shape="hv" if sampled else "linear")), row=row, col=1)
+            k += 1
+    band = r.settling_band()
+    for sgn in (1, -1):
+        fig.add_hline(y=r.set_point + sgn * band, line=dict(color="#999", dash="dash", width=1), row=1, col=1)
+    fig.update_xaxes(title_text="time [s]", row=len(PANELS), col=1)
+    label = r.name if r.model in r.name else f"{r.name} ({r.model} model)"
+    fig.update_layout(title=f"{label}: {r.status} (the settling band ±{band:.3g} counts dashed; zoom one panel, "
+                            "all follow)", legend=dict(font=dict(size=10)))
+    page.figure(fig, height=1000)
+
+
+def _region(page, actuator):
+    """Fig 24, the net torque range against speed with the air on in the + direction, beside Fig 25's
+    voltage-controlled DC motor of the same stall torque and no-load speed (and its current limit)."""
+    import plotly.graph_objects as go
+
+    w0 = actuator.motor.no_load_speed()
+    # The PNG's speeds, with the motor curve's own points (its knee is its peak) and both sides of
+    # standstill, where the region jumps (backdriven, the brake adds to the motor's torque).
+    lo, hi = -0.3 * w0, 1.05 * w0
+    knots = [s for s in actuator.motor.speeds if lo < s < hi]
+    w = np.unique(np.r_[np.linspace(lo, hi, 600), knots, 0.0, -1e-9 * w0])
+    low, high = actuator.operating_region(w)
+    dlow, dhigh = actuator.dc_motor_region(w)
+    clow, chigh = actuator.dc_motor_region(w, current_limited=True)
+    fig = go.Figure()
+    fig.add_trace(go.Scatter(x=np.r_[w, w[::-1]], y=np.r_[low, high[::-1]], fill="toself", mode="lines",
+                             name="hybrid, air on (+) (Fig 24)", line=dict(color="#2E91E5", width=1),
+                             fillcolor="rgba(46,145,229,0.25)"))
+    fig.add_trace(go.Scatter(x=w, y=actuator.motor.torque(np.maximum(w, 0)), mode="lines", name="air motor",
+                             line=dict(color="#1CA71C", width=2)))
+    fig.add_trace(go.Scatter(x=np.r_[w, [None], w], y=np.r_[dhigh, [None], dlow], mode="lines",
+                             name="DC motor at ±V1 (Fig 25)", line=dict(color="#FB0D0D", dash="dash", width=1)))
+    fig.add_trace(go.Scatter(x=np.r_[w, w[::-1]], y=np.r_[clow, chigh[::-1]], fill="toself", mode="lines",
+                             name="DC motor, current-limited", line=dict(color="#FB0D0D", dash="dot", width=1),
+                             fillcolor="rgba(251,13,13,0.08)"))
+    fig.add_vline(x=0, line=dict(color="#555", width=1))
+    fig.add_hline(y=0, line=dict(color="#555", width=1))
+    fig.update_layout(title="The hybrid actuator's torque range against a DC motor's (Pasch 1984, Figs 24-25)",
+                      xaxis_title="speed [rad/s]", yaxis_title="net torque [N·m]", legend=dict(font=dict(size=10)))
+    page.figure(fig, height=480)
+
+
+def member_scale(row):
+    """What a member's position is divided by on the study's plot: its step (``size_counts``), else the
+    studies' default 50 counts (as the PNG does).
+
+    Parameters
+    ----------
+    row : dict
+        The member's row of its study.
+
+    Returns
+    -------
+    float
+        [counts].
+
+    Examples
+    --------
+    >>> member_scale({"member": "800 counts", "size_counts": 800.0}), member_scale({"member": "T=2 ms"})
+    (800.0, 50.0)
+    """
+    return row.get("size_counts") or 50.0
+
+
+def _study(page, s):
+    """Every member's position over its step against time, one colour per member; a border study's
+    linear reference dotted in its member's colour (one legend entry hides both)."""
+    import plotly.graph_objects as go
+
+    fig = go.Figure()
+    for i, (row, r) in enumerate(zip(s.rows, s.runs)):
+        colour, dash = style(i)
+        name = str(row["member"])
+        size = member_scale(row)
+        x, y = thinned(r.time, np.asarray(r.position, float) / size)
+        fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name, legendgroup=name,
+                                 line=dict(color=colour, dash=dash, width=1.5)))
+        if s.references:
+            ref = s.references[i]
+            x, y = thinned(ref.time, np.asarray(ref.position, float) / size)
+            fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name, legendgroup=name, showlegend=False,
+                                     line=dict(color=colour, dash="dot", width=1)))
+    note = " (dotted: the linear loop)" if s.references else ""
+    fig.update_layout(title=f"{s.title}: every member's response{note}; click a legend entry to hide it, "
+                            "double-click to show it alone", xaxis_title="time [s]",
+                      yaxis_title="position / step", legend=dict(font=dict(size=10)), title_font=dict(size=14))
+    page.figure(fig, height=520)
