@@ -1,6 +1,6 @@
 """The HTML report in a real browser: headless Chromium from the system's packages (``chromium`` and
 ``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report (a compare, a G-code
-part, a sweep, a loop design) opens with no console error, draws every plot, zooms its first plot when
+part, a sweep, a loop design, a hole location, a motor sizing, the hybrid actuator) opens with no console error, draws every plot, zooms its first plot when
 dragged, and hides a run (a controller, a curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
 are taken so). Skipped, with the reason, where no browser is installed."""
 
@@ -26,7 +26,8 @@ pytestmark = pytest.mark.skipif(
            "(pip install '.[test]')")
 
 PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml",
-         "design": "bender-design.toml"}
+         "design": "bender-design.toml", "locate": "locate-casing.toml", "size": "mit-robot-axis.toml",
+         "actuator": "hybrid-actuator.toml"}
 
 
 @pytest.fixture(scope="module")
