@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from axislab.report.contour_page import COLOURS, DASHES, TIME_COLUMNS, style
 from axislab.report.decimate import envelope
 from axislab.units import INCH
