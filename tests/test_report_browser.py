@@ -1,6 +1,7 @@
 """The HTML report in a real browser: headless Chromium from the system's packages (``chromium`` and
 ``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report (a compare, a G-code
-part, a sweep, a loop design, a bend, a magnet) opens with no console error, draws every plot, zooms its first plot when
+part, a sweep, a loop design, a frequency-response fit, a bend, a magnet, a hole location, a motor sizing, the
+hybrid actuator) opens with no console error, draws every plot, zooms its first plot when
 dragged, and hides a run (a controller, a curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
 are taken so). Skipped, with the reason, where no browser is installed."""
 
@@ -26,7 +27,9 @@ pytestmark = pytest.mark.skipif(
            "(pip install '.[test]')")
 
 PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml",
-         "design": "bender-design.toml", "bend": "bend-45.toml", "magnet": "clamp-magnet.toml"}
+         "design": "bender-design.toml", "bend": "bend-45.toml", "magnet": "clamp-magnet.toml",
+         "locate": "locate-casing.toml", "size": "mit-robot-axis.toml", "actuator": "hybrid-actuator.toml",
+         "fit": ("bender-tach-response.csv", "--real-poles", "1", "--complex-poles", "1", "--complex-zeros", "1")}
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +52,8 @@ def browser():
 def page(request, browser, tmp_path_factory):
     name = request.param
     out = tmp_path_factory.mktemp("report") / f"{name}.html"
-    assert main(["report", str(examples.path(PAGES[name])), "-o", str(out)]) == 0
+    example, *options = (PAGES[name],) if isinstance(PAGES[name], str) else PAGES[name]
+    assert main(["report", str(examples.path(example)), "-o", str(out), *options]) == 0
     browser.get(out.as_uri())
     browser.get_log("browser")          # (read once so that the test below sees this page's entries only)
     return name, browser
