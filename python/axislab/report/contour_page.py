@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from axislab.report.decimate import envelope
+from axislab.report.spec import Spec
 from axislab.report.traces import add_series
 
 #: Columns of samples a path's trace keeps the extremes of (a wide screen's pixels, twice over for zoom).
@@ -114,32 +115,30 @@ def _results_table(page, report):
 
 
 def _xy(page, mine):
-    import plotly.graph_objects as go
-
-    fig = go.Figure()
+    fig = Spec()
     r0 = mine[0][1]
     m = np.asarray(r0.master, float)
-    fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="lines", name="programmed (master samples)",
-                             line=dict(color="#999", width=3)))
+    fig.add_trace(dict(x=m[:, 0], y=m[:, 1], mode="lines", name="programmed (master samples)",
+                       line=dict(color="#999", width=3)))
     for i, r in mine:
         pos = np.asarray(r.position, float)
         e = np.asarray(r.path_error, float)
         k = np.unique(np.concatenate([envelope(pos[:, 0], COLUMNS), envelope(pos[:, 1], COLUMNS), envelope(e, COLUMNS)]))
         colour, dash = style(i)
-        fig.add_trace(go.Scatter(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="lines",
-                                 name=r.controller.name, line=dict(color=colour, dash=dash, width=1.5)))
+        fig.add_trace(dict(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="lines",
+                           name=r.controller.name, line=dict(color=colour, dash=dash, width=1.5)))
     a = r0.axis_names
-    fig.update_layout(title=f"{r0.path.name}: the path of every run (drag to zoom, click a legend entry to hide it)",
-                      xaxis_title=f"{a[0]} [BLU]", yaxis_title=f"{a[1]} [BLU]" if len(a) > 1 else "",
-                      yaxis=dict(scaleanchor="x", scaleratio=1), legend=dict(font=dict(size=10)))
+    fig.update_layout(title=dict(text=f"{r0.path.name}: the path of every run (drag to zoom, click a legend entry "
+                                      "to hide it)"),
+                      xaxis=dict(title=dict(text=f"{a[0]} [BLU]")),
+                      yaxis=dict(title=dict(text=f"{a[1]} [BLU]" if len(a) > 1 else ""), scaleanchor="x",
+                                 scaleratio=1), legend=dict(font=dict(size=10)))
     page.figure(fig, height=620)
 
 
 def _error_along(page, i, r, worst):
     """The path error as a colour along the part (BLU, and µm where the machine says what a BLU is), the
     largest errors marked and listed with their time, place and G-code line."""
-    import plotly.graph_objects as go
-
     pos = np.asarray(r.position, float)
     e = np.asarray(r.path_error, float)
     if not len(e):
@@ -149,16 +148,16 @@ def _error_along(page, i, r, worst):
     unit = "BLU" + (" (colour bar), µm in the hover" if um is not None else "")
     extra = dict(customdata=um[k].astype(np.float32), hovertemplate="%{marker.color:.4g} BLU, %{customdata:.4g} µm"
                  "<extra></extra>") if um is not None else dict(hovertemplate="%{marker.color:.4g} BLU<extra></extra>")
-    fig = go.Figure()
-    fig.add_trace(go.Scatter(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="markers",
-                             name="path error", **extra,
-                             marker=dict(size=4, color=e[k].astype(np.float32), colorscale="Turbo",
-                                         colorbar=dict(title="BLU"), showscale=True)))
+    fig = Spec()
+    fig.add_trace(dict(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="markers",
+                       name="path error", **extra,
+                       marker=dict(size=4, color=e[k].astype(np.float32), colorscale="Turbo",
+                                   colorbar=dict(title=dict(text="BLU")), showscale=True)))
     top = _largest(e, worst)
-    fig.add_trace(go.Scatter(x=pos[top, 0], y=pos[top, 1], mode="markers+text", name=f"{len(top)} largest",
-                             text=[str(n + 1) for n in range(len(top))], textposition="top center",
-                             marker=dict(size=11, symbol="circle-open", color="black", line=dict(width=2))))
-    fig.update_layout(title=f"{r.controller.name} on {r.path.name}: path error along the part [{unit}]",
+    fig.add_trace(dict(x=pos[top, 0], y=pos[top, 1], mode="markers+text", name=f"{len(top)} largest",
+                       text=[str(n + 1) for n in range(len(top))], textposition="top center",
+                       marker=dict(size=11, symbol="circle-open", color="black", line=dict(width=2))))
+    fig.update_layout(title=dict(text=f"{r.controller.name} on {r.path.name}: path error along the part [{unit}]"),
                       yaxis=dict(scaleanchor="x", scaleratio=1), showlegend=False)
     page.heading(r.controller.name, level=3)
     page.figure(fig, height=480)
@@ -187,13 +186,10 @@ def _largest(e, most):
 
 def _time_series(page, mine):
     """Following error and current of each axis and the state line, against time, on linked x axes."""
-    import plotly.graph_objects as go
-    from plotly.subplots import make_subplots
-
     r0 = mine[0][1]
     names = r0.axis_names
     titles = [f"{a}: following error [BLU]" for a in names] + [f"{a}: current [A]" for a in names] + ["state line"]
-    fig = make_subplots(rows=len(titles), cols=1, shared_xaxes=True, subplot_titles=titles, vertical_spacing=0.03)
+    fig = Spec(rows=len(titles), titles=titles, vertical_spacing=0.03)
     for i, r in mine:
         colour, dash = style(i)
         name = r.controller.name
@@ -208,6 +204,6 @@ def _time_series(page, mine):
             for sgn in (1, -1):
                 fig.add_hline(y=sgn * limit, line=dict(color="#c00", width=1, dash="dot"), row=1 + len(names) + a, col=1)
     fig.update_xaxes(title_text="time [s]", row=len(titles), col=1)
-    fig.update_layout(title=f"{r0.path.name}: every run against time (zoom one panel, all follow)",
+    fig.update_layout(title=dict(text=f"{r0.path.name}: every run against time (zoom one panel, all follow)"),
                       legend=dict(font=dict(size=10)))
     page.figure(fig, height=170 * len(titles) + 120)

@@ -11,32 +11,31 @@ from axislab.report.decimate import band, chatters, envelope
 
 def add_series(fig, t, y, *, name, colour, dash="solid", columns=1000, showlegend=True, row=None, col=None,
                shape=None, width=1.0):
-    """Add ``y`` against ``t`` to ``fig`` (at ``row``, ``col`` of a subplot grid): the envelope's line, or
+    """Add ``y`` against ``t`` to ``fig`` (a plotly figure or a :class:`axislab.report.spec.Spec`; at
+    ``row``, ``col`` of a grid of panels): the envelope's line, or
     for a chattering series (:func:`~axislab.report.decimate.chatters`) the band and mean line, every trace
     in the legend group ``name`` so that its legend entry hides them all. Numbers are written as float32.
     Returns ``"line"`` or ``"band"``."""
-    import plotly.graph_objects as go
-
     t, y = np.asarray(t, float), np.asarray(y, float)
     at = {} if row is None else dict(row=row, col=col or 1)
     common = dict(legendgroup=name, name=name)
     if not chatters(y, columns):
         k = envelope(y, columns)
-        fig.add_trace(go.Scatter(x=t[k].astype(np.float32), y=y[k].astype(np.float32), mode="lines",
-                                 showlegend=showlegend, line=dict(color=colour, dash=dash, width=width, shape=shape),
-                                 **common), **at)
+        line = dict(color=colour, dash=dash, width=width, **({"shape": shape} if shape else {}))
+        fig.add_trace(dict(type="scatter", x=t[k].astype(np.float32), y=y[k].astype(np.float32), mode="lines",
+                           showlegend=showlegend, line=line, **common), **at)
         return "line"
     first, low, high, mean = band(y, columns)
     # The column's span of time drawn from its first sample to the next column's: a step of the band per
     # column (shape hv) is what the samples did, to within a pixel.
     x = t[first].astype(np.float32)
     edge = dict(color=colour, width=0.5, shape="hv")
-    fig.add_trace(go.Scatter(x=x, y=high.astype(np.float32), mode="lines", showlegend=False, line=edge,
-                             hoverinfo="skip", **common), **at)
-    fig.add_trace(go.Scatter(x=x, y=low.astype(np.float32), mode="lines", showlegend=False, line=edge, fill="tonexty",
-                             fillcolor=_translucent(colour), hoverinfo="skip", **common), **at)
-    fig.add_trace(go.Scatter(x=x, y=mean.astype(np.float32), mode="lines", showlegend=showlegend,
-                             line=dict(color=colour, dash=dash, width=width), **common), **at)
+    fig.add_trace(dict(type="scatter", x=x, y=high.astype(np.float32), mode="lines", showlegend=False, line=edge,
+                       hoverinfo="skip", **common), **at)
+    fig.add_trace(dict(type="scatter", x=x, y=low.astype(np.float32), mode="lines", showlegend=False, line=edge,
+                       fill="tonexty", fillcolor=_translucent(colour), hoverinfo="skip", **common), **at)
+    fig.add_trace(dict(type="scatter", x=x, y=mean.astype(np.float32), mode="lines", showlegend=showlegend,
+                       line=dict(color=colour, dash=dash, width=width), **common), **at)
     return "band"
 
 
