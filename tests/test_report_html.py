@@ -186,3 +186,15 @@ def test_root_views_hold_their_roots():
     assert sorted(np.abs(near)) == sorted(np.abs(r[np.abs(r) <= 11.2]))
     assert near_crossover(r[:2], 2.24) is None          # all near: one view
     assert near_crossover(r, float("nan")) is None
+
+
+def test_out_writes_the_scenarios_own_pngs_beside_the_page(tmp_path):
+    # The static figures stay for papers: `axislab report ... --out DIR` writes what the scenario's own
+    # command writes with --out.
+    scenario = str(examples.path("bender-eq42.toml"))
+    assert main(["report", scenario, "-o", str(tmp_path / "p.html"), "--out", str(tmp_path / "report")]) == 0
+    assert main(["design", "loop", scenario, "--out", str(tmp_path / "loop")]) == 0
+    assert main(["design", "discretize", scenario, "--out", str(tmp_path / "disc")]) == 0
+    pngs = sorted(p.name for p in (tmp_path / "report").iterdir())
+    own = sorted(p.name for d in ("loop", "disc") for p in (tmp_path / d).iterdir())
+    assert pngs == own and pngs and all(n.endswith(".png") for n in pngs)

@@ -41,7 +41,9 @@ def add_parser(sub, common):
     p = sub.add_parser("report", help="write one self-contained interactive HTML page of a scenario",
                        description="Run a scenario and write its results as one HTML page with interactive "
                                    "plots (zoom, pan, legends that hide runs), offline: plotly's JavaScript "
-                                   "is inlined (docs/report.md). Contour, compare, sweep and loop-design scenarios so far.")
+                                   "is inlined (docs/report.md). Every kind of scenario (contour, compare, sweep, design, "
+                                   "bend, magnet, locate, size, actuator), and a frequency-response CSV with the "
+                                   "structure to fit.")
     p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...), "
                                     "or a frequency-response CSV to fit (with the fit's structure)")
     p.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the page to write")

@@ -106,7 +106,8 @@ def _kind(data, orders):
 class PageFile(Result):
     """The page written: ``file``, the scenario's ``kind``, its ``runs`` and ``failed`` (runs that are not
     ok: they are on the page, with their status), the ``figure_count`` drawn, ``size_bytes`` and ``seconds``
-    it took (running the scenario and drawing the page)."""
+    it took (running the scenario and drawing the page); ``source`` is the scenario's own report, whose
+    PNG figures ``--out DIR`` writes beside the page."""
 
     file: str
     kind: str
@@ -115,6 +116,7 @@ class PageFile(Result):
     figure_count: int
     size_bytes: int
     seconds: float
+    source: object = dataclasses.field(default=None, repr=False)
 
     @property
     def name(self):
@@ -125,6 +127,11 @@ class PageFile(Result):
         """Keys: ``file``, ``kind``, ``runs``, ``failed_runs``, ``figures``, ``size_bytes``, ``time_s``."""
         return {"file": self.file, "kind": self.kind, "runs": self.runs, "failed_runs": self.failed,
                 "figures": self.figure_count, "size_bytes": self.size_bytes, "time_s": self.seconds}
+
+    def figures(self):
+        """The static figures of the scenario's own report (``axislab report ... --out DIR`` writes them as
+        the scenario's command's ``--out`` does: the PNGs for papers), drawn now."""
+        return self.source.figures() if self.source is not None else {}
 
     def table(self):
         """One line: what was written, its size, and how long it took."""
@@ -152,7 +159,7 @@ def write(path, out, progress=None, **orders):
             os.remove(tmp)
     runs, failed = _counts(report)
     done = PageFile(str(out), _kind(data, orders), runs, failed, page.figures, os.path.getsize(out),
-                    time.perf_counter() - t0)
+                    time.perf_counter() - t0, source=report)
     return done, report
 
 
