@@ -1,8 +1,10 @@
 """Shared fixtures: the thesis's axis (Tables 4.2-4.4 of Seethaler (1993)) and machine."""
 
 import dataclasses
+import importlib.util
 import os
 import pathlib
+import sys
 
 import pytest
 from hypothesis import settings
@@ -17,6 +19,14 @@ settings.register_profile("explore", deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+# Helper modules the tests share: pytest imports with --import-mode=importlib, so tests/ is not on
+# sys.path; this conftest is imported before any test module, and registers them for ``import NAME``.
+for _name in ("report_json",):
+    if _name not in sys.modules:
+        _spec = importlib.util.spec_from_file_location(_name, pathlib.Path(__file__).parent / f"{_name}.py")
+        sys.modules[_name] = importlib.util.module_from_spec(_spec)
+        _spec.loader.exec_module(sys.modules[_name])
 
 
 @pytest.fixture(scope="session")

@@ -1,6 +1,6 @@
 """Reading a report page's figures back (tests of docs/report.md's pages): each figure's plotly JSON, and
-plotly's arrays (a list, or the binary form) as numpy arrays. Loaded by file: pytest runs with
-``--import-mode=importlib``, so tests/ is not on sys.path."""
+plotly's arrays (a list, or the binary form) as numpy arrays. ``import report_json``: tests/conftest.py
+registers it (pytest runs with ``--import-mode=importlib``, so tests/ is not on sys.path)."""
 
 import base64
 import json
@@ -20,9 +20,12 @@ def by_title(text):
 
 
 def array(v):
-    """A plotly JSON array: a list, or the binary form ``{"dtype", "bdata"[, "shape"]}``."""
+    """A plotly JSON array as floats: a list (None: NaN), or the binary form ``{"dtype", "bdata"[, "shape"]}``;
+    a list of text as it is."""
     if isinstance(v, dict):
-        a = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"])
+        a = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"]).astype(float)
         return a.reshape([int(n) for n in str(v["shape"]).split(",")]) if "shape" in v else a
-    return np.asarray(v)
+    if any(isinstance(x, str) for x in v):
+        return np.asarray(v)
+    return np.array([np.nan if x is None else x for x in v], float)
 

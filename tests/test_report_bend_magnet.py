@@ -3,16 +3,17 @@ self-contained, with its sections; what is drawn is the report's own numbers, an
 (Oei 1996 Tables 5.3-5.5 typed here again from the thesis, Tables 6.1-6.3 from
 ``axislab.magnet.thesis_tables``) sit beside them; a bad file writes nothing."""
 
-import base64
 import html
-import json
 import re
 
 import numpy as np
 import pytest
+import report_json as rj
 
 from axislab import examples
 from axislab.cli import main
+
+_figures, _array = rj.figures, rj.array
 
 BEND = ("bend-45", "bend-learning", "bend-compare")
 MAGNET = ("clamp-magnet", "clamp-magnet-thesis-curve")
@@ -29,16 +30,16 @@ TABLE_6_4 = {0.5: 37.34, 0.75: 52.7, 1.0: 87.9, 1.25: 101.0, 1.5: 157.4, 1.75: 2
 @pytest.fixture(scope="module")
 def pages(tmp_path_factory):
     """Each example's page written by the command, with the report it was drawn from (captured from the
-    page module's ``run``, so that each scenario runs once), the exit code and the ``--json`` envelope."""
+    page module's ``sections``, so that each scenario runs once), the exit code and the ``--json`` envelope."""
     from axislab.report import bend_page, magnet_page
 
     out, captured = {}, {}
     with pytest.MonkeyPatch.context() as mp:
         for mod in (bend_page, magnet_page):
-            def run(path, kind, progress=None, _run=mod.run):
-                captured["report"] = _run(path, kind, progress)
-                return captured["report"]
-            mp.setattr(mod, "run", run)
+            def sections(page, report, progress=None, _sections=mod.sections):
+                captured["report"] = report
+                return _sections(page, report, progress=progress)
+            mp.setattr(mod, "sections", sections)
         d = tmp_path_factory.mktemp("report")
         for name in BEND + MAGNET:
             f = d / f"{name}.html"
@@ -47,15 +48,7 @@ def pages(tmp_path_factory):
     return out
 
 
-def _figures(text):
-    return [json.loads(f) for f in re.findall(r'const f=(\{.*?\});Plotly.newPlot\(', text)]
 
-
-def _array(v):
-    """A plotly JSON array: a list, or the binary form ``{"dtype", "bdata"}``."""
-    if isinstance(v, dict):
-        return np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"]).astype(float)
-    return np.asarray(v, float)
 
 
 def _tables(text):

@@ -8,26 +8,12 @@ import math
 
 import numpy as np
 import pytest
+import report_json as rj
 
 from axislab import examples
 from axislab.cli import main
 
 
-def _helpers():
-    # pytest runs with --import-mode=importlib, so tests/ is not on sys.path: load the helpers by file.
-    import importlib.util
-    import pathlib
-    import sys
-
-    if "report_json" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("report_json", pathlib.Path(__file__).parent / "report_json.py")
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = module
-        spec.loader.exec_module(module)
-    return sys.modules["report_json"]
-
-
-rj = _helpers()
 _array, _figures = rj.array, rj.figures
 
 DESIGN = examples.path("bender-design.toml")

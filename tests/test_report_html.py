@@ -6,6 +6,7 @@ import os
 import re
 
 import pytest
+import report_json as rj
 
 from axislab import examples
 from axislab.cli import main
@@ -21,8 +22,7 @@ def gcode_page(tmp_path_factory):
     return out.read_text(encoding="utf-8")
 
 
-def _figures(text):
-    return [json.loads(f) for f in re.findall(r'const f=(\{.*?\});Plotly.newPlot\(', text)]
+_figures, _array = rj.figures, rj.array
 
 
 def test_the_page_is_self_contained(gcode_page):
@@ -130,17 +130,6 @@ def test_the_sweep_page_has_its_front_presets_and_heat_maps(tmp_path):
         for i, x in enumerate(np.unique(vx)):
             assert np.isclose(z[j][i], np.nanmin(t[(vx == x) & (vy == y)]))
 
-
-def _array(v):
-    """A plotly JSON array: a list, or the binary form ``{"dtype", "bdata"[, "shape"]}``."""
-    import base64
-
-    import numpy as np
-
-    if isinstance(v, dict):
-        a = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"])
-        return a.reshape([int(n) for n in str(v["shape"]).split(",")]) if "shape" in v else a
-    return np.asarray(v)
 
 
 def test_the_design_page_marks_its_margins_fits_its_step_and_zooms_its_roots(tmp_path):

@@ -3,17 +3,18 @@ written, self-contained, with its sections, and what it draws is the report's ow
 the located positions, operating points at the checks' figures, step traces whose extremes are the runs'),
 beside the seeds' numbers where the docs give them; a bad file of each kind exits 2 and writes nothing."""
 
-import base64
 import html
-import json
 import math
 import re
 
 import numpy as np
 import pytest
+import report_json as rj
 
 from axislab import examples
 from axislab.cli import main
+
+_figures, _array = rj.figures, rj.array
 from axislab.units import INCH, RPM
 
 G = 9.80665
@@ -57,8 +58,6 @@ def actuator(tmp_path_factory):
     return _write(tmp_path_factory, ACTUATOR, "actuator"), actuator_report(ACTUATOR)
 
 
-def _figures(text):
-    return [json.loads(f) for f in re.findall(r'const f=(\{.*?\});Plotly.newPlot\(', text)]
 
 
 def _titled(figs, start):
@@ -66,12 +65,6 @@ def _titled(figs, start):
     assert found, start
     return found
 
-
-def _array(v):
-    """A plotly JSON array as floats: a list (None: NaN), or the binary form ``{"dtype", "bdata"}``."""
-    if isinstance(v, dict):
-        return np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"]).astype(float)
-    return np.array([np.nan if x is None else x for x in v], float)
 
 
 def _tables(text):

@@ -69,6 +69,17 @@ def run_third_order(args):
     return third_order_report(families=args.families)
 
 
+def add_fit_options(p):
+    """Add the fit's structure (``--real-poles N`` ... ``--delay``: the keywords of
+    :func:`axislab.identify.identify_report`) to the parser or argument group ``p``."""
+    for k in ("real-poles", "complex-poles", "real-zeros", "complex-zeros"):
+        p.add_argument(f"--{k}", type=int, default=None, metavar="N",
+                       help=f"number of {k.replace('-', ' ')}" + (" (pairs)" if "complex" in k else ""))
+    p.add_argument("--integrators", type=int, default=None, metavar="N",
+                   help="free integrators (negative: differentiators)")
+    p.add_argument("--delay", action="store_true", help="fit a time delay too")
+
+
 def add_parser(sub, common):
     """Register ``axislab design`` and its subcommands on the top-level subparsers ``sub``."""
     d = sub.add_parser("design", help="servo loop design: identify, loop, discretize, card, third-order",
@@ -80,12 +91,7 @@ def add_parser(sub, common):
                         description=IDENTIFY_HELP)
     p.add_argument("data", help="CSV with columns frequency_rad_s (or frequency_hz), magnitude (or "
                                 "magnitude_db), phase_deg (docs/identify.md)")
-    for k in ("real-poles", "complex-poles", "real-zeros", "complex-zeros"):
-        p.add_argument(f"--{k}", type=int, default=None, metavar="N",
-                       help=f"number of {k.replace('-', ' ')}" + (" (pairs)" if "complex" in k else ""))
-    p.add_argument("--integrators", type=int, default=None, metavar="N",
-                   help="free integrators (negative: differentiators)")
-    p.add_argument("--delay", action="store_true", help="fit a time delay too")
+    add_fit_options(p)
     common(p)
     p.set_defaults(func=run_identify)
 

@@ -47,13 +47,9 @@ def add_parser(sub, common):
     p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...), "
                                     "or a frequency-response CSV to fit (with the fit's structure)")
     p.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the page to write")
-    g = p.add_argument_group("a frequency-response CSV's fit (docs/identify.md)")
-    for k in ("real-poles", "complex-poles", "real-zeros", "complex-zeros"):
-        g.add_argument(f"--{k}", type=int, default=None, metavar="N",
-                       help=f"number of {k.replace('-', ' ')}" + (" (pairs)" if "complex" in k else ""))
-    g.add_argument("--integrators", type=int, default=None, metavar="N",
-                   help="free integrators (negative: differentiators)")
-    g.add_argument("--delay", action="store_true", help="fit a time delay too")
+    from axislab.cli.design import add_fit_options
+
+    add_fit_options(p.add_argument_group("a frequency-response CSV's fit (docs/identify.md)"))
     common(p)
     p.set_defaults(func=run)
     return p

@@ -12,12 +12,18 @@ import os
 from axislab.exceptions import InputError
 from axislab.results import Result
 
-#: The page module (in this package) of each kind of scenario a report covers: each has ``run(path, kind,
-#: progress)``, returning the scenario's report, and ``sections(page, report, progress)``, drawing it.
+#: The page module (in this package) of each kind of scenario a report covers: each has ``sections(page,
+#: report, progress)``, drawing the scenario's report, and, unless :data:`REPORTS` names the library's
+#: function that makes that report, ``run(path, kind, progress)``, returning it.
 PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
          "identify": "identify_page", "bend": "bend_page", "magnet": "magnet_page", "locate": "locate_page",
          "size": "size_page", "actuator": "actuator_page"}
 KINDS = tuple(PAGES)
+#: The library's report function (``module:function``) of each kind whose page draws the report of the
+#: scenario file alone; the page modules of the other kinds have a ``run``.
+REPORTS = {"bend": "axislab.bending.report:bend_report", "magnet": "axislab.magnet.report:magnet_report",
+           "locate": "axislab.locate.report:locate_report", "size": "axislab.sizing.report:size_report",
+           "actuator": "axislab.actuators.report:actuator_report"}
 
 
 def detect(data):
@@ -80,7 +86,11 @@ def _build(path, data, progress, orders):
 
     k = _kind(data, orders)
     module = importlib.import_module(f"axislab.report.{PAGES[k]}")
-    report = module.run(path, k, progress, **(orders if k == "identify" else {}))
+    if k in REPORTS:
+        name, function = REPORTS[k].split(":")
+        report = getattr(importlib.import_module(name), function)(path)
+    else:
+        report = module.run(path, k, progress, **(orders if k == "identify" else {}))
     what = "a frequency response" if data is None else f"{k} scenario"
     page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({what})")
     module.sections(page, report, progress=progress)

@@ -10,6 +10,7 @@ import numpy as np
 
 from axislab.report.contour_page import TIME_COLUMNS, style
 from axislab.report.decimate import envelope
+from axislab.report.page import counter
 
 #: The panels of a step's response: (title, [(trace name, series attribute, at the samples?)]).
 PANELS = (
@@ -24,26 +25,6 @@ PANELS = (
 #: Each panel's share of the figure's height: the position, the one to read first, gets most.
 ROW_HEIGHTS = (0.3, 0.14, 0.14, 0.14, 0.14, 0.14)
 
-
-def run(path, kind, progress=None):
-    """The actuator scenario's report (:func:`axislab.actuators.report.actuator_report`).
-
-    Parameters
-    ----------
-    path : str or path
-        The scenario file.
-    kind : str
-        Its kind (``"actuator"``; :func:`axislab.report.kind`).
-    progress : callable, optional
-        Not used: the run is short.
-
-    Returns
-    -------
-    axislab.actuators.report.ActuatorReport
-    """
-    from axislab.actuators.report import actuator_report
-
-    return actuator_report(path)
 
 
 def sections(page, report, progress=None):
@@ -62,13 +43,9 @@ def sections(page, report, progress=None):
 
     scen = report.parsed_scenario
     steps, studies = report.steps, report.studies
-    total, done = len(steps) + 1 + len(studies), 0
+    total = len(steps) + 1 + len(studies)
 
-    def drawn(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {label}")
+    drawn = counter(progress, total)
 
     page.heading("The controller")
     page.text(gains_line(scen.actuator, scen.controller))

@@ -65,27 +65,6 @@ ITERATION_HEADS = ["bend", "commanded [deg]", "held [deg]", "measured [deg]", "e
                    "springback [deg]", "time [s]"]
 
 
-def run(path, kind, progress=None):
-    """The bend scenario's report.
-
-    Parameters
-    ----------
-    path : str or path
-        The bend scenario (docs/bending.md).
-    kind : str
-        ``"bend"``.
-    progress : callable, optional
-        Unused: a bend report counts no runs as it goes.
-
-    Returns
-    -------
-    BendReport
-        :func:`axislab.bending.report.bend_report` of ``path``.
-    """
-    from axislab.bending.report import bend_report
-
-    return bend_report(path)
-
 
 def thesis_experiment(r):
     """The table of Oei 1996 that a bend run repeats.

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from axislab.report.decimate import envelope
+from axislab.report.page import counter
 from axislab.report.spec import Spec
 from axislab.report.traces import add_series
 
@@ -54,13 +55,9 @@ def sections(page, report, worst=5, progress=None):
     _results_table(page, report)
     _beside_the_seed(page, report)
     paths = list(dict.fromkeys(r.path.name for r in runs))
-    total, done = 2 * len(paths) + len(runs), 0
+    total = 2 * len(paths) + len(runs)
 
-    def drawn(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {label}")
+    drawn = counter(progress, total)
 
     for path_name in paths:
         mine = [(i, r) for i, r in enumerate(runs) if r.path.name == path_name]

@@ -9,6 +9,7 @@ import math
 
 from axislab.report.contour_page import COLOURS, DASHES, TIME_COLUMNS, style
 from axislab.report.decimate import envelope
+from axislab.report.page import counter
 from axislab.units import INCH
 
 #: Marker of each method's located holes (its colour comes from :func:`style`).
@@ -27,26 +28,6 @@ TABLE_7_1_NOTE = (
     "is reproduced in all four columns.")
 
 
-def run(path, kind, progress=None):
-    """The locate scenario's report (:func:`axislab.locate.report.locate_report`).
-
-    Parameters
-    ----------
-    path : str or path
-        The scenario file.
-    kind : str
-        Its kind (``"locate"``; :func:`axislab.report.kind`).
-    progress : callable, optional
-        Not used: the run is short.
-
-    Returns
-    -------
-    axislab.locate.LocateReport
-    """
-    from axislab.locate.report import locate_report
-
-    return locate_report(path)
-
 
 def sections(page, report, progress=None):
     """Add the locate report's sections to ``page``: the setup, the casing, the errors, Table 7.1, the scans.
@@ -61,13 +42,7 @@ def sections(page, report, progress=None):
     """
     st = report.study
     total = 1 + len(st.lines) * (1 + len(st.intensities))
-    done = 0
-
-    def drawn(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {label}")
+    drawn = counter(progress, total)
 
     page.heading("Setup")
     page.pre(st.setup().table())

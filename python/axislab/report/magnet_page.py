@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from axislab.report.contour_page import COLOURS, DASHES, style
+from axislab.report.page import counter
 
 #: Oei 1996 Table 6.4, the clamping force measured on the Instron machine: ``current [A]: force [lbf]``
 #: (section 6.5). Tables 6.1-6.3 are :func:`axislab.magnet.thesis_tables.thesis_tables`.
@@ -43,27 +44,6 @@ MEASURED_NOTE = ("Table 6.4 is the force measured at failure on an Instron machi
                  "between 1.25 and 2 A; the thesis names the likely causes: the B-H curve of the actual steel was "
                  "not verified, and flux leaks outside the iron (section 6.5).")
 
-
-def run(path, kind, progress=None):
-    """The magnet scenario's report.
-
-    Parameters
-    ----------
-    path : str or path
-        The magnet scenario (docs/magnet.md).
-    kind : str
-        ``"magnet"``.
-    progress : callable, optional
-        Unused: a magnet report counts no runs as it goes.
-
-    Returns
-    -------
-    MagnetReport
-        :func:`axislab.magnet.report.magnet_report` of ``path``.
-    """
-    from axislab.magnet.report import magnet_report
-
-    return magnet_report(path)
 
 
 def is_thesis_magnet(s):
@@ -150,13 +130,7 @@ def sections(page, report, progress=None):
     s, rows, design = report.setup, report.rows, report.design
     beside = thesis_rows(report)
     total = 2 + (2 if design is not None else 0) + (1 if beside else 0)
-    done = 0
-
-    def drawn(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {label}")
+    drawn = counter(progress, total)
 
     page.heading("Results")
     page.text(describe(s))

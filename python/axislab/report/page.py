@@ -33,6 +33,28 @@ div.figure { margin: 0.5em 0 1.5em; }
 """
 
 
+def counter(progress, total):
+    """A function ``drawn(label)`` that counts the figures drawn and reports each as
+    ``progress(done, total, "drawing LABEL")``; it does nothing when ``progress`` is None.
+
+    Examples
+    --------
+    >>> seen = []
+    >>> drawn = counter(lambda i, n, label: seen.append((i, n, label)), 2)
+    >>> drawn("a"); drawn("b"); seen
+    [(1, 2, 'drawing a'), (2, 2, 'drawing b')]
+    """
+    done = 0
+
+    def drawn(label):
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, total, f"drawing {label}")
+
+    return drawn
+
+
 class Page:
     """An HTML page built section by section; :meth:`html` returns the whole file's text."""
 

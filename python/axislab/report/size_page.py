@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from axislab.report.contour_page import style
+from axislab.report.page import counter
 from axislab.sizing.spec import G
 from axislab.units import RPM
 
@@ -33,26 +34,6 @@ CONFLICT_NOTE = (
     "cannot be redrawn.")
 
 
-def run(path, kind, progress=None):
-    """The sizing scenario's report (:func:`axislab.sizing.report.size_report`): every motor ranked.
-
-    Parameters
-    ----------
-    path : str or path
-        The scenario file.
-    kind : str
-        Its kind (``"size"``; :func:`axislab.report.kind`).
-    progress : callable, optional
-        Not used: the run is short.
-
-    Returns
-    -------
-    axislab.sizing.SizingReport
-    """
-    from axislab.sizing.report import size_report
-
-    return size_report(path)
-
 
 def sections(page, report, progress=None):
     """Add the sizing report's sections to ``page``: the axis, the ranking, the operating points, the ratio
@@ -70,13 +51,9 @@ def sections(page, report, progress=None):
     from axislab.sizing.report import spec_lines
 
     results = report.results
-    total, done = 4, 0
+    total = 4
 
-    def drawn(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {label}")
+    drawn = counter(progress, total)
 
     page.heading("The axis")
     page.pre("\n".join(spec_lines(report.parsed_scenario)))
