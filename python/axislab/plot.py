@@ -1,8 +1,13 @@
-"""Figures for the results' ``figures()``: made without pyplot unless the caller uses pyplot.
+"""Figures for the results' ``figures()``: made without pyplot unless the caller uses pyplot, with
+one style per series however many there are, and long or chattering series drawn as what a pixel
+column can show.
 
 A command line run never imports pyplot (it is slow to import and keeps every figure alive); a
 script or notebook that has imported ``matplotlib.pyplot`` gets figures managed by pyplot, so that
 ``plt.show()`` shows them.
+
+The series styles (:func:`style`) are those of the HTML report too (``axislab.report``), so a run has
+the same colour and dash on a page and in a PNG.
 """
 
 import contextlib
@@ -12,7 +17,56 @@ import sys
 import tempfile
 import warnings
 
+import numpy as np
+
 _managed = True
+
+#: Distinct colours (plotly's Dark24 order) with dashes that change once they repeat: 24 × 4 styles.
+COLOURS = ("#2E91E5", "#E15F99", "#1CA71C", "#FB0D0D", "#DA16FF", "#222A2A", "#B68100", "#750D86", "#EB663B",
+           "#511CFB", "#00A08B", "#FB00D1", "#FC0080", "#B2828D", "#6C7C32", "#778AAE", "#862A16", "#A777F1",
+           "#620042", "#1616A7", "#DA60CA", "#6C4516", "#0D2A63", "#AF0038")
+#: The dashes, by plotly's names; :data:`LINESTYLES` gives matplotlib's.
+DASHES = ("solid", "dash", "dot", "dashdot")
+LINESTYLES = {"solid": "-", "dash": "--", "dot": ":", "dashdot": "-."}
+
+#: Columns of a time panel's envelope band: a 9-inch panel at 120 dpi is about 960 pixels, 4 per column.
+BAND_COLUMNS = 240
+#: The fewest samples the mean line of a band averages: the mean of fewer jumps as the chatter does.
+MEAN_SAMPLES = 8
+#: Columns a long series' line keeps the extremes of (about one per pixel).
+LINE_COLUMNS = 1000
+#: A reversal counts towards chatter when both its swings exceed this share of the series' range.
+CHATTER_SWING = 0.02
+#: A series chatters with at least this many such reversals each within two band columns of the next.
+CHATTER_REVERSALS = 10
+
+
+def style(i):
+    """``(colour, dash)`` of series ``i`` (dash by plotly's name): the first 24 solid in 24 colours, then
+    each colour again with each other dash in turn, so that no two of the first 96 are alike and, past
+    the 24th, neighbours differ in both.
+
+    Examples
+    --------
+    >>> style(0), style(24)
+    (('#2E91E5', 'solid'), ('#2E91E5', 'dash'))
+    >>> len({style(i) for i in range(96)})
+    96
+    """
+    k, c = divmod(i, len(COLOURS))
+    return COLOURS[c], DASHES[0 if k == 0 else 1 + (k - 1 + c) % (len(DASHES) - 1)]
+
+
+def line_style(i):
+    """:func:`style` ``i`` as matplotlib's keywords ``color`` and ``linestyle``.
+
+    Examples
+    --------
+    >>> line_style(25)
+    {'color': '#E15F99', 'linestyle': ':'}
+    """
+    colour, dash = style(i)
+    return {"color": colour, "linestyle": LINESTYLES[dash]}
 
 
 @contextlib.contextmanager
@@ -61,3 +115,82 @@ def save(fig, path, dpi=120):
             os.unlink(tmp)
         raise
     return path
+
+
+def chatters(y):
+    """Whether ``y`` (1-D) chatters: drawn sample to sample, its line would fill the panel solid.
+
+    It does when at least :data:`CHATTER_REVERSALS` of its reversals (a rise then a fall or the other
+    way) swing by more than :data:`CHATTER_SWING` of its range both ways and each lies within two
+    band columns of the next. A quantised but smooth signal (1 BLU steps on hundreds) swings too
+    little; the scallops of a path error against a polyline reverse once a master period, too far
+    apart; a current switching between its limits every slave period does chatter.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 2000)
+    >>> bool(chatters(np.sin(6 * t))), bool(chatters(np.sin(6 * t) + 0.2 * (-1) ** np.arange(2000)))
+    (False, True)
+    """
+    y = np.asarray(y, float)
+    if len(y) < 3:
+        return False
+    d = np.diff(y)
+    big = np.abs(d) > CHATTER_SWING * np.ptp(y)
+    rev = np.flatnonzero((np.sign(d[1:]) * np.sign(d[:-1]) < 0) & big[1:] & big[:-1])
+    near = 2 * max(1, len(y) // BAND_COLUMNS)
+    return int(np.sum(np.diff(rev) <= near)) + 1 >= CHATTER_REVERSALS if len(rev) else False
+
+
+def draw_series(ax, x, y, *, label, step=False, mean_label=None, **line):
+    """Draw ``y`` against ``x`` on ``ax`` as a reader can see it, and say how.
+
+    A chattering series (:func:`chatters`) becomes a band from the smallest to the largest sample of
+    each of :data:`BAND_COLUMNS` runs of consecutive samples (of two samples or more: fewer runs for a
+    short series) with, as a line, the means of as many runs of :data:`MEAN_SAMPLES` samples or more:
+    the bounds and the trend, where the line would be a solid block. A long series (over twice :data:`LINE_COLUMNS` samples) is thinned
+    to the extremes of pixel columns (:func:`axislab.report.decimate.envelope`: every peak kept).
+    Any other is drawn whole (as steps with ``step``).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    x, y : array_like
+        Equal-length 1-D samples, ``x`` increasing.
+    label : str
+        The legend's name of the series; a band's entries are ``"LABEL: range"`` and ``mean_label``
+        (default ``"LABEL: mean"``).
+    step : bool
+        Draw a series that is neither chattering nor long as steps (``where="post"``).
+    **line
+        Keywords of the line (``color``, ``linestyle``, ``lw``, ...); the band takes its colour.
+
+    Returns
+    -------
+    str
+        ``"band"``, ``"thinned"`` or ``"line"``.
+
+    Examples
+    --------
+    >>> from axislab.plot import figure
+    >>> ax = figure().subplots()
+    >>> t = np.linspace(0, 1, 3000)
+    >>> draw_series(ax, t, (-1.0) ** np.arange(3000), label="i"), draw_series(ax, t, t, label="t")
+    ('band', 'thinned')
+    """
+    from axislab.report.decimate import column_bounds, envelope
+
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if chatters(y):
+        edges, lo, hi, _ = column_bounds(y, min(BAND_COLUMNS, max(1, len(y) // 2)))
+        ax.fill_between(np.r_[x[edges[:-1]], x[-1]], np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], step="post",
+                        color=line.get("color"), alpha=0.25, lw=0, label=f"{label}: range")
+        edges, _, _, mean = column_bounds(y, min(BAND_COLUMNS, max(1, len(y) // MEAN_SAMPLES)))
+        ax.plot((x[edges[:-1]] + x[edges[1:] - 1]) / 2, mean, label=mean_label or f"{label}: mean", **line)
+        return "band"
+    if len(y) > 2 * LINE_COLUMNS + 2:
+        k = envelope(y, LINE_COLUMNS)
+        (ax.step if step else ax.plot)(x[k], y[k], label=label, **({"where": "post"} if step else {}), **line)
+        return "thinned"
+    (ax.step if step else ax.plot)(x, y, label=label, **({"where": "post"} if step else {}), **line)
+    return "line"

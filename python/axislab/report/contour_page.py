@@ -7,6 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
+# The series styles are the PNG figures' (one definition: a run looks the same on a page and in a PNG);
+# other pages take ``style`` from here.
+from axislab.plot import COLOURS, DASHES, style  # noqa: F401
 from axislab.report.decimate import envelope
 
 #: Columns of samples a path's trace keeps the extremes of (a wide screen's pixels, twice over for zoom).
@@ -15,18 +18,6 @@ COLUMNS = 2000
 #: Columns of a time series (its panels are a screen wide; a zoom to a tenth still shows every sample
 #: of a corner run).
 TIME_COLUMNS = 1000
-
-#: Distinct colours (plotly's Dark24 order) with dashes that change once they repeat: 24 × 4 styles.
-COLOURS = ("#2E91E5", "#E15F99", "#1CA71C", "#FB0D0D", "#DA16FF", "#222A2A", "#B68100", "#750D86", "#EB663B",
-           "#511CFB", "#00A08B", "#FB00D1", "#FC0080", "#B2828D", "#6C7C32", "#778AAE", "#862A16", "#A777F1",
-           "#620042", "#1616A7", "#DA60CA", "#6C4516", "#0D2A63", "#AF0038")
-DASHES = ("solid", "dash", "dot", "dashdot")
-
-
-def style(i):
-    """``(colour, dash)`` of run ``i``: no two of the first 96 runs alike, and neighbours differ in both
-    once there are more than 24."""
-    return COLOURS[i % len(COLOURS)], DASHES[(i // len(COLOURS) + i) % len(DASHES)] if i >= len(COLOURS) else "solid"
 
 
 def _runs(report):

@@ -18,7 +18,33 @@ def _edges(n, columns):
     x: a run's samples are at equal times, a path's at successive places along it."""
     if columns < 1:
         raise ValueError("columns must be at least 1")
-    return None if n <= 2 * columns + 2 else np.linspace(0, n, columns + 1).astype(int)
+    return None if n <= 2 * columns + 2 else _runs(n, columns)
+
+
+def _runs(n, columns):
+    """The bounds of ``columns <= n`` runs of consecutive samples of ``range(n)``, each non-empty."""
+    return np.linspace(0, n, columns + 1).astype(int)
+
+
+def column_bounds(y, columns):
+    """``(edges, low, high, mean)`` of ``y`` (1-D, finite, not empty) in ``min(columns, len(y))`` runs of
+    consecutive samples, the columns of :func:`envelope`: run ``k`` is ``y[edges[k]:edges[k + 1]]``, and
+    ``low[k]``, ``high[k]`` and ``mean[k]`` are its smallest, largest and mean sample (what a PNG's
+    envelope band draws, :func:`axislab.plot.draw_series`).
+
+    Examples
+    --------
+    >>> edges, low, high, mean = column_bounds(np.array([0.0, 5, 1, 2, 9, 3]), 2)
+    >>> edges.tolist(), low.tolist(), high.tolist(), mean.tolist()
+    ([0, 3, 6], [0.0, 2.0], [5.0, 9.0], [2.0, 4.666666666666667])
+    """
+    y = np.asarray(y, float)
+    if columns < 1 or not len(y):
+        raise ValueError("columns must be at least 1 and y not empty")
+    edges = _runs(len(y), min(columns, len(y)))
+    starts = edges[:-1]
+    return edges, np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts), \
+        np.add.reduceat(y, starts) / np.diff(edges)
 
 
 def envelope(y, columns=2000):
