@@ -4,11 +4,15 @@ marked, and heat maps of each objective over two swept parameters."""
 import numpy as np
 
 from axislab.contour.sweep_spec import OBJECTIVES
-from axislab.plot import figure
+from axislab.plot import DASHES, figure, style
 
 #: A parameter with at most this many distinct values is a heat map's axis as it is; one with more is
 #: binned into this many equal bins (random and Sobol sweeps).
 MAX_CELLS = 16
+
+#: The Pareto plot's marker for each of :data:`axislab.plot.DASHES`: a controller's colour and marker
+#: are its style's colour and dash.
+MARKERS = ("o", "s", "^", "D")
 
 
 def objective_label(name):
@@ -17,7 +21,7 @@ def objective_label(name):
 
 
 def pareto_figure(result):
-    """Every ok row (one colour per controller), the front as a staircase, the presets as stars."""
+    """Every ok row (a colour and marker per controller), the front as a staircase, the presets as stars."""
     a, b = result.spec.pareto[:2]
     fig = figure(7.5, 5.0)
     ax = fig.add_subplot()
@@ -27,7 +31,9 @@ def pareto_figure(result):
     for k, c in enumerate(result.controllers):
         rows = np.arange(k * n, (k + 1) * n)
         ok = rows[status[rows] == "ok"]
-        ax.scatter(xa[ok], xb[ok], s=10, alpha=0.5, label=f"{c} ({len(ok)} ok points)")
+        colour, dash = style(k)           # past 24 controllers the colours repeat with another marker
+        ax.scatter(xa[ok], xb[ok], s=10, alpha=0.5, color=colour, marker=MARKERS[DASHES.index(dash)],
+                   label=f"{c} ({len(ok)} ok points)")
     front = result.pareto()
     if len(front):
         ax.step(xa[front], xb[front], where="post", color="k", lw=1.2, label=f"Pareto front ({len(front)} points)")

@@ -200,14 +200,14 @@ class CardReport(Report):
         import numpy as np
 
         from axislab.design.servo_card import CardRun
-        from axislab.plot import figure
+        from axislab.plot import figure, line_style
 
         runs = [r for r in self.results if isinstance(r, CardRun)]
         fig = figure()
         ax = fig.add_subplot()
-        for r in runs:
+        for i, r in enumerate(runs):            # a style per run however many pairs (matplotlib's cycle has 10)
             ts = r.timeseries()
-            ax.plot(ts["time_s"], ts["output_counts"] / r.counts_per_unit, label=r.name)
+            ax.plot(ts["time_s"], ts["output_counts"] / r.counts_per_unit, label=r.name, **line_style(i))
         if self.reference is not None:
             ax.plot(np.arange(len(self.reference)) * self.period, self.reference, ":", color="0.4", label="move")
         ax.set_xlabel("time [s]")
