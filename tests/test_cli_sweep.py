@@ -8,7 +8,7 @@ import pathlib
 import pytest
 
 from axislab.cli import main
-from axislab.cli.sweep import _Bar
+from axislab.cli.output import Bar
 
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 EXAMPLE = str(EXAMPLES / "sweep-corner.toml")
@@ -136,17 +136,17 @@ def test_progress_bar_on_a_terminal_only_and_not_quiet(monkeypatch):
 
     monkeypatch.setattr(builtins, "__import__", no_tqdm)
     s = _Tty()
-    bar = _Bar(False, s)
+    bar = Bar(False, s)
     bar.t0 -= 10.0                          # ten seconds in, a quarter done: 30 s left
     bar(25, 100)
     assert "25/100 runs, 30 s left" in s.getvalue()
     quiet = _Tty()
-    b = _Bar(True, quiet)
+    b = Bar(True, quiet)
     b.t0 -= 10.0
     b(25, 100)
     assert quiet.getvalue() == ""
     pipe = io.StringIO()                    # not a terminal
-    b = _Bar(False, pipe)
+    b = Bar(False, pipe)
     b.t0 -= 10.0
     b(25, 100)
     assert pipe.getvalue() == ""

@@ -12,11 +12,61 @@ import re
 import shutil
 import sys
 import tempfile
+import time
 
 from axislab.exceptions import InputError
 from axislab.results import slug
 
 _TMP_PREFIX = ".axislab-tmp-"
+
+
+class Bar:
+    """A progress bar with the time left: tqdm's where installed, else one line of the project's own;
+    shown only on a terminal, after the first second, and never with ``quiet``.
+
+    Call it with ``(done, total)`` or ``(done, total, label)`` as the work goes, and :meth:`close` it at
+    the end. ``unit`` names what is counted (``"run"``, ``"figure"``), ``desc`` the work (tqdm's prefix).
+    """
+
+    def __init__(self, quiet=False, stream=None, unit="run", desc=None):
+        self.stream = stream or sys.stderr
+        self.on = not quiet and self.stream.isatty()
+        self.unit, self.desc = unit, desc or "sweep"
+        self.bar, self.t0 = None, time.monotonic()
+
+    def __call__(self, done, total, label=""):
+        if not self.on:
+            return
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            tqdm = None
+        if tqdm is not None:
+            if self.bar is None:
+                self.bar = tqdm(total=total, unit=self.unit, delay=1.0, file=self.stream, smoothing=0.1,
+                                desc=self.desc, leave=False)
+            if self.bar.total != total:           # the count became known (figures made, then drawn)
+                self.bar.total = total
+            if label:
+                self.bar.set_postfix_str(label[:40], refresh=False)
+            self.bar.update(done - self.bar.n)
+            return
+        elapsed = time.monotonic() - self.t0
+        if elapsed < 1.0 and done < total:
+            return
+        left = elapsed / done * (total - done) if done else float("nan")
+        width = 24
+        k = int(width * done / total) if total else width
+        tail = f" {label[:40]:<40}" if label else "   "
+        self.stream.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} {self.unit}s, {left:.0f} s left{tail}")
+        if done == total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+    def close(self):
+        """End the bar (tqdm's leaves no line behind)."""
+        if self.bar is not None:
+            self.bar.close()
 
 
 def progress(i, n, label, stream=None):
@@ -106,21 +156,41 @@ def write_files(out, files):
     return [os.path.join(out, n) for n in files]
 
 
-def render_figures(figures, show_progress=True):
-    """``{name: Figure}`` as ``{name.png: PNG bytes}``, with a progress bar."""
-    from axislab.plot import png_bytes
+def figure_names(names):
+    """File names ``NAME.png`` for figure names: each :func:`axislab.results.slug`'s (lower-case letters,
+    digits and single dashes, none leading or trailing), ``-2``, ``-3``, ... after a name taken.
 
-    out, n = {}, len(figures)
-    for i, (name, fig) in enumerate(figures.items()):
-        if show_progress:
-            progress(i, n, f"drawing {name}")
+    Examples
+    --------
+    >>> figure_names(["P  -- PID", "corner 500 rpm-cross-coupled, variable gain-xy", "p pid"])
+    ['p-pid.png', 'corner-500-rpm-cross-coupled-variable-gain-xy.png', 'p-pid-2.png']
+    """
+    out = []
+    for name in names:
         base = slug(name)
         fname, k = f"{base}.png", 2
         while fname in out:
             fname, k = f"{base}-{k}.png", k + 1
-        out[fname] = png_bytes(fig)
-    if show_progress and n:
-        progress(n, n, "figures drawn")
+        out.append(fname)
+    return out
+
+
+def render_figures(figures, show_progress=True, bar=None):
+    """``{name: Figure}`` as ``{name.png: PNG bytes}`` (:func:`figure_names`), with a progress bar:
+    ``bar`` (a :class:`Bar`), else one of its own when ``show_progress``."""
+    from axislab.plot import png_bytes
+
+    own = bar is None
+    bar = Bar(quiet=not show_progress, unit="figure", desc="figures") if own else bar
+    out, n = {}, len(figures)
+    try:
+        for i, (fname, (name, fig)) in enumerate(zip(figure_names(figures), figures.items())):
+            bar(i, n, name)
+            out[fname] = png_bytes(fig)
+        bar(n, n, "drawn")
+    finally:
+        if own:
+            bar.close()
     return out
 
 
@@ -179,7 +249,14 @@ def emit(report, args, stdout=None):
     notes = []
     out = getattr(args, "out", None)
     if out:
-        files = write_files(out, render_figures(report.figures()))
+        # One bar from the figures' making (a few seconds before the first is drawn) to the last PNG;
+        # off with --quiet and off a terminal, as the runs' bars are.
+        bar = Bar(quiet=getattr(args, "quiet", False), unit="figure", desc="figures")
+        try:
+            bar(0, 1, "making the figures")
+            files = write_files(out, render_figures(report.figures(), bar=bar))
+        finally:
+            bar.close()
         notes.append(f"{len(files)} plots written to {out}")
     csv_dir = getattr(args, "csv", None)
     if csv_dir:

@@ -8,44 +8,6 @@ import time
 from axislab.exceptions import InputError
 
 
-class _Bar:
-    """A progress bar with the time left: tqdm's where installed, else one line of the project's own;
-    shown only on a terminal, after the first second, and never with ``--quiet``."""
-
-    def __init__(self, quiet, stream=None):
-        self.stream = stream or sys.stderr
-        self.on = not quiet and self.stream.isatty()
-        self.bar, self.t0 = None, time.monotonic()
-
-    def __call__(self, done, total):
-        if not self.on:
-            return
-        try:
-            from tqdm import tqdm
-        except ImportError:
-            tqdm = None
-        if tqdm is not None:
-            if self.bar is None:
-                self.bar = tqdm(total=total, unit="run", delay=1.0, file=self.stream, smoothing=0.1,
-                                desc="sweep", leave=False)
-            self.bar.update(done - self.bar.n)
-            return
-        elapsed = time.monotonic() - self.t0
-        if elapsed < 1.0 and done < total:
-            return
-        left = elapsed / done * (total - done) if done else float("nan")
-        width = 24
-        k = int(width * done / total) if total else width
-        self.stream.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{total} runs, {left:.0f} s left   ")
-        if done == total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
-
-
 class _Checkpoint:
     """Write the rows so far every ``--checkpoint`` seconds (and never more often than ten times the
     last write took), so that a sweep killed outright (no Ctrl-C) resumes from its last checkpoint."""
@@ -129,7 +91,9 @@ def run(args):
         from axislab.contour.sweep_dask import DaskChunks
 
         executor = DaskChunks.connect(args.dask, workers=args.workers)
-    bar = _Bar(args.quiet)
+    from axislab.cli.output import Bar
+
+    bar = Bar(args.quiet)
     try:
         report = sweep_report(sw, chunk=args.chunk, threads=args.threads, progress=bar, done=done,
                               checkpoint=_Checkpoint(args) if (args.csv_file or args.parquet_file) else None,

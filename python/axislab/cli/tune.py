@@ -9,13 +9,13 @@ from axislab.exceptions import InputError
 
 def run(args):
     """Check the options, call :func:`axislab.contour.tune.tune_report` with a progress bar."""
-    from axislab.cli.sweep import _Bar
+    from axislab.cli.output import Bar
     from axislab.contour.tune import read, total_runs, tune_report
 
     if args.threads is not None and args.threads < 1:
         raise InputError("--threads", args.threads, "a whole number >= 1")
     sw = read(args.scenario)
-    bar, total, done = _Bar(args.quiet), total_runs(sw), [0]
+    bar, total, done = Bar(args.quiet), total_runs(sw), [0]
 
     def progress(n):
         done[0] += n
