@@ -2,6 +2,7 @@
 
 import json
 import pathlib
+import re
 
 import pytest
 
@@ -97,4 +98,9 @@ def test_out_overlays_every_corner(tmp_path, capsys):
     # Each corner path has two corners; the circle has none.
     assert {"corner-500-rpm-corner-1.png", "corner-500-rpm-corner-2.png", "corner-1000-rpm-corner-2.png"} <= names
     assert not any(n.startswith("circle-r-5000-corner") for n in names)
+    # Per path an overlay and each run's xy, errors and currents, and one figure per corner (3 x 34 + 4),
+    # each named by a slug: single dashes, none at either end ("cross-coupled-variable-gain", not "--").
+    assert len(names) == 3 * (1 + 11 * 3) + 4
+    assert all(re.fullmatch(r"[a-z0-9]+(-[a-z0-9]+)*\.png", n) for n in names), sorted(names)
+    assert "corner-500-rpm-cross-coupled-variable-gain-xy.png" in names
     assert not list(tmp_path.glob(".axislab-*"))
