@@ -4,7 +4,7 @@ pixel columns, with every peak kept where a screen can show it."""
 import numpy as np
 import pytest
 
-from axislab.report.decimate import band, chatters, envelope
+from axislab.report.decimate import chatters, column_bounds, envelope
 
 
 def _series():
@@ -52,23 +52,27 @@ def test_the_isolated_spike_survives_a_thousandfold_thinning():
 
 
 @pytest.mark.parametrize("name", list(_series()))
-def test_the_band_spans_each_columns_samples_and_its_mean(name):
+def test_the_columns_bounds_span_each_columns_samples_and_its_mean(name):
     y = _series()[name]
     columns = 300
-    first, low, high, mean = band(y, columns)
-    edges = np.linspace(0, len(y), columns + 1).astype(int)      # independent of the code under test
-    assert first.tolist() == edges[:-1].tolist()
-    for c, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+    edges, low, high, mean = column_bounds(y, columns)
+    mine = np.linspace(0, len(y), columns + 1).astype(int)      # independent of the code under test
+    assert edges.tolist() == mine.tolist()
+    for c, (a, b) in enumerate(zip(mine[:-1], mine[1:])):
         assert low[c] == y[a:b].min() and high[c] == y[a:b].max() and np.isclose(mean[c], y[a:b].mean())
 
 
-def test_chatter_is_told_from_a_smooth_or_slowly_oscillating_series():
+def test_chatter_is_told_from_a_smooth_or_slowly_switching_series():
     t = np.linspace(0.0, 1.0, 20_000)
     assert not chatters(np.sin(2 * np.pi * 3 * t))                              # smooth
+    assert not chatters(np.round(400 * np.sin(2 * np.pi * 3 * t)))             # quantised: 1 count steps
     assert not chatters(np.sign(np.sin(2 * np.pi * 20 * t)))                    # a switch every 500 samples
-    assert chatters(np.sign(np.sin(2 * np.pi * 3000 * t)))                      # a limit cycle under a pixel
+    assert chatters(10.0 * (-1.0) ** np.arange(t.size))                         # at its limits every sample
+    spikes = np.sin(2 * np.pi * 3 * t)
+    spikes[::37] += 3.0                                                          # one-sample spikes (a D term)
+    assert chatters(spikes)
     assert chatters(np.sin(2 * np.pi * 3 * t) + 0.4 * (-1.0) ** np.arange(t.size))
-    assert not chatters(np.zeros(20_000)) and not chatters(np.arange(100.0) % 2)  # flat; short: drawn whole
+    assert not chatters(np.zeros(20_000)) and not chatters(np.arange(2.0))      # flat; too short to reverse
 
 
 def test_a_chattering_series_is_drawn_as_a_band_that_holds_it():
@@ -77,7 +81,7 @@ def test_a_chattering_series_is_drawn_as_a_band_that_holds_it():
     from axislab.report.traces import add_series
 
     t = np.linspace(0.0, 2.0, 50_000)
-    y = np.sin(2 * np.pi * t) + 0.3 * np.sign(np.sin(2 * np.pi * 4000 * t))
+    y = np.sin(2 * np.pi * t) + 0.3 * (-1.0) ** np.arange(t.size)           # a limit cycle at the sample rate
     fig = go.Figure()
     assert add_series(fig, t, y, name="u", colour="#2E91E5", columns=1000) == "band"
     high, low, mid = fig.data

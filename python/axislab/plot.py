@@ -35,10 +35,6 @@ BAND_COLUMNS = 240
 MEAN_SAMPLES = 8
 #: Columns a long series' line keeps the extremes of (about one per pixel).
 LINE_COLUMNS = 1000
-#: A reversal counts towards chatter when both its swings exceed this share of the series' range.
-CHATTER_SWING = 0.02
-#: A series chatters with at least this many such reversals each within two band columns of the next.
-CHATTER_REVERSALS = 10
 
 
 def style(i):
@@ -117,35 +113,11 @@ def save(fig, path, dpi=120):
     return path
 
 
-def chatters(y):
-    """Whether ``y`` (1-D) chatters: drawn sample to sample, its line would fill the panel solid.
-
-    It does when at least :data:`CHATTER_REVERSALS` of its reversals (a rise then a fall or the other
-    way) swing by more than :data:`CHATTER_SWING` of its range both ways and each lies within two
-    band columns of the next. A quantised but smooth signal (1 BLU steps on hundreds) swings too
-    little; the scallops of a path error against a polyline reverse once a master period, too far
-    apart; a current switching between its limits every slave period does chatter.
-
-    Examples
-    --------
-    >>> t = np.linspace(0, 1, 2000)
-    >>> bool(chatters(np.sin(6 * t))), bool(chatters(np.sin(6 * t) + 0.2 * (-1) ** np.arange(2000)))
-    (False, True)
-    """
-    y = np.asarray(y, float)
-    if len(y) < 3:
-        return False
-    d = np.diff(y)
-    big = np.abs(d) > CHATTER_SWING * np.ptp(y)
-    rev = np.flatnonzero((np.sign(d[1:]) * np.sign(d[:-1]) < 0) & big[1:] & big[:-1])
-    near = 2 * max(1, len(y) // BAND_COLUMNS)
-    return int(np.sum(np.diff(rev) <= near)) + 1 >= CHATTER_REVERSALS if len(rev) else False
-
 
 def draw_series(ax, x, y, *, label, step=False, mean_label=None, **line):
     """Draw ``y`` against ``x`` on ``ax`` as a reader can see it, and say how.
 
-    A chattering series (:func:`chatters`) becomes a band from the smallest to the largest sample of
+    A chattering series (:func:`axislab.report.decimate.chatters` at :data:`BAND_COLUMNS`) becomes a band from the smallest to the largest sample of
     each of :data:`BAND_COLUMNS` runs of consecutive samples (of two samples or more: fewer runs for a
     short series) with, as a line, the means of as many runs of :data:`MEAN_SAMPLES` samples or more:
     the bounds and the trend, where the line would be a solid block. A long series (over twice :data:`LINE_COLUMNS` samples) is thinned
@@ -178,10 +150,10 @@ def draw_series(ax, x, y, *, label, step=False, mean_label=None, **line):
     >>> draw_series(ax, t, (-1.0) ** np.arange(3000), label="i"), draw_series(ax, t, t, label="t")
     ('band', 'thinned')
     """
-    from axislab.report.decimate import column_bounds, envelope
+    from axislab.report.decimate import chatters, column_bounds, envelope
 
     x, y = np.asarray(x, float), np.asarray(y, float)
-    if chatters(y):
+    if chatters(y, BAND_COLUMNS):
         edges, lo, hi, _ = column_bounds(y, min(BAND_COLUMNS, max(1, len(y) // 2)))
         ax.fill_between(np.r_[x[edges[:-1]], x[-1]], np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], step="post",
                         color=line.get("color"), alpha=0.25, lw=0, label=f"{label}: range")

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from axislab.report.contour_page import TIME_COLUMNS, style
+from axislab.plot import style
+from axislab.report.contour_page import TIME_COLUMNS
 from axislab.report.decimate import envelope
 from axislab.report.page import counter
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from axislab.report.contour_page import TIME_COLUMNS, style
+from axislab.plot import style
+from axislab.report.contour_page import TIME_COLUMNS
 from axislab.report.decimate import envelope
 
 #: Oei 1996's single-part experiments at 45° as printed: ``(step, overbend, actual, error, time)`` per

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from axislab.report.contour_page import style
+from axislab.plot import style
 from axislab.report.decimate import envelope
 from axislab.report.traces import add_series
 

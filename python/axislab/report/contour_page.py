@@ -7,9 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-# The series styles are the PNG figures' (one definition: a run looks the same on a page and in a PNG);
-# other pages take ``style`` from here.
-from axislab.plot import COLOURS, DASHES, style  # noqa: F401
+# The series styles are the PNG figures' (one definition: a run looks the same on a page and in a PNG).
+from axislab.plot import style
 from axislab.report.decimate import envelope
 from axislab.report.page import counter
 from axislab.report.spec import Spec

@@ -89,43 +89,34 @@ def _first_true(mask, col, columns, order):
     return np.minimum.reduceat(cand, np.searchsorted(col, np.arange(columns)))
 
 
-def band(y, columns=1000):
-    """Per column of ``columns`` runs of consecutive samples of ``y`` (1-D, finite; at least ``2 columns +
-    3`` samples): ``(first, low, high, mean)``, the index of the column's first sample, its smallest,
-    largest and mean value. Drawn as a band from ``low`` to ``high`` with ``mean`` through it, a series
-    that chatters (a limit cycle, a quantised derivative) shows its bounds and its trend instead of a
-    solid block of zigzag; ``high`` is :func:`envelope`'s column maximum, so no peak is lost.
+#: A reversal (a rise then a fall, or the other way) counts towards chatter when both its swings exceed
+#: this share of the series' range.
+CHATTER_SWING = 0.02
+#: A series chatters with at least this many such reversals, each within two columns of the next.
+CHATTER_REVERSALS = 10
+
+
+def chatters(y, columns=1000):
+    """Whether ``y`` (1-D) chatters at ``columns`` pixel columns: drawn sample to sample, its line would
+    fill the panel solid, and it is better drawn as the band of :func:`column_bounds`.
+
+    It does when at least :data:`CHATTER_REVERSALS` of its reversals swing by more than
+    :data:`CHATTER_SWING` of its range both ways and each lies within two columns of the next. A
+    quantised but smooth signal (1 BLU steps on hundreds) swings too little; the scallops of a path error
+    against a polyline reverse once a master period, too far apart; a current switching between its limits
+    every slave period, or a difference term's one-sample spikes on each encoder count, do chatter.
 
     Examples
     --------
-    >>> y = np.array([0.0, 4, 0, 4, 0, 4, 1, 3, 1, 3, 1, 3])
-    >>> first, low, high, mean = band(y, columns=2)
-    >>> first.tolist(), low.tolist(), high.tolist(), mean.tolist()
-    ([0, 6], [0.0, 1.0], [4.0, 3.0], [2.0, 2.0])
-    """
-    y = np.asarray(y, float)
-    edges = _edges(len(y), columns)
-    if edges is None:
-        raise ValueError(f"band needs more than {2 * columns + 2} samples (got {len(y)}): draw them all")
-    starts = edges[:-1]
-    return (starts, np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts),
-            np.add.reduceat(y, starts) / np.diff(edges))
-
-
-def chatters(y, columns=1000, share=0.05, depth=0.1):
-    """True when the series swings across more than ``depth`` of its whole range within a single column
-    in more than ``share`` of the columns: drawn as a line it would be a solid block, so :func:`band`
-    should draw it. False for a series short enough to draw whole.
-
-    Examples
-    --------
-    >>> t = np.linspace(0, 1, 10_000)
-    >>> chatters(np.sin(6 * t)), chatters(np.sin(6 * t) + 0.5 * (-1.0) ** np.arange(10_000))
+    >>> t = np.linspace(0, 1, 2000)
+    >>> chatters(np.sin(6 * t)), chatters(np.sin(6 * t) + 0.2 * (-1) ** np.arange(2000))
     (False, True)
     """
     y = np.asarray(y, float)
-    if _edges(len(y), columns) is None:
+    if len(y) < 3:
         return False
-    _, low, high, _ = band(y, columns)
-    span = float(y.max() - y.min())
-    return span > 0 and float(np.mean((high - low) > depth * span)) > share
+    d = np.diff(y)
+    big = np.abs(d) > CHATTER_SWING * np.ptp(y)
+    rev = np.flatnonzero((np.sign(d[1:]) * np.sign(d[:-1]) < 0) & big[1:] & big[:-1])
+    near = 2 * max(1, len(y) // columns)
+    return bool(len(rev)) and int(np.sum(np.diff(rev) <= near)) + 1 >= CHATTER_REVERSALS

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from axislab.report.contour_page import style
+from axislab.plot import style
 
 
 def sections(page, report, progress=None):

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import math
 
-from axislab.report.contour_page import COLOURS, DASHES, TIME_COLUMNS, style
+from axislab.plot import COLOURS, DASHES, style
+from axislab.report.contour_page import TIME_COLUMNS
 from axislab.report.decimate import envelope
 from axislab.report.page import counter
 from axislab.units import INCH

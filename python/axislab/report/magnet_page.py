@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from axislab.report.contour_page import COLOURS, DASHES, style
+from axislab.plot import COLOURS, DASHES, style
 from axislab.report.page import counter
 
 #: Oei 1996 Table 6.4, the clamping force measured on the Instron machine: ``current [A]: force [lbf]``

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from axislab.report.contour_page import style
+from axislab.plot import style
 from axislab.report.page import counter
 from axislab.sizing.spec import G
 from axislab.units import RPM

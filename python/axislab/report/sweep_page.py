@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from axislab.contour.sweep_plots import heatmap_grids, objective_label
-from axislab.report.contour_page import style
+from axislab.plot import style
 
 
 def run(path, kind, progress=None):

@@ -1,12 +1,12 @@
 """A long time series added to a plotly figure as it should be seen: thinned by its min/max envelope
 (:func:`axislab.report.decimate.envelope`, every peak kept), or, where it chatters, as a band from each
-pixel column's minimum to its maximum with the column's mean through it (:func:`~axislab.report.decimate.band`)."""
+pixel column's minimum to its maximum with the column's mean through it (:func:`~axislab.report.decimate.column_bounds`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from axislab.report.decimate import band, chatters, envelope
+from axislab.report.decimate import chatters, column_bounds, envelope
 
 
 def add_series(fig, t, y, *, name, colour, dash="solid", columns=1000, showlegend=True, row=None, col=None,
@@ -25,7 +25,8 @@ def add_series(fig, t, y, *, name, colour, dash="solid", columns=1000, showlegen
         fig.add_trace(dict(type="scatter", x=t[k].astype(np.float32), y=y[k].astype(np.float32), mode="lines",
                            showlegend=showlegend, line=line, **common), **at)
         return "line"
-    first, low, high, mean = band(y, columns)
+    edges, low, high, mean = column_bounds(y, columns)
+    first = edges[:-1]
     # The column's span of time drawn from its first sample to the next column's: a step of the band per
     # column (shape hv) is what the samples did, to within a pixel.
     x = t[first].astype(np.float32)
