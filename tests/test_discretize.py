@@ -459,7 +459,15 @@ def test_figures_have_bode_and_z_plane():
     assert list(figs) == ["servo: zoh"] and len(d.plot()) == 1
     fig = figs["servo: zoh"]
     assert isinstance(fig, Figure) and len(fig.axes) == 3
-    ax_z = fig.axes[2]
+    # Poles at 0 and -5 rad/s at T = 10 ms: z = 1 and 0.951, within 0.05 of 1, so the roots are drawn in
+    # the w-plane, w = (2/T)(z - 1)/(z + 1), where the ZOH images sit on the continuous poles (to (pT)^2/12).
+    ax_w = fig.axes[2]
+    assert ax_w.get_title().startswith("w-plane") and ax_w.get_xlabel() == "Re w [1/s]"
+    poles = next(line for line in ax_w.lines if line.get_label() == "poles").get_xydata()
+    np.testing.assert_allclose(np.sort(poles[:, 0]), [-5.0, 0.0], atol=5 * (5e-2) ** 2 / 12 * 1.01)
+    # At T = 0.2 s the pole at -5 maps to z = e^-1 = 0.37: the z-plane with its unit circle.
+    ax_z = discretize(DcServo(2e-4, 1e-3).tf(), 0.2, "zoh", label="servo").figures()["servo: zoh"].axes[2]
+    assert ax_z.get_title() == "z-plane"
     circle = ax_z.lines[0].get_xydata()
     np.testing.assert_allclose(np.hypot(circle[:, 0], circle[:, 1]), 1.0)
 
