@@ -45,13 +45,36 @@ def _titles(fig):
     return [a.get_title() for a in fig.axes]
 
 
-def test_96_series_have_96_styles_and_matplotlib_gets_the_same():
-    assert len({style(i) for i in range(96)}) == 96
-    assert all(style(i)[1] == "solid" for i in range(24))          # up to 24 series: colours alone
-    for i in range(96):
+def test_72_series_have_72_styles_and_matplotlib_gets_the_same():
+    assert len({style(i) for i in range(72)}) == 72
+    assert all(style(i)[1] == "solid" for i in range(12))          # up to 12 series: colours alone
+    mpl = {"solid": "-", "dash": "--", "dot": ":", "dashdot": "-.", "longdash": (0, (8, 3)),
+           "longdashdot": (0, (8, 3, 1, 3))}
+    for i in range(72):
         colour, dash = style(i)
-        assert line_style(i) == {"color": colour, "linestyle": {"solid": "-", "dash": "--", "dot": ":",
-                                                                  "dashdot": "-."}[dash]}
+        assert line_style(i) == {"color": colour, "linestyle": mpl[dash]}
+
+
+def _lab(colour):
+    """CIELAB (D65) of an sRGB ``#RRGGBB``, by the standard closed form."""
+    rgb = np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)]) / 255
+    lin = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+    xyz = np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722], [0.0193, 0.1192, 0.9505]]) @ lin
+    f = xyz / np.array([0.95047, 1.0, 1.08883])
+    f = np.where(f > 0.008856, np.cbrt(f), 7.787 * f + 16 / 116)
+    return np.array([116 * f[1] - 16, 500 * (f[0] - f[1]), 200 * (f[1] - f[2])])
+
+
+def test_the_twelve_colours_can_be_told_apart_and_from_the_background():
+    from itertools import combinations
+
+    from axislab.plot import COLOURS
+
+    assert len(COLOURS) == 12
+    lab = [_lab(c) for c in COLOURS]
+    assert min(np.linalg.norm(a - b) for a, b in combinations(lab, 2)) >= 45      # ΔE76: clearly different
+    for back in ("#FFFFFF", "#E5ECF6"):                                             # a PNG's, a page's
+        assert min(np.linalg.norm(a - _lab(back)) for a in lab) >= 40
 
 
 def test_every_line_of_the_eleven_run_overlay_has_its_own_colour_and_dash(by_path):

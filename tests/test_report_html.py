@@ -5,6 +5,7 @@ import json
 import os
 import re
 
+import numpy as np
 import pytest
 import report_json as rj
 
@@ -187,3 +188,76 @@ def test_out_writes_the_scenarios_own_pngs_beside_the_page(tmp_path):
     pngs = sorted(p.name for p in (tmp_path / "report").iterdir())
     own = sorted(p.name for d in ("loop", "disc") for p in (tmp_path / d).iterdir())
     assert pngs == own and pngs and all(n.endswith(".png") for n in pngs)
+
+
+def _run_figures(scenario, tmp_path, name):
+    out = tmp_path / f"{name}.html"
+    assert main(["report", str(examples.path(scenario)), "-o", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    return text, rj.by_title(text)
+
+
+def test_the_results_show_each_runs_status(tmp_path):
+    from axislab.contour.report import contour_report
+
+    text, _ = _run_figures("ubc-disturbance.toml", tmp_path, "d")
+    # Both runs fail (docs/contour.md): the page must say how, as `axislab contour` does.
+    for r in contour_report(examples.path("ubc-disturbance.toml")).results:
+        assert r.status != "ok" and f"<td>{r.status_text()}</td>" in text
+
+
+def test_the_error_along_the_part_leaves_out_the_stop_and_spreads_its_marks(tmp_path):
+    from axislab.contour.report import contour_report
+
+    _, figs = _run_figures("ubc-corner-500rpm.toml", tmp_path, "c")
+    for r in contour_report(examples.path("ubc-corner-500rpm.toml")).results:
+        fig = next(f for t, f in figs.items() if t.startswith(f"{r.controller.name} on "))
+        colour = rj.array(fig["data"][0]["marker"]["color"])
+        # The colours are path errors, the stop's overshoot (the stop error, e.g. the simple servo's
+        # 737.7 BLU against its 510 BLU path error, docs/contour.md) left out, the largest drawn kept.
+        assert colour.max() == pytest.approx(r.max_path_error, rel=1e-6)
+        if r.stop_error > r.max_path_error:
+            assert "stop error, not drawn" in fig["layout"]["title"]["text"]
+        marks = np.c_[rj.array(fig["data"][1]["x"]), rj.array(fig["data"][1]["y"])]
+        size = np.hypot(*(r.position.max(axis=0)[:2] - r.position.min(axis=0)[:2]))
+        gaps = [np.hypot(*(a - b)) for i, a in enumerate(marks) for b in marks[i + 1:]]
+        assert min(gaps, default=np.inf) > 0.02 * size
+
+
+def test_a_controller_keeps_its_style_on_every_path(tmp_path):
+    _, figs = _run_figures("compare-thesis.toml", tmp_path, "ct")
+    seen = {}
+    xy = [f for t, f in figs.items() if "the path of every run" in t]
+    assert len(xy) == 3
+    for f in xy:
+        for t in f["data"][1:]:
+            seen.setdefault(t["name"], set()).add((t["line"]["color"], t["line"].get("dash", "solid")))
+    assert all(len(s) == 1 for s in seen.values()) and len({next(iter(s)) for s in seen.values()}) == len(seen)
+
+
+def test_a_machine_in_mm_is_drawn_in_mm_true_to_shape(tmp_path):
+    _, figs = _run_figures("mm-machine.toml", tmp_path, "mm")
+    fig = next(f for t, f in figs.items() if t.startswith("circle r 10 mm: the path"))
+    assert fig["layout"]["xaxis"]["title"]["text"].endswith("[mm]")
+    prog = fig["data"][0]
+    x, y = rj.array(prog["x"]), rj.array(prog["y"])
+    # x has 800 BLU/mm and y 1000 (examples/mm-machine.toml): in BLU the circle is an ellipse; in mm it is
+    # the programmed 10 mm circle.
+    assert np.ptp(x) == pytest.approx(20.0, rel=0.01) and np.ptp(y) == pytest.approx(20.0, rel=0.01)
+
+
+def test_the_tune_page_marks_the_optima_of_the_search(tmp_path):
+    from axislab.contour.tune import tune_report
+
+    _, figs = _run_figures("tune-corner.toml", tmp_path, "t")
+    for r in tune_report(examples.path("tune-corner.toml")).results:
+        fig = next(f for t, f in figs.items() if t.startswith(f"{r.path.name}, {r.controller}: every run"))
+        assert sum(len(rj.array(t["x"])) for t in fig["data"] if "runs)" in t["name"]) == r.record.runs
+        if r.best is not None:
+            star = next(t for t in fig["data"] if t["name"].startswith("optimum within 20 BLU"))
+            best = r.point(r.best)
+            assert rj.array(star["x"])[0] == pytest.approx(best["max_path_error_blu"])
+            assert rj.array(star["y"])[0] == pytest.approx(best["traverse_time_s"])
+            assert best["max_path_error_blu"] <= 20.0
+        lines = sorted(s["x0"] for s in fig["layout"]["shapes"])
+        assert lines == [10.0, 20.0]

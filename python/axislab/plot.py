@@ -21,13 +21,16 @@ import numpy as np
 
 _managed = True
 
-#: Distinct colours (plotly's Dark24 order) with dashes that change once they repeat: 24 × 4 styles.
-COLOURS = ("#2E91E5", "#E15F99", "#1CA71C", "#FB0D0D", "#DA16FF", "#222A2A", "#B68100", "#750D86", "#EB663B",
-           "#511CFB", "#00A08B", "#FB00D1", "#FC0080", "#B2828D", "#6C7C32", "#778AAE", "#862A16", "#A777F1",
-           "#620042", "#1616A7", "#DA60CA", "#6C4516", "#0D2A63", "#AF0038")
-#: The dashes, by plotly's names; :data:`LINESTYLES` gives matplotlib's.
-DASHES = ("solid", "dash", "dot", "dashdot")
-LINESTYLES = {"solid": "-", "dash": "--", "dot": ":", "dashdot": "-."}
+#: Twelve colours far apart: every two differ by a CIELAB ΔE of 49 or more, each by 40 or more from
+#: white and from plotly's grey-blue background (chosen greedily for the largest least difference from
+#: tab10, Dark24, Kelly's colours and a few others; tests/test_figures_style.py checks it). A longer
+#: palette's neighbours (Dark24's three magentas) cannot be told apart; past twelve series the dash changes.
+COLOURS = ("#0067A5", "#FF0000", "#00B3B3", "#FFA15A", "#620042", "#BCBD22", "#0000FF", "#FB00D1", "#2B3D26",
+           "#FF6692", "#636EFA", "#800000")
+#: The dashes, by plotly's names; :data:`LINESTYLES` gives matplotlib's: 12 × 6 styles.
+DASHES = ("solid", "dash", "dot", "dashdot", "longdash", "longdashdot")
+LINESTYLES = {"solid": "-", "dash": "--", "dot": ":", "dashdot": "-.", "longdash": (0, (8, 3)),
+              "longdashdot": (0, (8, 3, 1, 3))}
 
 #: Columns of a time panel's envelope band: a 9-inch panel at 120 dpi is about 960 pixels, 4 per column.
 BAND_COLUMNS = 240
@@ -38,16 +41,16 @@ LINE_COLUMNS = 1000
 
 
 def style(i):
-    """``(colour, dash)`` of series ``i`` (dash by plotly's name): the first 24 solid in 24 colours, then
-    each colour again with each other dash in turn, so that no two of the first 96 are alike and, past
-    the 24th, neighbours differ in both.
+    """``(colour, dash)`` of series ``i`` (dash by plotly's name): the first 12 solid in 12 colours, then
+    each colour again with each other dash in turn, so that no two of the first 72 are alike and, past
+    the 12th, neighbours differ in both.
 
     Examples
     --------
-    >>> style(0), style(24)
-    (('#2E91E5', 'solid'), ('#2E91E5', 'dash'))
-    >>> len({style(i) for i in range(96)})
-    96
+    >>> style(0), style(12)
+    (('#0067A5', 'solid'), ('#0067A5', 'dash'))
+    >>> len({style(i) for i in range(72)})
+    72
     """
     k, c = divmod(i, len(COLOURS))
     return COLOURS[c], DASHES[0 if k == 0 else 1 + (k - 1 + c) % (len(DASHES) - 1)]
@@ -58,8 +61,8 @@ def line_style(i):
 
     Examples
     --------
-    >>> line_style(25)
-    {'color': '#E15F99', 'linestyle': ':'}
+    >>> line_style(13)
+    {'color': '#FF0000', 'linestyle': ':'}
     """
     colour, dash = style(i)
     return {"color": colour, "linestyle": LINESTYLES[dash]}

@@ -194,6 +194,12 @@ class Run(Result):
         return int(np.searchsorted(self.time, self.traverse_time, side="right"))
 
     @property
+    def path_rows(self):
+        """Which rows count as path (True): every row but the final stop's overshoot past the end point,
+        which is the stop error (:attr:`stop_error`), not path error."""
+        return self._on_path_rows
+
+    @property
     def worst_index(self):
         """The row of the largest path error (the final stop's overshoot aside)."""
         e = np.where(self._beyond_end, -np.inf, self.path_error)

@@ -17,7 +17,7 @@ from axislab.results import Result
 #: function that makes that report, ``run(path, kind, progress)``, returning it.
 PAGES = {"design": "design_page", "sweep": "sweep_page", "compare": "contour_page", "contour": "contour_page",
          "identify": "identify_page", "bend": "bend_page", "magnet": "magnet_page", "locate": "locate_page",
-         "size": "size_page", "actuator": "actuator_page"}
+         "size": "size_page", "actuator": "actuator_page", "tune": "tune_page"}
 KINDS = tuple(PAGES)
 #: The library's report function (``module:function``) of each kind whose page draws the report of the
 #: scenario file alone; the page modules of the other kinds have a ``run``.
@@ -41,6 +41,8 @@ def detect(data):
     if "machine" in data and "path" in data and isinstance(controllers, list):
         if "sweep" in data:
             return "sweep"
+        if "tune" in data:
+            return "tune"
         if any(isinstance(c, dict) and c.get("kind") in REFERENCE_KINDS for c in controllers):
             return "compare"
         return "contour"

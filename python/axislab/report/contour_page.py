@@ -48,9 +48,11 @@ def sections(page, report, worst=5, progress=None):
     total = 2 * len(paths) + len(runs)
 
     drawn = counter(progress, total)
-
+    # A controller keeps its colour and dash on every path (and in the PNGs, which number the runs of a
+    # path in the scenario's order of controllers).
+    order = {name: i for i, name in enumerate(dict.fromkeys(r.controller.name for r in runs))}
     for path_name in paths:
-        mine = [(i, r) for i, r in enumerate(runs) if r.path.name == path_name]
+        mine = [(order[r.controller.name], r) for r in runs if r.path.name == path_name]
         page.heading(f"Path: {path_name}")
         _xy(page, mine)
         drawn(f"{path_name}: paths")
@@ -95,20 +97,30 @@ def _results_table(page, report):
     from axislab.contour.run import RUN_COLUMNS, RUN_NOTE
 
     page.heading("Results")
-    rows = [r.to_dict() for r in report.results]
+    rows = [dict(r.to_dict(), status_text=r.status_text()) for r in report.results]
     cols = [(head, key) for head, key, _ in RUN_COLUMNS if any(d.get(key) is not None for d in rows)]
     page.table([h for h, _ in cols], [[d.get(k) for _, k in cols] for d in rows])
     page.text(RUN_NOTE.replace("\n", " "), cls="note")
 
 
+def place(r):
+    """``(scale, unit)`` the run's positions are drawn in: mm on a machine whose axes say what a BLU is
+    (``scale`` the mm per BLU of each axis: axes of different BLU per mm are then drawn true to shape),
+    else BLU (``scale`` ones)."""
+    if r.blu_per_mm:
+        return 1.0 / np.asarray(r.blu_per_mm, float), "mm"
+    return np.ones(r.n_axes), "BLU"
+
+
 def _xy(page, mine):
     fig = Spec()
     r0 = mine[0][1]
-    m = np.asarray(r0.master, float)
+    scale, unit = place(r0)
+    m = np.asarray(r0.master, float) * scale
     fig.add_trace(dict(x=m[:, 0], y=m[:, 1], mode="lines", name="programmed (master samples)",
                        line=dict(color="#999", width=3)))
     for i, r in mine:
-        pos = np.asarray(r.position, float)
+        pos = np.asarray(r.position, float) * scale
         e = np.asarray(r.path_error, float)
         k = np.unique(np.concatenate([envelope(pos[:, 0], COLUMNS), envelope(pos[:, 1], COLUMNS), envelope(e, COLUMNS)]))
         colour, dash = style(i)
@@ -117,22 +129,27 @@ def _xy(page, mine):
     a = r0.axis_names
     fig.update_layout(title=dict(text=f"{r0.path.name}: the path of every run (drag to zoom, click a legend entry "
                                       "to hide it)"),
-                      xaxis=dict(title=dict(text=f"{a[0]} [BLU]")),
-                      yaxis=dict(title=dict(text=f"{a[1]} [BLU]" if len(a) > 1 else ""), scaleanchor="x",
+                      xaxis=dict(title=dict(text=f"{a[0]} [{unit}]")),
+                      yaxis=dict(title=dict(text=f"{a[1]} [{unit}]" if len(a) > 1 else ""), scaleanchor="x",
                                  scaleratio=1), legend=dict(font=dict(size=10)))
     page.figure(fig, height=620)
 
 
 def _error_along(page, i, r, worst):
     """The path error as a colour along the part (BLU, and µm where the machine says what a BLU is), the
-    largest errors marked and listed with their time, place and G-code line."""
-    pos = np.asarray(r.position, float)
+    largest errors marked and listed with their time, place and G-code line. The final stop's overshoot
+    past the end point is the stop error, not path error (as in the results table): it is not drawn."""
+    scale, unit = place(r)
+    pos = np.asarray(r.position, float) * scale
+    on = np.asarray(r.path_rows, bool)
     e = np.asarray(r.path_error, float)
-    if not len(e):
+    if not on.any():
         return
-    k = np.unique(np.concatenate([envelope(e, COLUMNS // 2), envelope(pos[:, 0], COLUMNS // 4)]))
+    shown = np.where(on, e, 0.0)
+    k = np.unique(np.concatenate([envelope(shown, COLUMNS // 2), envelope(pos[:, 0], COLUMNS // 4)]))
+    k = k[on[k]]
     um = r.path_error_um if r.blu_per_mm else None
-    unit = "BLU" + (" (colour bar), µm in the hover" if um is not None else "")
+    bar = "BLU" + (" (colour bar), µm in the hover" if um is not None else "")
     extra = dict(customdata=um[k].astype(np.float32), hovertemplate="%{marker.color:.4g} BLU, %{customdata:.4g} µm"
                  "<extra></extra>") if um is not None else dict(hovertemplate="%{marker.color:.4g} BLU<extra></extra>")
     fig = Spec()
@@ -140,12 +157,17 @@ def _error_along(page, i, r, worst):
                        name="path error", **extra,
                        marker=dict(size=4, color=e[k].astype(np.float32), colorscale="Turbo",
                                    colorbar=dict(title=dict(text="BLU")), showscale=True)))
-    top = _largest(e, worst)
+    top = largest(np.where(on, e, -np.inf), worst, pos)
     fig.add_trace(dict(x=pos[top, 0], y=pos[top, 1], mode="markers+text", name=f"{len(top)} largest",
                        text=[str(n + 1) for n in range(len(top))], textposition="top center",
                        marker=dict(size=11, symbol="circle-open", color="black", line=dict(width=2))))
-    fig.update_layout(title=dict(text=f"{r.controller.name} on {r.path.name}: path error along the part [{unit}]"),
-                      yaxis=dict(scaleanchor="x", scaleratio=1), showlegend=False)
+    title = f"{r.controller.name} on {r.path.name}: path error along the part [{bar}]"
+    if r.stop_error > 0:
+        title += f"; the final stop's {r.stop_error:.1f} BLU past the end point is the stop error, not drawn"
+    a = r.axis_names
+    fig.update_layout(title=dict(text=title, font=dict(size=14)), showlegend=False,
+                      xaxis=dict(title=dict(text=f"{a[0]} [{unit}]")),
+                      yaxis=dict(title=dict(text=f"{a[1]} [{unit}]"), scaleanchor="x", scaleratio=1))
     page.heading(r.controller.name, level=3)
     page.figure(fig, height=480)
     rows = []
@@ -154,18 +176,37 @@ def _error_along(page, i, r, worst):
         line = line_at(r.master_period, int(r.master_index[j])) if line_at is not None else None
         rows.append([n + 1, float(r.time[j]), float(pos[j, 0]), float(pos[j, 1]), float(e[j]),
                      float(um[j]) if um is not None else None, line])
-    page.table(["#", "time [s]", f"{r.axis_names[0]} [BLU]", f"{r.axis_names[1]} [BLU]", "error [BLU]",
-                "error [µm]", "G-code line"], rows)
+    heads = ["#", "time [s]", f"{a[0]} [{unit}]", f"{a[1]} [{unit}]", "error [BLU]", "error [µm]", "G-code line"]
+    keep = [c for c in range(len(heads)) if any(row[c] is not None for row in rows)]
+    page.table([heads[c] for c in keep], [[row[c] for c in keep] for row in rows])
 
 
-def _largest(e, most):
-    """Rows of the ``most`` largest local maxima of ``e`` (largest first), a few samples apart."""
+def largest(e, most, pos=None, apart=0.02):
+    """Rows of the ``most`` largest local maxima of ``e`` (largest first), each more than 20 samples from
+    the others and, given the positions ``pos``, more than ``apart`` of the part's size (the diagonal of
+    its bounding box) from them: five marks on one corner or one held plateau would say less than five
+    places.
+
+    Examples
+    --------
+    >>> e = np.array([0, 5, 0, 0, 0, 0, 4, 0, 0], float)
+    >>> largest(e, 2).tolist()
+    [1]
+    >>> pos = np.c_[np.arange(30.0), np.zeros(30)]
+    >>> largest(np.r_[e, np.zeros(12), e[:9]], 3, pos, apart=0.1).tolist()
+    [1, 22]
+    """
     e = np.asarray(e, float)
-    peaks = np.flatnonzero((e >= np.r_[-np.inf, e[:-1]]) & (e >= np.r_[e[1:], -np.inf]))
+    peaks = np.flatnonzero((e >= np.r_[-np.inf, e[:-1]]) & (e >= np.r_[e[1:], -np.inf]) & np.isfinite(e))
+    far = 0.0
+    if pos is not None and len(pos):
+        p = np.asarray(pos, float)
+        far = apart * float(np.hypot(*(p.max(axis=0)[:2] - p.min(axis=0)[:2])))
     out = []
     for j in peaks[np.argsort(-e[peaks], kind="stable")]:
-        if all(abs(int(j) - o) > 20 for o in out):
-            out.append(int(j))
+        j = int(j)
+        if all(abs(j - o) > 20 and (pos is None or np.hypot(*(pos[j, :2] - pos[o, :2])) > far) for o in out):
+            out.append(j)
         if len(out) == most:
             break
     return np.array(out, int)
@@ -175,7 +216,8 @@ def _time_series(page, mine):
     """Following error and current of each axis and the state line, against time, on linked x axes."""
     r0 = mine[0][1]
     names = r0.axis_names
-    titles = [f"{a}: following error [BLU]" for a in names] + [f"{a}: current [A]" for a in names] + ["state line"]
+    titles = ([f"{a}: following error [BLU]" for a in names] + [f"{a}: current [A]" for a in names]
+              + ["state line (1: feed on; runs whose line never drops are not drawn)"])
     fig = Spec(rows=len(titles), titles=titles, vertical_spacing=0.03)
     for i, r in mine:
         colour, dash = style(i)
@@ -184,8 +226,9 @@ def _time_series(page, mine):
             for row, col in ((1 + a, r.error[:, a]), (1 + len(names) + a, r.current[:, a])):
                 add_series(fig, r.time, col, name=name, colour=colour, dash=dash, columns=TIME_COLUMNS,
                            showlegend=row == 1, row=row)
-        add_series(fig, r.time, r.state_line, name=name, colour=colour, dash=dash, columns=TIME_COLUMNS,
-                   showlegend=False, row=len(titles), shape="hv")
+        if np.min(r.state_line) < np.max(r.state_line):      # a line that never drops says nothing
+            add_series(fig, r.time, r.state_line, name=name, colour=colour, dash=dash, columns=TIME_COLUMNS,
+                       showlegend=False, row=len(titles), shape="hv")
     for a, limit in enumerate(r0.current_limits):
         if limit:
             for sgn in (1, -1):

@@ -25,7 +25,9 @@ def add_series(fig, t, y, *, name, colour, dash="solid", columns=1000, showlegen
         fig.add_trace(dict(type="scatter", x=t[k].astype(np.float32), y=y[k].astype(np.float32), mode="lines",
                            showlegend=showlegend, line=line, **common), **at)
         return "line"
-    edges, low, high, mean = column_bounds(y, columns)
+    # At least 4 samples a column, so that a short chattering run (fewer samples than pixels) is a band,
+    # not its own zigzag again.
+    edges, low, high, mean = column_bounds(y, min(columns, max(1, len(y) // 4)))
     first = edges[:-1]
     # The column's span of time drawn from its first sample to the next column's: a step of the band per
     # column (shape hv) is what the samples did, to within a pixel.
