@@ -1,7 +1,7 @@
 """The HTML report in a real browser: headless Chromium from the system's packages (``chromium`` and
 ``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report (a compare, a G-code
 part, a sweep, a loop design, a frequency-response fit, a bend, a magnet, a hole location, a motor sizing, the
-hybrid actuator) opens with no console error, draws every plot, zooms its first plot when
+hybrid actuator, a tuning) opens with no console error, draws every plot, zooms its first plot when
 dragged, and hides a run (a controller, a curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
 are taken so). Skipped, with the reason, where no browser is installed."""
 
@@ -29,6 +29,7 @@ pytestmark = pytest.mark.skipif(
 PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml",
          "design": "bender-design.toml", "bend": "bend-45.toml", "magnet": "clamp-magnet.toml",
          "locate": "locate-casing.toml", "size": "mit-robot-axis.toml", "actuator": "hybrid-actuator.toml",
+         "tune": "tune-corner.toml",
          "fit": ("bender-tach-response.csv", "--real-poles", "1", "--complex-poles", "1", "--complex-zeros", "1")}
 
 

@@ -49,6 +49,8 @@ def _runs(page, r):
     for mask, name, colour in ((ok & ~inside, "beyond the tolerance", "#999"),
                                (inside, f"within {tol:g} {u}", "#0067A5")):
         idx = np.flatnonzero(mask)
+        if not len(idx):
+            continue                        # (plotly.js draws no trace for an empty one)
         fig.add_trace(dict(x=err[idx], y=t[idx], mode="markers", name=f"{name} ({len(idx)} runs)",
                            marker=dict(size=5, color=colour, opacity=0.7), text=[hover[i] for i in idx],
                            hovertemplate="%{x:.4g} " + u + ", %{y:.4g} s<br>%{text}<extra></extra>"))
