@@ -234,6 +234,16 @@ def test_the_magnet_page_draws_the_report_beside_tables_6_1_to_6_4(pages):
         x = next(g for g in {c.gap for c in design.candidates} if t["name"] == f"gap {g / INCH:.3f} in")
         cs = sorted({(c.turns, c.current) for c in design.candidates if c.gap == x})
         assert np.allclose(_array(t["x"]), [c[0] for c in cs]) and np.allclose(_array(t["y"]), [c[1] for c in cs])
+    # The current axis holds the currents drawn and the limit, and not much more (a log axis's range is in
+    # decades: the limit's label, placed at y = 3 by add_hline, once stretched it to 10^3 A).
+    drawn = np.concatenate([_array(t["y"]) for t in gaps["data"]] + [[design.limits["max_current"]]])
+    lo, hi = gaps["layout"]["yaxis"]["range"]
+    assert lo < np.log10(drawn.min()) and hi > np.log10(drawn.max())
+    assert 10 ** hi < 1.5 * drawn.max() and 10 ** lo > drawn.min() / 1.5
+    # The limit's label beside its line.
+    label = next(a for a in gaps["layout"]["annotations"] if a["text"].startswith("current limit"))
+    assert label["text"] == "current limit 3 A" and label["yref"] == "y"
+    assert np.isclose(10 ** label["y"], design.limits["max_current"])
     search = figs["Design search for 150 lbf"]
     star = next(t for t in search["data"] if t["name"].startswith("least power"))
     assert (_array(star["x"])[0], _array(star["y"])[0]) == (design.best.turns, design.best.power)
@@ -241,6 +251,10 @@ def test_the_magnet_page_draws_the_report_beside_tables_6_1_to_6_4(pages):
     assert len(table[1]) == len(design.candidates)
     assert min(p for p, ok in zip(_column(table, "power [W]"), _column(table, "feasible")) if ok == "yes") \
         == design.best.power
+    # Every limit a reason quotes has its unit: "current density 6.15 A/mm² > 3 A/mm²".
+    reasons = [r for c in _column(table, "reason") for r in html.unescape(c).split("; ")]
+    density = [r for r in reasons if r.startswith("current density")]
+    assert density and all(re.fullmatch(r"current density [0-9.]+ A/mm² > 3 A/mm²", r) for r in density), density
     # Beside the thesis: the seed's columns are thesis_tables's, axislab's the report's.
     beside = next(t for t in _tables(text) if "Table 6.3 [lbf]" in t[0])
     seed = thesis_tables()

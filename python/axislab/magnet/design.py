@@ -289,7 +289,7 @@ def search(core, curve, target_force=100 * LBF, *, margin=1.5, gaps=None, turns=
                     reasons.append(f"current {i:.3g} A > {max_current:g} A")
                 if t is not None and t.current_density > max_current_density:
                     reasons.append(f"current density {t.current_density / 1e6:.3g} A/mm² > "
-                                   f"{max_current_density / 1e6:g}")
+                                   f"{max_current_density / 1e6:g} A/mm²")
                 if t is not None and t.temperature_rise > max_temperature_rise:
                     reasons.append(f"temperature rise {t.temperature_rise:.3g} K > {max_temperature_rise:g} K")
                 nan = math.nan

@@ -239,11 +239,44 @@ def _gaps(page, design):
         fig.add_trace(go.Scatter(x=n, y=[by_turns[t] for t in n], mode="lines+markers", name=f"gap {x / INCH:.3f} in",
                                  line=dict(color=colour, dash=dash), hovertemplate="%{x} turns: %{y:.3f} A"))
     lim = design.limits["max_current"]
-    fig.add_hline(y=lim, line=dict(color="#c00", dash="dot", width=1), annotation_text=f"limit {lim:g} A")
+    shown = [c.current for c in design.candidates if math.isfinite(c.current) and c.current > 0]
+    if math.isfinite(lim) and lim > 0:
+        # The label as an annotation of its own: add_hline's annotation_text is placed at y = lim in the
+        # axis's log10 units on a log axis (3 A drawn at 10^3 A), and would stretch the range to it.
+        fig.add_hline(y=lim, line=dict(color="#c00", dash="dot", width=1))
+        fig.add_annotation(x=1, xref="paper", xanchor="right", y=math.log10(lim), yref="y", yanchor="bottom",
+                           text=f"current limit {lim:g} A", showarrow=False, font=dict(color="#c00"))
+        shown.append(lim)
     fig.update_layout(title=f"Current for {design.target_force * design.margin / LBF:.0f} lbf (target × margin) "
                             "against turns, per gap", xaxis=dict(title="turns", type="log"),
-                      yaxis=dict(title="current [A]", type="log"))
+                      yaxis=dict(title="current [A]", type="log", range=log_range(shown)))
     page.figure(fig, height=440)
+
+
+def log_range(values, pad=0.05):
+    """A log axis's range [log10 units] holding ``values`` (> 0), padded by ``pad`` of its span (of at
+    least half a decade) at each end.
+
+    Parameters
+    ----------
+    values : sequence of float
+    pad : float
+
+    Returns
+    -------
+    list of float or None
+        ``[low, high]`` in decades; None (autorange) when there is no value.
+
+    Examples
+    --------
+    >>> [round(x, 3) for x in log_range([0.25, 3.0, 10.0])]
+    [-0.682, 1.08]
+    """
+    if not len(values):
+        return None
+    lo, hi = math.log10(min(values)), math.log10(max(values))
+    d = pad * max(hi - lo, 0.5)
+    return [lo - d, hi + d]
 
 
 def _search(page, design):
