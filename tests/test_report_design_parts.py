@@ -119,8 +119,11 @@ def test_the_fit_page_draws_the_data_its_residuals_and_roots(tmp_path):
     turns = (_array(measured[1]["y"]) - ph) / 360
     assert np.allclose(turns, np.round(turns), atol=1e-9)
     res = next(f for t, f in figs.items() if t.startswith("Residuals"))
-    rm = _array(_trace(res, "magnitude residual")["y"])
-    rp = _array(_trace(res, "phase residual")["y"])
+    tm, tp = _trace(res, "magnitude residual [dB]"), _trace(res, "phase residual [deg]")
+    rm, rp = _array(tm["y"]), _array(tp["y"])
+    # Two series, two looks: their legend entries (line and marker) must not be alike.
+    look = [(t["line"]["color"], t["line"].get("dash", "solid"), t["marker"]["color"]) for t in (tm, tp)]
+    assert look[0][0] != look[1][0] and look[0][1] != look[1][1] and look[0][2] != look[1][2], look
     # The fit is eq 2.18 to within the CSV's noise (docs/identify.md): residuals of a few tenths of a dB
     # and about a degree, their rms as the title says.
     assert np.sqrt(np.mean(rm ** 2)) < 0.3 and np.sqrt(np.mean(rp ** 2)) < 1.5

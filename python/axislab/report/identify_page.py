@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 
+from axislab.plot import style
+
 #: The decibels of a neper: the residuals of the fit are in nepers (ln |H_fit / H_data|).
 DB_PER_NEPER = 20.0 / math.log(10.0)
 
@@ -72,9 +74,13 @@ def _residuals(page, fit):
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.1,
                         subplot_titles=(f"magnitude, model − data [dB] (rms {fit.rms_magnitude_db:.3g})",
                                         f"phase, model − data [deg] (rms {fit.rms_phase_deg:.3g})"))
-    for row, y, name in ((1, mag, "magnitude residual"), (2, ph, "phase residual")):
+    for row, y, name in ((1, mag, "magnitude residual [dB]"), (2, ph, "phase residual [deg]")):
+        # A colour and dash each: two legend entries that look alike would read as one series twice.
+        colour, dash, symbol = style(row - 1)[0], ("solid", "dash")[row - 1], ("circle", "diamond")[row - 1]
         fig.add_trace(go.Scatter(x=fit.frequency, y=y, mode="markers+lines", name=name,
-                                 line=dict(color="#E15F99", width=1), marker=dict(size=6)), row=row, col=1)
+                                 line=dict(color=colour, dash=dash, width=1), marker=dict(size=6, color=colour,
+                                                                                          symbol=symbol)),
+                      row=row, col=1)
         fig.add_hline(y=0, line=dict(color="#999", width=1), row=row, col=1)
     fig.update_xaxes(type="log", row=1, col=1)
     fig.update_xaxes(type="log", title_text="ω [rad/s]", row=2, col=1)
