@@ -60,6 +60,29 @@ def test_plant_roots_at_a_fast_rate_are_drawn_in_the_w_plane_on_the_continuous_r
     assert fig["layout"]["xaxis"]["title"]["text"] == "Re w [1/s]"
 
 
+def test_eq_4_2s_compensator_at_10_ms_is_drawn_in_the_w_plane(tmp_path):
+    from axislab.design.reports import discretize_report
+
+    eq42 = examples.path("bender-eq42.toml")
+    out = tmp_path / "eq42.html"
+    assert main(["report", str(eq42), "-o", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    figs = {f["layout"]["title"]["text"]: f for f in _figures(text)}
+    # Eq 4.2's lead and PI: poles at s = 0 and -1/0.1402 = -7.133 rad/s; by Tustin at 10 ms z = 1 and
+    # (1 - 0.0357)/(1 + 0.0357) = 0.931, all within 0.07 of 1: on a unit-circle view, one dot.
+    poles = np.array([0.0, -1 / 0.1402])
+    fig = next(f for t, f in figs.items() if t.startswith("eq 4.2's compensator: roots in the w-plane"))
+    # w inverts Tustin: the images are the continuous poles and zeros (-0.3, -1/0.4206) to rounding.
+    _close_sets(_complex(_trace(fig, "tustin poles")), poles, 1e-9)
+    _close_sets(_complex(_trace(fig, "tustin zeros")), np.array([-0.3, -1 / 0.4206]), 1e-9)
+    # The PNG (axislab design discretize --out) follows the same rule.
+    d = discretize_report(eq42).results[0]
+    assert np.max(np.abs(d.poles - 1)) > 0.05
+    ax = d.figures()["eq 4.2's compensator: tustin"].axes[2]
+    assert ax.get_title().startswith("w-plane") and ax.get_xlabel() == "Re w [1/s]"
+    assert "<h3>eq 4.2&#x27;s compensator: 1 method at T = 0.01 s</h3>" in text
+
+
 def test_a_slow_rate_keeps_the_z_plane_and_its_unit_circle(tmp_path):
     p = tmp_path / "d.toml"
     p.write_text('[plant]\nkind = "zpk"\ngain = 10\nzeros = []\npoles = [-1, -5]\n'

@@ -10,8 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 #: Roots within this distance of z = 1 (all of them) are drawn in the w-plane: a unit-circle view 2.4 wide
-#: would put them within 2 % of its width of each other.
-CROWDED = 0.05
+#: (the PNG's, equal scales) would put them within 8 % of its width of each other, and a page's wide plot
+#: with equal scales, ±4.5 across, within 2 %. (At 0.05, eq 4.2's compensator at 10 ms, Tustin poles at 1
+#: and 0.931, examples/bender-eq42.toml, stayed in the z-plane on one dot.)
+CROWDED = 0.1
 
 
 def to_w(z, period):
@@ -58,6 +60,8 @@ def crowded_at_one(poles, within=CROWDED):
     --------
     >>> import numpy as np
     >>> crowded_at_one(np.exp(np.array([-0.245, -3, -55 + 260j]) * 1e-4))   # eq 3.9 at 0.1 ms
+    True
+    >>> crowded_at_one([1.0, 0.9311])        # eq 4.2's compensator by Tustin at 10 ms: poles 0 and -7.13 rad/s
     True
     >>> crowded_at_one([0.5, 0.9])
     False

@@ -24,7 +24,7 @@ def sections(page, report, progress=None):
         if d.discrete.issiso():
             systems.setdefault(d.label, []).append(d)
     for k, (label, ds) in enumerate(systems.items()):
-        page.heading(f"{label}: {len(ds)} methods at T = {report.period:g} s", level=3)
+        page.heading(f"{label}: {len(ds)} method{'' if len(ds) == 1 else 's'} at T = {report.period:g} s", level=3)
         _bode(page, label, ds)
         _roots(page, label, ds)
         if progress:
@@ -68,7 +68,7 @@ def root_plane(ds):
 def _roots(page, label, ds):
     import plotly.graph_objects as go
 
-    from axislab.design.w_plane import near_one, root_list, to_w
+    from axislab.design.w_plane import CROWDED, near_one, root_list, to_w
 
     plane = root_plane(ds)
     fig = go.Figure()
@@ -97,8 +97,8 @@ def _roots(page, label, ds):
                                                                            line=dict(width=2, color=colour))))
     if plane == "w":
         fig.add_vline(x=0, line=dict(color="#999", width=1))
-        title = (f"{label}: roots in the w-plane, w = (2/T)(z − 1)/(z + 1) (the poles all lie within 0.05 of z = 1; "
-                 "stable: Re w < 0)")
+        title = (f"{label}: roots in the w-plane, w = (2/T)(z − 1)/(z + 1) (the poles all lie within {CROWDED:g} "
+                 "of z = 1; stable: Re w < 0)")
         axes = dict(xaxis=dict(title="Re w [1/s]"), yaxis=dict(title="Im w [rad/s]"))
     else:
         title = f"{label}: roots in the z-plane (stable: inside the unit circle)"
