@@ -101,36 +101,71 @@ def test_json_says_what_was_written(tmp_path, capsys):
 
 
 def test_the_sweep_page_has_its_front_presets_and_heat_maps(tmp_path):
+    import html
+
     import numpy as np
 
     from axislab.contour.sweep import sweep_report
+    from axislab.report.sweep_page import objective_title, parameter_title
 
     sweep = examples.path("sweep-corner.toml")
     out = tmp_path / "s.html"
     assert main(["report", str(sweep), "-o", str(out)]) == 0
-    figs = _figures(out.read_text(encoding="utf-8"))
+    text = out.read_text(encoding="utf-8")
+    figs = _figures(text)
     res = sweep_report(sweep).results[0]
     front, heat = figs[0]["data"], figs[1:]
     names = [t["name"] for t in front]
     assert names[:2] == [f"{c} (108 ok points)" for c in res.controllers]
     line = next(t for t in front if t["name"].startswith("Pareto front"))
     assert len(_array(line["x"])) == len(res.pareto())
-    # Hover: each point's settings, one column per swept parameter.
-    assert all(p.column in front[0]["hovertemplate"] for p in res.spec.parameters)
+    # The front is of the grid's points, not of every setting: the title says so.
+    assert "the Pareto front of the grid's 108 points × 2 controllers only" in figs[0]["layout"]["title"]["text"]
+    # Axes and hover in words with units, not field names: each point's settings, one per swept parameter.
+    assert figs[0]["layout"]["xaxis"]["title"]["text"] == "traverse time [s]"
+    assert figs[0]["layout"]["yaxis"]["title"]["text"] == "max path error [BLU]"
+    assert [parameter_title(p) for p in res.spec.parameters] == \
+        ["δ_static [BLU]", "allowance on the ramp lag", "velocity averaging [master periods]"]
+    assert all(f"{parameter_title(p)} = " in front[0]["hovertemplate"] for p in res.spec.parameters)
+    assert "_blu" not in front[0]["hovertemplate"] and "controller." not in front[0]["hovertemplate"]
     stars = next(t for t in front if t["name"].startswith("Table 4.1 presets"))
     assert sum(len(s.split(" = ")) for s in stars["text"]) == len(res.presets)
-    # A heat map per objective; each cell the best value of the objective over the other parameter, as
-    # computed here from the sweep's rows.
-    assert len(heat) == len(res.spec.objectives)
+    # A heat map per objective but peak current, which is the current limit, 10 A, in every cell
+    # (docs/sweep.md): a note says so instead of a map with an invented colour scale.
     kx, ky = res.spec.heatmap
     vx, vy = np.asarray(res.values[kx]), np.asarray(res.values[ky])
-    z = _array(heat[0]["data"][0]["z"])
-    c0 = res.controllers[0]
-    t = np.where(res.status_by[c0] == "ok", res.figures_by[c0][res.spec.objectives[0]], np.nan)
-    for j, y in enumerate(np.unique(vy)):
-        for i, x in enumerate(np.unique(vx)):
-            assert np.isclose(z[j][i], np.nanmin(t[(vx == x) & (vy == y)]))
-
+    ok = {c: res.status_by[c] == "ok" for c in res.controllers}
+    peak = np.concatenate([res.figures_by[c]["peak_current"][ok[c]] for c in res.controllers])
+    assert np.all(peak == 10.0)
+    drawn = [o for o in res.spec.objectives if o != "peak_current"]
+    assert [f["layout"]["title"]["text"].split(": ")[1].split(",")[0] for f in heat] == \
+        [objective_title(o) for o in drawn]
+    assert html.escape("peak current is 10 A in every cell of every controller (108 cells") in text
+    # Each cell the best value of the objective over the other parameter, as computed here from the
+    # sweep's rows: the true values, whatever the colour scale.
+    for f, o in zip(heat, drawn):
+        for k, c in enumerate(res.controllers):
+            z = _array(f["data"][k]["z"])
+            t = np.where(ok[c], res.figures_by[c][o], np.nan)
+            for j, y in enumerate(np.unique(vy)):
+                for i, x in enumerate(np.unique(vx)):
+                    assert np.isclose(z[j][i], np.nanmin(t[(vx == x) & (vy == y)]))
+        assert f["layout"]["xaxis"]["title"]["text"] == "δ_static [BLU]"
+    # Traverse time at δ = 0 and allowance 0.25 (1.40 s, against 0.26-0.30 s over most cells) would take
+    # the whole colour scale: the scale stops at Tukey's far-out fence, Q3 + 3 IQR of the cells, and the
+    # title says how many cells lie beyond it.
+    tt = heat[0]
+    cells = np.concatenate([_array(t["z"]).ravel() for t in tt["data"]])
+    q1, q3 = np.percentile(cells, [25, 75])
+    assert np.isclose(tt["data"][0]["zmax"], q3 + 3 * (q3 - q1)) and tt["data"][0]["zmin"] == cells.min()
+    beyond = int(np.sum(cells > q3 + 3 * (q3 - q1)))
+    assert cells.max() > 1.4 and beyond >= 1
+    assert f"{beyond} cells beyond them" in tt["layout"]["title"]["text"]
+    # The path errors have no far outlier: their scale is their whole range.
+    err = heat[1]
+    cells = np.concatenate([_array(t["z"]).ravel() for t in err["data"]])
+    assert (err["data"][0]["zmin"], err["data"][0]["zmax"]) == (cells.min(), cells.max())
+    assert "clipped" not in err["layout"]["title"]["text"]
 
 
 def test_the_design_page_marks_its_margins_fits_its_step_and_zooms_its_roots(tmp_path):
