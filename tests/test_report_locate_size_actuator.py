@@ -331,28 +331,75 @@ def test_step_traces_keep_the_runs_extremes(actuator):
 
 
 def test_each_study_draws_its_family(actuator):
-    from axislab.report.actuator_page import member_scale
+    from axislab.report.actuator_page import grows, member_scale
 
     text, report = actuator
     figs = _figures(text)
     for s in report.studies:
         fig = _titled(figs, f"{s.title}: every member's response")[0]
-        shown = [t for t in fig["data"] if t.get("showlegend", True)]
-        assert [t["name"] for t in shown] == [str(r["member"]) for r in s.rows]
+        shown = [t for t in fig["data"] if t.get("showlegend", True) and t["name"] != "set point"]
+        unstable = [bool(s.references) and grows(ref) for ref in (s.references or s.runs)]
+        assert [t["name"] for t in shown] == [str(r["member"]) + (" (linear loop unstable)" if u else "")
+                                              for r, u in zip(s.rows, unstable)]
         assert len({(t["line"]["color"], t["line"].get("dash", "solid")) for t in shown}) == len(shown)
-        assert len(fig["data"]) == len(s.runs) + len(s.references)
         for t, row, run in zip(shown, s.rows, s.runs):
             y = _array(t["y"])
             p = np.asarray(run.position, float) / member_scale(row)
             assert y.max() == np.float32(p.max()) and y.min() == np.float32(p.min()), (s.name, row["member"])
+        # The set point drawn: one line where every member's normalised step is the same, else each
+        # member's own, each equal to its run's reference over its step.
+        setp = [t for t in fig["data"] if t["line"].get("dash") == "dashdot"]
+        refs = [np.asarray(r.reference, float) / member_scale(row) for row, r in zip(s.rows, s.runs)]
+        if len({float(v) for r in refs for v in r}) == 1:
+            assert [t["name"] for t in setp] == ["set point"] and np.all(_array(setp[0]["y"]) == refs[0][0])
+        else:
+            assert len(setp) == len(s.runs)
+            assert all(np.allclose(_array(t["y"]), r) for t, r in zip(setp, refs))
+        assert len(fig["data"]) == len(s.runs) + len(s.references) + len(setp)
         if s.references:
-            dotted = [t for t in fig["data"] if not t.get("showlegend", True)]
-            assert all(t["line"]["dash"] == "dot" for t in dotted) and len(dotted) == len(s.references)
+            dotted = [t for t in fig["data"] if t["line"].get("dash") == "dot"]
+            assert all(not t.get("showlegend", True) for t in dotted) and len(dotted) == len(s.references)
     # Fig 40's steps run 0.5 s at 10 µs: 50 000 plant steps per member, drawn in at most 2002 points.
     sizes = next(s for s in report.studies if s.name == "step_sizes")
     assert len(sizes.runs[-1].time) == 50_000
     fig = _titled(figs, f"{sizes.title}: every member's response")[0]
     assert all(len(_array(t["y"])) <= 2002 for t in fig["data"])
+
+
+def test_the_border_study_is_scaled_to_the_actuators_responses(actuator):
+    from axislab.report.actuator_page import grows, member_scale
+
+    text, report = actuator
+    figs = _figures(text)
+    s = next(s for s in report.studies if s.name == "no_reversal_border")
+    fig = _titled(figs, f"{s.title}: every member's response")[0]
+    # The linear loops at small A oscillate and grow (their D/A swings over all of 0..255: its largest error
+    # over the last third of the run is larger than over the middle third); those at A >= 0.75 decay.
+    growing = [row["member"] for row, ref in zip(s.rows, s.references) if grows(ref)]
+    assert growing == ["A=0.15", "A=0.30", "A=0.45", "A=0.60"]
+    for row, ref in zip(s.rows, s.references):
+        e = np.abs(ref.set_point - np.asarray(ref.position))
+        n = len(e)
+        assert (e[2 * n // 3:].max() >= e[n // 3:2 * n // 3].max()) == (row["member"] in growing)
+        if row["member"] in growing:
+            assert np.min(ref.dac) == 0 and np.max(ref.dac) == 255
+    # The y range: the non-linear responses and the set point (1) with a 10 % margin, so that the growing
+    # linear loops (up to 2.9 steps) run off it instead of squashing the responses.
+    own = np.concatenate([np.asarray(r.position, float) / member_scale(row) for row, r in zip(s.rows, s.runs)] + [[1.0]])
+    lo, hi = fig["layout"]["yaxis"]["range"]
+    span = own.max() - own.min()
+    assert lo == pytest.approx(own.min() - 0.1 * span, abs=1e-6) and hi == pytest.approx(own.max() + 0.1 * span, abs=1e-6)
+    linear = np.concatenate([np.asarray(r.position, float) / 50 for r in s.references])
+    assert linear.max() > hi + 1 and linear.min() < lo - 1
+    # The table's blank linear settling times in words.
+    rows = _table(text, "lin settle [s]")[:len(s.rows)]
+    assert [r["member"] for r in rows] == [row["member"] for row in s.rows]
+    for got, row, ref in zip(rows, s.rows, s.references):
+        want = row["linear_settling_time_s"]
+        if want is None:
+            want = "unstable" if row["member"] in growing else ref.status
+        assert got["lin settle [s]"] == want, row["member"]
+    assert {r["lin settle [s]"] for r in rows if isinstance(r["lin settle [s]"], str)} == {"unstable", "not_settled"}
 
 
 def test_the_operating_region_is_fig_24(actuator):

@@ -64,9 +64,72 @@ def sections(page, report, progress=None):
         page.heading(f"Study: {s.title}" + ("" if s.status == "ok" else f" [{s.status}]"))
         if s.headline:
             page.text(s.headline)
-        page.table([h for h, _, _ in s.columns], [[row.get(k) for _, k, _ in s.columns] for row in s.rows])
+        page.table([h for h, _, _ in s.columns], study_rows(s))
+        if s.references:
+            page.text("lin settle: unstable where the linear loop's error grows (its largest over the run's last "
+                      "third exceeds its largest over the middle third), not_settled where it decays but ends "
+                      "outside the settling band.", cls="note")
         _study(page, s)
         drawn(s.name)
+
+
+def grows(run):
+    """Whether a run's error from its set point grows: its largest ``|set point - position|`` over the
+    run's last third is at least its largest over the middle third. A stable loop's error decays (or
+    stays in its band); an unstable one's grows until the D/A's range bounds it. (A border study's linear
+    loops at A = 0.15-0.6 on the no-reversal border do: their D/A swings over its whole 0-255.)
+
+    Parameters
+    ----------
+    run : axislab.actuators.run.ActuatorRun
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> t = np.linspace(0, 1, 301)
+    >>> grows(SimpleNamespace(position=1 - np.exp(2 * t) * np.cos(40 * t), reference=np.ones(301)))
+    True
+    >>> grows(SimpleNamespace(position=1 - np.exp(-2 * t) * np.cos(40 * t), reference=np.ones(301)))
+    False
+    """
+    x = np.asarray(run.position, float)
+    r = np.asarray(run.reference, float)
+    e = np.abs((r[-1] if len(r) else 0.0) - x)
+    n = len(e)
+    if n < 3:
+        return False
+    return bool(e[2 * n // 3:].max() >= e[n // 3:2 * n // 3].max() > 0)
+
+
+def study_rows(s):
+    """A study's table as the page shows it: the library's rows, with a border study's blank linear
+    settling time (its linear loop never settled) said in words: ``unstable`` where the linear loop
+    :func:`grows`, else its status.
+
+    Parameters
+    ----------
+    s : axislab.actuators.studies.ActuatorStudy
+
+    Returns
+    -------
+    list of list
+        One list of cells per row, in ``s.columns``' order.
+    """
+    rows = []
+    for i, row in enumerate(s.rows):
+        cells = []
+        for _, k, _ in s.columns:
+            v = row.get(k)
+            if k == "linear_settling_time_s" and v is None and i < len(s.references):
+                ref = s.references[i]
+                v = "unstable" if grows(ref) else ref.status
+            cells.append(v)
+        rows.append(cells)
+    return rows
 
 
 def _step_table(page, steps):
@@ -187,15 +250,22 @@ def member_scale(row):
 
 def _study(page, s):
     """Every member's position over its step against time, one colour per member; a border study's
-    linear reference dotted in its member's colour (one legend entry hides both)."""
+    linear reference dotted in its member's colour (one legend entry hides both; "linear loop unstable"
+    in it where that loop :func:`grows`), its y range set by the members' own responses and the set
+    point; the set point (one line where every member's is the same) dash-dotted."""
     import plotly.graph_objects as go
 
     fig = go.Figure()
+    own = []                              # the members' own (drawn) positions and set points, for the y range
+    points = []
     for i, (row, r) in enumerate(zip(s.rows, s.runs)):
         colour, dash = style(i)
         name = str(row["member"])
+        if s.references and grows(s.references[i]):
+            name += " (linear loop unstable)"
         size = member_scale(row)
         x, y = thinned(r.time, np.asarray(r.position, float) / size)
+        own.append(y)
         fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name, legendgroup=name,
                                  line=dict(color=colour, dash=dash, width=1.5)))
         if s.references:
@@ -203,8 +273,30 @@ def _study(page, s):
             x, y = thinned(ref.time, np.asarray(ref.position, float) / size)
             fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name, legendgroup=name, showlegend=False,
                                      line=dict(color=colour, dash="dot", width=1)))
-    note = " (dotted: the linear loop)" if s.references else ""
+        points.append((name, colour, np.asarray(r.sample_time, float), np.asarray(r.reference, float) / size,
+                       float(r.time[-1]) if len(r.time) else 0.0))
+    levels = {float(v) for _, _, _, sp, _ in points for v in sp}
+    if len(levels) == 1:                  # one step for all (normalised): one line
+        v = levels.pop()
+        end = max(p[4] for p in points)
+        fig.add_trace(go.Scatter(x=[0.0, end], y=[v, v], mode="lines", name="set point",
+                                 line=dict(color="#222", dash="dashdot", width=1)))
+        own.append(np.array([v]))
+    else:                                 # each member's own, in its group
+        for name, colour, t, sp, _ in points:
+            fig.add_trace(go.Scatter(x=t, y=sp, mode="lines", name=name, legendgroup=name, showlegend=False,
+                                     hovertemplate="set point %{y:.3g}<extra></extra>",
+                                     line=dict(color=colour, dash="dashdot", width=1, shape="hv")))
+            own.append(sp)
+    yaxis = dict(title="position / step")
+    if s.references:
+        # The linear loops that grow would set the range (to ±3 steps) and squash the responses the study
+        # is about: the range is the actuator's own, with a margin; they run off it.
+        lo, hi = min(float(np.min(y)) for y in own), max(float(np.max(y)) for y in own)
+        pad = 0.1 * max(hi - lo, 1e-9)
+        yaxis["range"] = [lo - pad, hi + pad]
+    note = " (dash-dotted: the set point" + ("; dotted: the linear loop)" if s.references else ")")
     fig.update_layout(title=f"{s.title}: every member's response{note}; click a legend entry to hide it, "
                             "double-click to show it alone", xaxis_title="time [s]",
-                      yaxis_title="position / step", legend=dict(font=dict(size=10)), title_font=dict(size=14))
+                      yaxis=yaxis, legend=dict(font=dict(size=10)), title_font=dict(size=14))
     page.figure(fig, height=520)
