@@ -292,9 +292,12 @@ def _study(page, s):
     if s.references:
         # The linear loops that grow would set the range (to ±3 steps) and squash the responses the study
         # is about: the range is the actuator's own, with a margin; they run off it.
-        lo, hi = min(float(np.min(y)) for y in own), max(float(np.max(y)) for y in own)
-        pad = 0.1 * max(hi - lo, 1e-9)
-        yaxis["range"] = [lo - pad, hi + pad]
+        v = np.concatenate(own)
+        v = v[np.isfinite(v)]
+        if len(v):
+            lo, hi = float(v.min()), float(v.max())
+            pad = 0.1 * max(hi - lo, 1e-9)
+            yaxis["range"] = [lo - pad, hi + pad]
     note = " (dash-dotted: the set point" + ("; dotted: the linear loop)" if s.references else ")")
     fig.update_layout(title=f"{s.title}: every member's response{note}; click a legend entry to hide it, "
                             "double-click to show it alone", xaxis_title="time [s]",
