@@ -263,6 +263,62 @@ def test_the_ratio_choice_marks_each_candidates_ratio(robot):
     assert np.allclose(a, 2 / (rs + 1 / rs))            # eqs 3-5, Fig 2's curve
 
 
+def test_the_use_of_the_limits_shows_both_sides_of_100_percent(robot, hybrid):
+    for text, report in (robot, hybrid):
+        use = _titled(_figures(text), "Use of each limit")[0]
+        (x0, x1), (y0, y1) = use["layout"]["xaxis"]["range"], use["layout"]["yaxis"]["range"]
+        x = np.concatenate([_array(t["x"]) for t in use["data"]])
+        y = np.log10(np.concatenate([_array(t["y"]) for t in use["data"]]))
+        assert x0 < x.min() and x.max() < x1 and y0 < y.min() and y.max() < y1
+        # The 100 % lines well inside the frame, so that the pass region is in view even where every
+        # candidate fails (size-pasch-hybrid: every one at 120 % of its speed limit, the lines on the frame).
+        assert min(100 - x0, x1 - 100) >= 0.2 * (x1 - x0) and min(2 - y0, y1 - 2) >= 0.2 * (y1 - y0)
+    # size-pasch-hybrid: all 4 candidates over their speed limit (120 %) and their peak torque.
+    _, report = hybrid
+    assert all(r.check("speed").use > 1 and r.check("peak_torque").use > 1 for r in report.results)
+
+
+def _label_boxes(fig, every=False):
+    """The static labels of a figure: (text, x, y) in fractions of the axes' ranges (``every``: also the
+    points without one, text "")."""
+    (x0, x1), (y0, y1) = fig["layout"]["xaxis"]["range"], fig["layout"]["yaxis"]["range"]
+    logx, logy = fig["layout"]["xaxis"].get("type") == "log", fig["layout"]["yaxis"].get("type") == "log"
+    out = []
+    for t in fig["data"]:
+        if "text" not in (t.get("mode") or ""):
+            continue
+        x, y = _array(t["x"]), _array(t["y"])
+        x, y = (np.log10(x) if logx else x), (np.log10(y) if logy else y)
+        out += [(s, (a - x0) / (x1 - x0), (b - y0) / (y1 - y0)) for s, a, b in zip(t["text"], x, y) if s or every]
+    return out
+
+
+def test_rank_labels_do_not_print_over_each_other(robot, hybrid):
+    for text, report in (robot, hybrid):
+        figs = _figures(text)
+        for fig in (_titled(figs, "Use of each limit")[0], _titled(figs, "Fig 2")[0]):
+            labels = _label_boxes(fig)
+            # Rank numbers, the first rank among them; no two within a label's size (3 % of the width by
+            # 6 % of the height: two digits at the page's font) of each other.
+            assert labels and "1" in [s for s, _, _ in labels]
+            assert all(s.isdigit() and 1 <= int(s) <= len(report.results) for s, _, _ in labels)
+            for i, (_, u, v) in enumerate(labels):
+                for _, a, b in labels[:i]:
+                    assert abs(u - a) >= 0.025 or abs(v - b) >= 0.06, (fig["layout"]["title"]["text"], u, v, a, b)
+            # A point goes without its number only where a numbered one is that close to it, and keeps its
+            # candidate in the hover.
+            for s, u, v in _label_boxes(fig, every=True):
+                assert s or any(abs(u - a) < 0.03 and abs(v - b) < 0.07 for _, a, b in labels), (u, v)
+            for t in fig["data"]:
+                if "customdata" in t:
+                    assert all(re.match(r"\d+\. ", c) for c in t["customdata"])
+    # The ratio figure's legend at the foot of the figure, under the x axis's title (at y = -0.12 of the
+    # plot it printed over the title of a 4-candidate figure; tests/test_report_browser.py checks the boxes).
+    for text, _ in (robot, hybrid):
+        legend = _titled(_figures(text), "The ratio chosen")[0]["layout"]["legend"]
+        assert (legend["yref"], legend["y"], legend["yanchor"], legend["orientation"]) == ("container", 0, "bottom", "h")
+
+
 def test_the_thesis_claim_beside_axislab(hybrid):
     text, report = hybrid
     rows = {r["row"]: r for r in _table(text, "the thesis")}

@@ -200,30 +200,111 @@ def _speed_torque(page, results):
               "line (none drawn where the catalogue gives none) and both left of its speed limit.", cls="note")
 
 
+def around_limit(values, log=False, inside=0.25, pad=0.05):
+    """An axis range [%] holding ``values`` and the 100 % line with room on both sides of it: the line at
+    least ``inside`` of the values' span (with the line) from either end, and ``pad`` of it beyond the
+    outermost value. So that the pass region (under 100 %) is in view when every candidate fails.
+
+    Parameters
+    ----------
+    values : sequence of float
+        Uses [%], > 0 on a log axis.
+    log : bool
+        A log axis: the range in decades.
+    inside, pad : float
+
+    Returns
+    -------
+    list of float
+        ``[low, high]`` (in log10 units on a log axis, as plotly takes it).
+
+    Examples
+    --------
+    >>> around_limit([120.0, 120.0])          # every candidate over its speed limit
+    [94.0, 121.0]
+    >>> [round(x, 3) for x in around_limit([127.0, 285.0], log=True)]
+    [1.864, 2.478]
+    """
+    v = np.log10(values) if log else np.asarray(values, float)
+    line = 2.0 if log else 100.0
+    lo, hi = min(float(np.min(v)), line), max(float(np.max(v)), line)
+    span = max(hi - lo, 0.1 if log else 10.0)
+    lo, hi = min(lo, line - inside * span), max(hi, line + inside * span)
+    return [lo - pad * span, hi + pad * span]
+
+
+def spaced(points, ranges, gap=(0.03, 0.06)):
+    """Which points get a static label: in the order given (by rank), a point is labelled unless an
+    already labelled one lies within ``gap`` (fractions of the axes' spans) in both x and y; the others
+    keep their hover. Rank numbers drawn at every point of a crowded plot print over each other.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        In the axes' own units (log10 of the value on a log axis).
+    ranges : ((x0, x1), (y0, y1))
+        The axes' ranges, in the same units.
+    gap : (float, float)
+
+    Returns
+    -------
+    list of bool
+
+    Examples
+    --------
+    >>> spaced([(0, 0), (0.01, 0.01), (0.5, 0.5), (0.5, 0.6)], ((0, 1), (0, 1)))
+    [True, False, True, True]
+    """
+    (x0, x1), (y0, y1) = ranges
+    kept, out = [], []
+    for x, y in points:
+        u, v = (x - x0) / (x1 - x0), (y - y0) / (y1 - y0)
+        ok = all(abs(u - a) >= gap[0] or abs(v - b) >= gap[1] for a, b in kept)
+        if ok:
+            kept.append((u, v))
+        out.append(ok)
+    return out
+
+
 def _use(page, results):
     """Every candidate's use of its limits (required over available, %): the move's largest torque and the
-    cycle's RMS torque against the top motor speed; the candidates inside the 100 % box pass those checks."""
+    cycle's RMS torque against the top motor speed; the candidates inside the 100 % box pass those checks.
+    The ranges hold the 100 % lines well inside (:func:`around_limit`); ranks are printed where they do
+    not overlap (:func:`spaced`), every point has its candidate in the hover."""
     import plotly.graph_objects as go
 
     fig = go.Figure()
     speed = [100 * r.check("speed").use for r in results]
     names = [f"{r.rank}. {r.motor.name}" for r in results]
-    for k, (what, key, symbol) in enumerate((("largest torque of the move", "peak_torque", "circle"),
-                                             ("RMS torque over the cycle", "rms_torque", "diamond"))):
+    series = []
+    for what, key, symbol in (("largest torque of the move", "peak_torque", "circle"),
+                              ("RMS torque over the cycle", "rms_torque", "diamond")):
         use = [r.check(key).use for r in results]
-        keep = [i for i, u in enumerate(use) if u is not None]
+        series.append((what, key, symbol, [i for i, u in enumerate(use) if u is not None and u > 0], use))
+    xs = [speed[i] for *_, keep, _ in series for i in keep]
+    ys = [100 * use[i] for *_, keep, use in series for i in keep]
+    xr, yr = around_limit(xs), around_limit(ys, log=True)
+    # Label by rank, the better first, the peak torque's point before the RMS one's.
+    order = sorted(((results[i].rank, k, i) for k, (*_, keep, _) in enumerate(series) for i in keep))
+    ok = spaced([(speed[i], math.log10(100 * series[k][4][i])) for _, k, i in order], (xr, yr))
+    labelled = {(k, i) for (_, k, i), show in zip(order, ok) if show}
+    for k, (what, key, symbol, keep, use) in enumerate(series):
+        if not keep:                  # no candidate has the limit (no continuous torque): no empty entry
+            continue
         colour, _ = style(k)
         fig.add_trace(go.Scatter(x=[speed[i] for i in keep], y=[100 * use[i] for i in keep], mode="markers+text",
                                  name=f"{what} (% of {'peak' if key == 'peak_torque' else 'continuous'} torque)",
-                                 text=[str(results[i].rank) for i in keep], textposition="middle right",
-                                 customdata=[names[i] for i in keep],
+                                 text=[str(results[i].rank) if (k, i) in labelled else "" for i in keep],
+                                 textposition="middle right", customdata=[names[i] for i in keep],
                                  hovertemplate="%{customdata}<br>speed %{x:.0f} %, torque %{y:.0f} %<extra></extra>",
                                  marker=dict(symbol=symbol, size=9, color=colour)))
     fig.add_hline(y=100, line=dict(color="#c00", dash="dash", width=1))
     fig.add_vline(x=100, line=dict(color="#c00", dash="dash", width=1))
-    fig.update_layout(title="Use of each limit, required over available (numbered by rank; the checks pass inside "
-                            "the 100 % lines)", xaxis_title="motor speed [% of the speed limit]",
-                      yaxis=dict(title="torque [% of the limit]", type="log"), legend=dict(font=dict(size=10)))
+    fig.update_layout(title="Use of each limit, required over available (numbered by rank where the numbers do not "
+                            "overlap; hover a point for its candidate; the checks pass inside the 100 % lines)",
+                      xaxis=dict(title="motor speed [% of the speed limit]", range=xr),
+                      yaxis=dict(title="torque [% of the limit]", type="log", range=yr), legend=dict(font=dict(size=10)),
+                      title_font=dict(size=14))
     page.figure(fig, height=520)
 
 
@@ -258,8 +339,12 @@ def _ratios(page, results, options):
     fig.update_layout(title="The ratio chosen for each candidate among those offered (★; grey: infeasible), "
                             "against its r' and the speed limit's bound", xaxis_title="ratio r [mm/rad] (a lead of "
                             "2π r)", xaxis_type="log", yaxis=dict(autorange="reversed", type="category"),
-                      legend=dict(font=dict(size=10), orientation="h", y=-0.12), title_font=dict(size=14))
-    page.figure(fig, height=max(360, 120 + 24 * len(results)))
+                      # The legend at the figure's foot (container coordinates), under the x axis's title:
+                      # at y = -0.12 of a short plot it overprinted it.
+                      legend=dict(font=dict(size=10), orientation="h", yref="container", y=0, yanchor="bottom",
+                                  x=0, xanchor="left"),
+                      margin=dict(b=110), title_font=dict(size=14))
+    page.figure(fig, height=max(400, 170 + 24 * len(results)))
 
 
 def _fig2(page, results):
@@ -280,13 +365,18 @@ def _fig2(page, results):
     fig.add_trace(go.Scatter(x=[lo, hi, hi, lo, lo], y=[0, 0, 1.1, 1.1, 0], mode="lines", fill="toself",
                              name=f"a* >= 0.95: {lo:.3f} <= r* <= {hi:.3f}", line=dict(width=0),
                              fillcolor="rgba(46,145,229,0.1)", hoverinfo="skip"))
+    # Ranks printed where they do not overlap (:func:`spaced`, the better rank first); the hover names all.
+    ok = spaced([(math.log10(r.r_star), r.a_star) for r in results], ((math.log10(lo_r), math.log10(hi_r)), (0, 1.12)),
+                gap=(0.025, 0.07))
     fig.add_trace(go.Scatter(x=rs, y=[r.a_star for r in results], mode="markers+text", name="chosen r* per candidate",
-                             text=[str(r.rank) for r in results], textposition="top center",
+                             text=[str(r.rank) if show else "" for r, show in zip(results, ok)], textposition="top center",
                              customdata=[f"{r.rank}. {r.motor.name}, {r.option_label}" for r in results],
                              hovertemplate="%{customdata}<br>r* = %{x:.3f}, a* = %{y:.3f}<extra></extra>",
                              marker=dict(size=9, color=["#FB0D0D" if r.feasible else "#999" for r in results])))
     fig.update_layout(title="Fig 2: acceleration kept against the ratio; each candidate's chosen r* (numbered by "
-                            "rank; grey: infeasible)", xaxis=dict(title="r* = r / r'", type="log"),
+                            "rank where the numbers do not overlap, hover for each; grey: infeasible)",
+                      xaxis=dict(title="r* = r / r'", type="log", range=[math.log10(lo_r), math.log10(hi_r)]),
+                      title_font=dict(size=14),
                       yaxis=dict(title="a* = a / a_max", range=[0, 1.12]), legend=dict(font=dict(size=10)))
     page.figure(fig, height=460)
 
