@@ -2,7 +2,8 @@
 ``chromium-driver``; nothing downloads a browser), driven by Selenium. Each example report (a compare, a G-code
 part, a sweep, a loop design, a frequency-response fit, a bend, a magnet, a hole location, a motor sizing, the
 hybrid actuator, a tuning) opens with no console error, draws every plot, zooms its first plot when
-dragged, and hides a run (a controller, a curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
+dragged, prints no label over another and no legend over an axis title, and hides a run (a controller, a
+curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
 are taken so). Skipped, with the reason, where no browser is installed."""
 
 import os
@@ -28,8 +29,8 @@ pytestmark = pytest.mark.skipif(
 
 PAGES = {"compare-thesis": "compare-thesis.toml", "gcode": "ubc-gcode.toml", "sweep": "sweep-corner.toml",
          "design": "bender-design.toml", "bend": "bend-45.toml", "magnet": "clamp-magnet.toml",
-         "locate": "locate-casing.toml", "size": "mit-robot-axis.toml", "actuator": "hybrid-actuator.toml",
-         "tune": "tune-corner.toml",
+         "locate": "locate-casing.toml", "size": "mit-robot-axis.toml", "size-hybrid": "size-pasch-hybrid.toml",
+         "actuator": "hybrid-actuator.toml", "tune": "tune-corner.toml",
          "fit": ("bender-tach-response.csv", "--real-poles", "1", "--complex-poles", "1", "--complex-zeros", "1")}
 
 
@@ -84,6 +85,37 @@ def test_no_console_errors_and_every_plot_drawn(page, tmp_path):
         assert drawn == traces > 0, (fid, drawn, traces)
     d.execute_script("document.getElementById('axislab-fig-1').scrollIntoView()")
     d.save_screenshot(str(_shots(tmp_path) / f"report-{name}.png"))
+
+
+#: Pages whose numbered marks may still overlap: the contour pages' five largest errors, circled and
+#: numbered where they lie (compare-thesis's fig 31, the G-code part's figs 6-7), are close together.
+LABELS_OVERLAP = {"compare-thesis", "gcode"}
+
+
+def test_no_label_or_legend_prints_over_another(page):
+    """In every figure no two static labels (a rank, a preset's name) overlap, and the legend does not
+    overlap an axis title (a horizontal legend under a short plot once printed over its x axis's title)."""
+    name, d = page
+    if name in LABELS_OVERLAP:
+        pytest.skip("the contour page's numbered errors may overlap (axislab.report.contour_page)")
+    found = d.execute_script("""
+        const box = e => e.getBoundingClientRect();
+        const cross = (a, b) => Math.max(0, Math.min(a.right, b.right) - Math.max(a.left, b.left))
+                              * Math.max(0, Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top));
+        const out = [];
+        for (const f of document.querySelectorAll('[data-axislab-figure]')) {
+          const labels = Array.from(f.querySelectorAll('.scatterlayer .textpoint text'))
+            .filter(t => t.textContent.trim()).map(t => [t.textContent, box(t)]);
+          for (let i = 0; i < labels.length; i++)
+            for (let j = 0; j < i; j++)
+              if (cross(labels[i][1], labels[j][1]) > 4) out.push([f.id, labels[i][0], labels[j][0]]);
+          const legend = f.querySelector('.legend .bg');
+          if (legend)
+            for (const t of f.querySelectorAll('.g-xtitle text, .g-ytitle text, [class^="g-x"][class$="title"] text'))
+              if (cross(box(legend), box(t)) > 4) out.push([f.id, 'legend', t.textContent]);
+        }
+        return out;""")
+    assert not found, found
 
 
 def test_dragging_on_the_path_zooms_it(page):

@@ -105,6 +105,50 @@ def colour_range(values, fence=FENCE):
     return float(a), float(b), int(np.sum((v < a) | (v > b)))
 
 
+def label_sides(points, names, ranges, char=0.0065, height=0.045, offset=0.02):
+    """Where each preset's name goes beside its star: above right, else below right, above left or below
+    left, the first place inside the plot where it meets no name placed before it (the highest star's
+    first). Two names at nearby points (constant jerk position spline and velocity feedforward) would
+    otherwise print over each other.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        In the axes' own units (log10 of the value on a log axis).
+    names : sequence of str
+    ranges : ((x0, x1), (y0, y1))
+        The axes' spans, in the same units.
+    char, height, offset : float
+        A character's width, a line's height and the name's distance from its star, fractions of the
+        plot's width and height.
+
+    Returns
+    -------
+    list of str
+        plotly ``textposition`` values.
+
+    Examples
+    --------
+    >>> label_sides([(0.295, 2.27), (0.30, 2.20), (0.69, 0.7)], ["constant jerk", "velocity ff", "static"],
+    ...             ((0.2, 1.9), (0.4, 2.7)))
+    ['top right', 'bottom right', 'top right']
+    """
+    (x0, x1), (y0, y1) = ranges
+    placed, sides = [], ["top right"] * len(points)
+    for i in sorted(range(len(points)), key=lambda i: -points[i][1]):
+        (x, y), w = points[i], char * len(names[i])
+        u, v = (x - x0) / ((x1 - x0) or 1.0), (y - y0) / ((y1 - y0) or 1.0)
+        up, down = (v + offset, v + offset + height), (v - offset - height, v - offset)
+        boxes = {"top right": (u, u + w, *up), "bottom right": (u, u + w, *down), "top left": (u - w, u, *up),
+                 "bottom left": (u - w, u, *down)}
+        free = [k for k, (a, b, c, d) in boxes.items()
+                if all(b <= p or a >= q or d <= r or c >= t for p, q, r, t in placed)]
+        inside = [k for k in free if boxes[k][0] >= 0 and boxes[k][1] <= 1]
+        sides[i] = (inside or free or ["top right"])[0]
+        placed.append(boxes[sides[i]])
+    return sides
+
+
 def run(path, kind, progress=None):
     """The sweep's report (:func:`axislab.contour.sweep.sweep_report`), counting its runs on ``progress``."""
     from axislab.contour.sweep import sweep_report
@@ -169,12 +213,22 @@ def _front(page, r):
         if x is not None and y is not None and np.isfinite(x) and np.isfinite(y):
             at.setdefault((x, y), []).append(p["controller"])
     pts = [(x, y, " = ".join(names)) for (x, y), names in at.items()]
+    log = len(front) and np.nanmin(xb[front]) > 0
     if pts:
+        # The axes' spans (as autorange takes them, to a margin) for the labels' sides: two names at
+        # nearby points (constant jerk position spline and velocity feedforward) would print over each other.
+        def span(v, lg):
+            v = np.asarray(v, float)
+            v = np.log10(v[v > 0]) if lg else v[np.isfinite(v)]
+            return (float(v.min()), float(v.max())) if len(v) else (0.0, 1.0)
+        ok = status == "ok"
+        xs, ys = np.r_[xa[ok], [p[0] for p in pts]], np.r_[xb[ok], [p[1] for p in pts]]
+        sides = label_sides([(x, np.log10(y) if log and y > 0 else y) for x, y, _ in pts], [p[2] for p in pts],
+                            (span(xs, False), span(ys, log)))
         fig.add_trace(go.Scatter(x=[p[0] for p in pts], y=[p[1] for p in pts], mode="markers+text",
                                  name="Table 4.1 presets (nominal settings)", text=[p[2] for p in pts],
-                                 textposition="top right", marker=dict(symbol="star", size=14, color="gold",
-                                                                       line=dict(color="black", width=1))))
-    log = len(front) and np.nanmin(xb[front]) > 0
+                                 textposition=sides, marker=dict(symbol="star", size=14, color="gold",
+                                                                 line=dict(color="black", width=1))))
     # The front is of the points run, not of the settings between them: the title says so.
     points = (f"the grid's {n} points" if r.spec.method == "grid" else f"the {n} {r.spec.method} points") + \
         (f" × {len(r.controllers)} controllers" if len(r.controllers) > 1 else "")
