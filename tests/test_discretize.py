@@ -459,8 +459,9 @@ def test_figures_have_bode_and_z_plane():
     assert list(figs) == ["servo: zoh"] and len(d.plot()) == 1
     fig = figs["servo: zoh"]
     assert isinstance(fig, Figure) and len(fig.axes) == 3
-    # Poles at 0 and -5 rad/s at T = 10 ms: z = 1 and 0.951, within w_plane.CROWDED (0.1) of 1, so the roots are drawn in
-    # the w-plane, w = (2/T)(z - 1)/(z + 1), where the ZOH images sit on the continuous poles (to (pT)^2/12).
+    # Poles at 0 and -5 rad/s at T = 10 ms: z = 1 and 0.951, within w_plane.CROWDED (0.1) of 1, so the roots are
+    # drawn in the w-plane, w = (2/T)(z - 1)/(z + 1), where the ZOH images sit on the continuous poles (to
+    # (pT)^2/12).
     ax_w = fig.axes[2]
     assert ax_w.get_title().startswith("w-plane") and ax_w.get_xlabel() == "Re w [1/s]"
     poles = next(line for line in ax_w.lines if line.get_label() == "poles").get_xydata()

@@ -3,8 +3,8 @@
 part, a sweep, a loop design, a frequency-response fit, a bend, a magnet, a hole location, a motor sizing, the
 hybrid actuator, a tuning) opens with no console error, draws every plot, zooms its first plot when
 dragged, prints no label over another and no legend over an axis title, and hides a run (a controller, a
-curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set: docs/report.md's pictures
-are taken so). Skipped, with the reason, where no browser is installed."""
+curve) when its legend entry is clicked; a screenshot of each is saved (to ``$AXISLAB_SCREENSHOTS`` when set:
+docs/report.md's pictures are taken so). Skipped, with the reason, where no browser is installed."""
 
 import os
 import pathlib

@@ -316,7 +316,8 @@ def test_rank_labels_do_not_print_over_each_other(robot, hybrid):
     # plot it printed over the title of a 4-candidate figure; tests/test_report_browser.py checks the boxes).
     for text, _ in (robot, hybrid):
         legend = _titled(_figures(text), "The ratio chosen")[0]["layout"]["legend"]
-        assert (legend["yref"], legend["y"], legend["yanchor"], legend["orientation"]) == ("container", 0, "bottom", "h")
+        assert (legend["yref"], legend["y"], legend["yanchor"], legend["orientation"]) == \
+            ("container", 0, "bottom", "h")
 
 
 def test_the_thesis_claim_beside_axislab(hybrid):
@@ -441,10 +442,12 @@ def test_the_border_study_is_scaled_to_the_actuators_responses(actuator):
             assert np.min(ref.dac) == 0 and np.max(ref.dac) == 255
     # The y range: the non-linear responses and the set point (1) with a 10 % margin, so that the growing
     # linear loops (up to 2.9 steps) run off it instead of squashing the responses.
-    own = np.concatenate([np.asarray(r.position, float) / member_scale(row) for row, r in zip(s.rows, s.runs)] + [[1.0]])
+    own = np.concatenate([np.asarray(r.position, float) / member_scale(row) for row, r in zip(s.rows, s.runs)]
+                         + [[1.0]])
     lo, hi = fig["layout"]["yaxis"]["range"]
     span = own.max() - own.min()
-    assert lo == pytest.approx(own.min() - 0.1 * span, abs=1e-6) and hi == pytest.approx(own.max() + 0.1 * span, abs=1e-6)
+    assert lo == pytest.approx(own.min() - 0.1 * span, abs=1e-6)
+    assert hi == pytest.approx(own.max() + 0.1 * span, abs=1e-6)
     linear = np.concatenate([np.asarray(r.position, float) / 50 for r in s.references])
     assert linear.max() > hi + 1 and linear.min() < lo - 1
     # The table's blank linear settling times in words.

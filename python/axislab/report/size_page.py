@@ -303,7 +303,8 @@ def _use(page, results):
     fig.update_layout(title="Use of each limit, required over available (numbered by rank where the numbers do not "
                             "overlap; hover a point for its candidate; the checks pass inside the 100 % lines)",
                       xaxis=dict(title="motor speed [% of the speed limit]", range=xr),
-                      yaxis=dict(title="torque [% of the limit]", type="log", range=yr), legend=dict(font=dict(size=10)),
+                      yaxis=dict(title="torque [% of the limit]", type="log", range=yr),
+                      legend=dict(font=dict(size=10)),
                       title_font=dict(size=14))
     page.figure(fig, height=520)
 
@@ -369,7 +370,8 @@ def _fig2(page, results):
     ok = spaced([(math.log10(r.r_star), r.a_star) for r in results], ((math.log10(lo_r), math.log10(hi_r)), (0, 1.12)),
                 gap=(0.025, 0.07))
     fig.add_trace(go.Scatter(x=rs, y=[r.a_star for r in results], mode="markers+text", name="chosen r* per candidate",
-                             text=[str(r.rank) if show else "" for r, show in zip(results, ok)], textposition="top center",
+                             text=[str(r.rank) if show else "" for r, show in zip(results, ok)],
+                             textposition="top center",
                              customdata=[f"{r.rank}. {r.motor.name}, {r.option_label}" for r in results],
                              hovertemplate="%{customdata}<br>r* = %{x:.3f}, a* = %{y:.3f}<extra></extra>",
                              marker=dict(size=9, color=["#FB0D0D" if r.feasible else "#999" for r in results])))
