@@ -405,7 +405,8 @@ def test_each_study_draws_its_family(actuator):
             assert y.max() == np.float32(p.max()) and y.min() == np.float32(p.min()), (s.name, row["member"])
         # The set point drawn: one line where every member's normalised step is the same, else each
         # member's own, each equal to its run's reference over its step.
-        setp = [t for t in fig["data"] if t["line"].get("dash") == "dashdot"]
+        setp = [t for t in fig["data"]
+                if t["name"] == "set point" or t.get("hovertemplate", "").startswith("set point")]
         refs = [np.asarray(r.reference, float) / member_scale(row) for row, r in zip(s.rows, s.runs)]
         if len({float(v) for r in refs for v in r}) == 1:
             assert [t["name"] for t in setp] == ["set point"] and np.all(_array(setp[0]["y"]) == refs[0][0])
@@ -413,9 +414,9 @@ def test_each_study_draws_its_family(actuator):
             assert len(setp) == len(s.runs)
             assert all(np.allclose(_array(t["y"]), r) for t, r in zip(setp, refs))
         assert len(fig["data"]) == len(s.runs) + len(s.references) + len(setp)
-        if s.references:
-            dotted = [t for t in fig["data"] if t["line"].get("dash") == "dot"]
-            assert all(not t.get("showlegend", True) for t in dotted) and len(dotted) == len(s.references)
+        # A dotted line is a linear loop, nothing else (20 members: past the 12th the dashes change).
+        dotted = [t for t in fig["data"] if t["line"].get("dash") == "dot"]
+        assert all(not t.get("showlegend", True) for t in dotted) and len(dotted) == len(s.references)
     # Fig 40's steps run 0.5 s at 10 µs: 50 000 plant steps per member, drawn in at most 2002 points.
     sizes = next(s for s in report.studies if s.name == "step_sizes")
     assert len(sizes.runs[-1].time) == 50_000

@@ -248,6 +248,26 @@ def member_scale(row):
     return row.get("size_counts") or 50.0
 
 
+def member_style(i):
+    """``(colour, dash)`` of a study's member ``i``: :func:`axislab.plot.style`'s in turn, its dotted ones
+    left out, so that a dotted line is always a border study's linear loop (past the 12th member the
+    styles' dashes change, and the 14th's own line would be its colour's first member's linear loop).
+
+    Examples
+    --------
+    >>> [member_style(i)[1] for i in (0, 12, 13)]
+    ['solid', 'dash', 'dashdot']
+    >>> len({member_style(i) for i in range(40)}), any(member_style(i)[1] == "dot" for i in range(40))
+    (40, False)
+    """
+    k = -1
+    for _ in range(i + 1):
+        k += 1
+        while style(k)[1] == "dot":
+            k += 1
+    return style(k)
+
+
 def _study(page, s):
     """Every member's position over its step against time, one colour per member; a border study's
     linear reference dotted in its member's colour (one legend entry hides both; "linear loop unstable"
@@ -259,7 +279,7 @@ def _study(page, s):
     own = []                              # the members' own (drawn) positions and set points, for the y range
     points = []
     for i, (row, r) in enumerate(zip(s.rows, s.runs)):
-        colour, dash = style(i)
+        colour, dash = member_style(i)
         name = str(row["member"])
         if s.references and grows(s.references[i]):
             name += " (linear loop unstable)"
