@@ -87,17 +87,11 @@ def test_no_console_errors_and_every_plot_drawn(page, tmp_path):
     d.save_screenshot(str(_shots(tmp_path) / f"report-{name}.png"))
 
 
-#: Pages whose numbered marks may still overlap: the contour pages' five largest errors, circled and
-#: numbered where they lie (compare-thesis's fig 31, the G-code part's figs 6-7), are close together.
-LABELS_OVERLAP = {"compare-thesis", "gcode"}
-
-
 def test_no_label_or_legend_prints_over_another(page):
-    """In every figure no two static labels (a rank, a preset's name) overlap, and the legend does not
-    overlap an axis title (a horizontal legend under a short plot once printed over its x axis's title)."""
-    name, d = page
-    if name in LABELS_OVERLAP:
-        pytest.skip("the contour page's numbered errors may overlap (axislab.report.contour_page)")
+    """In every figure no two static labels (a rank, a preset's name, a numbered error) overlap, and the
+    legend does not overlap an axis title (a horizontal legend under a short plot once printed over its x
+    axis's title)."""
+    _, d = page
     found = d.execute_script("""
         const box = e => e.getBoundingClientRect();
         const cross = (a, b) => Math.max(0, Math.min(a.right, b.right) - Math.max(a.left, b.left))
