@@ -296,3 +296,22 @@ def test_the_tune_page_marks_the_optima_of_the_search(tmp_path):
             assert best["max_path_error_blu"] <= 20.0
         lines = sorted(s["x0"] for s in fig["layout"]["shapes"])
         assert lines == [10.0, 20.0]
+
+
+def test_the_error_scale_is_in_blu_and_um_where_the_machine_says_what_a_blu_is(tmp_path):
+    from axislab.contour.report import contour_report
+
+    # One BLU per µm on both axes (examples/gcode-g64.toml: 1000 BLU/mm): the bar's ticks name both.
+    _, figs = _run_figures("gcode-g64.toml", tmp_path, "g")
+    r = contour_report(examples.path("gcode-g64.toml")).results[0]
+    bar = next(f for t, f in figs.items() if "along the part" in t)["data"][0]["marker"]["colorbar"]
+    per = 1000.0 / r.blu_per_mm[0]
+    assert bar["ticktext"] == [f"{b:g} BLU = {b * per:.3g} µm" for b in bar["tickvals"]]
+    # 800 and 1000 BLU/mm (examples/mm-machine.toml): a BLU distance is no distance on the part, so the
+    # colours are the µm distance.
+    _, figs = _run_figures("mm-machine.toml", tmp_path, "mm")
+    for r in contour_report(examples.path("mm-machine.toml")).results:
+        f = next(f for t, f in figs.items() if t.startswith(f"{r.controller.name} on {r.path.name}: path error"))
+        marker = f["data"][0]["marker"]
+        assert marker["colorbar"]["title"]["text"] == "µm"
+        assert rj.array(marker["color"]).max() == pytest.approx(np.max(r.path_error_um[r.path_rows]), rel=1e-5)

@@ -149,19 +149,16 @@ def _error_along(page, i, r, worst):
     k = np.unique(np.concatenate([envelope(shown, COLUMNS // 2), envelope(pos[:, 0], COLUMNS // 4)]))
     k = k[on[k]]
     um = r.path_error_um if r.blu_per_mm else None
-    bar = "BLU" + (" (colour bar), µm in the hover" if um is not None else "")
-    extra = dict(customdata=um[k].astype(np.float32), hovertemplate="%{marker.color:.4g} BLU, %{customdata:.4g} µm"
-                 "<extra></extra>") if um is not None else dict(hovertemplate="%{marker.color:.4g} BLU<extra></extra>")
+    bar, colour, extra = colour_scale(r, e, um, k)
     fig = Spec()
     fig.add_trace(dict(x=pos[k, 0].astype(np.float32), y=pos[k, 1].astype(np.float32), mode="markers",
                        name="path error", **extra,
-                       marker=dict(size=4, color=e[k].astype(np.float32), colorscale="Turbo",
-                                   colorbar=dict(title=dict(text="BLU")), showscale=True)))
+                       marker=dict(size=4, color=colour, colorscale="Turbo", colorbar=bar, showscale=True)))
     top = largest(np.where(on, e, -np.inf), worst, pos)
     fig.add_trace(dict(x=pos[top, 0], y=pos[top, 1], mode="markers+text", name=f"{len(top)} largest",
                        text=[str(n + 1) for n in range(len(top))], textposition="top center",
                        marker=dict(size=11, symbol="circle-open", color="black", line=dict(width=2))))
-    title = f"{r.controller.name} on {r.path.name}: path error along the part [{bar}]"
+    title = f"{r.controller.name} on {r.path.name}: path error along the part"
     if r.stop_error > 0:
         title += f"; the final stop's {r.stop_error:.1f} BLU past the end point is the stop error, not drawn"
     a = r.axis_names
@@ -179,6 +176,37 @@ def _error_along(page, i, r, worst):
     heads = ["#", "time [s]", f"{a[0]} [{unit}]", f"{a[1]} [{unit}]", "error [BLU]", "error [µm]", "G-code line"]
     keep = [c for c in range(len(heads)) if any(row[c] is not None for row in rows)]
     page.table([heads[c] for c in keep], [[row[c] for c in keep] for row in rows])
+
+
+def colour_scale(r, e, um, k):
+    """``(colour bar, colours, hover)`` of the path error along the part at rows ``k``: in BLU, the bar's
+    ticks also in µm where every axis has one BLU per mm (the same distance in both); in µm where the
+    axes' BLU per mm differ (a distance in BLU is then no distance on the part: the colours are the µm
+    distance, the hover gives both)."""
+    if um is None:
+        return (dict(title=dict(text="BLU")), e[k].astype(np.float32),
+                dict(hovertemplate="%{marker.color:.4g} BLU<extra></extra>"))
+    both = dict(customdata=np.c_[e[k], um[k]].astype(np.float32),
+                hovertemplate="%{customdata[0]:.4g} BLU, %{customdata[1]:.4g} µm<extra></extra>")
+    per = set(float(b) for b in r.blu_per_mm)
+    if len(per) > 1:
+        return dict(title=dict(text="µm")), um[k].astype(np.float32), both
+    um_per_blu = 1000.0 / per.pop()
+    top = float(np.max(e[k])) if len(k) else 1.0
+    ticks = _nice_ticks(top)
+    text = [f"{b:g} BLU = {b * um_per_blu:.3g} µm" for b in ticks]
+    return dict(title=dict(text="BLU = µm"), tickvals=ticks, ticktext=text), e[k].astype(np.float32), both
+
+
+def _nice_ticks(top, n=5):
+    """About ``n`` round values from 0 to ``top``."""
+    if not top > 0:
+        return [0.0]
+    step = 10 ** np.floor(np.log10(top / n))
+    for m in (1, 2, 5, 10):
+        if top / (m * step) <= n:
+            break
+    return [float(x) for x in np.arange(0.0, top + 1e-9, m * step)]
 
 
 def largest(e, most, pos=None, apart=0.02):
