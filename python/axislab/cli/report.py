@@ -30,8 +30,9 @@ def run(args):
     from axislab.results import Report
 
     _check_out(args.output, args.scenario)
-    orders = {k: getattr(args, k) for k in ("real_poles", "complex_poles", "real_zeros", "complex_zeros",
-                                            "integrators", "delay")}
+    from axislab.identify import ORDER_FLAGS
+
+    orders = {k: getattr(args, k) for k in (*ORDER_FLAGS, "delay")}
     done, report = write(args.scenario, args.output, progress=progress, **orders)
     return Report("report", args.scenario, report.title, [done])
 
@@ -41,7 +42,7 @@ def add_parser(sub, common):
     p = sub.add_parser("report", help="write one self-contained interactive HTML page of a scenario",
                        description="Run a scenario and write its results as one HTML page with interactive "
                                    "plots (zoom, pan, legends that hide runs), offline: plotly's JavaScript "
-                                   "is inlined (docs/report.md). Every kind of scenario (contour, compare, sweep, design, "
+                                   "is inlined (docs/report.md). Every kind of scenario (contour, compare, sweep, tune, design, "
                                    "bend, magnet, locate, size, actuator), and a frequency-response CSV with the "
                                    "structure to fit.")
     p.add_argument("scenario", help="scenario TOML (examples/compare-thesis.toml, examples/ubc-gcode.toml, ...), "

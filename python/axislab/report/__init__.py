@@ -76,11 +76,12 @@ def build(path, progress=None, **orders):
     file ``path``; for a frequency-response CSV, the page of its fit with the structure ``orders``
     (``real_poles``, ``complex_poles``, ``real_zeros``, ``complex_zeros``, ``integrators``, ``delay``: the
     keywords of :func:`axislab.identify.identify_report`)."""
-    return _build(path, _load(path), progress, orders)
+    page, report, _ = _build(path, _load(path), progress, orders)
+    return page, report
 
 
 def _build(path, data, progress, orders):
-    """:func:`build` of the scenario ``path`` whose TOML dict is ``data`` (None for a CSV)."""
+    """:func:`build` of the scenario ``path`` whose TOML dict is ``data`` (None for a CSV), and the kind."""
     import importlib
 
     from axislab import __version__
@@ -96,7 +97,7 @@ def _build(path, data, progress, orders):
     what = "a frequency response" if data is None else f"{k} scenario"
     page = Page(report.title, f"axislab {__version__} report of {os.path.basename(str(path))} ({what})")
     module.sections(page, report, progress=progress)
-    return page, report
+    return page, report, k
 
 
 def _kind(data, orders):
@@ -159,7 +160,7 @@ def write(path, out, progress=None, **orders):
 
     t0 = time.perf_counter()
     data = _load(path)
-    page, report = _build(path, data, progress, orders)
+    page, report, k = _build(path, data, progress, orders)
     text = page.html()
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
@@ -170,7 +171,7 @@ def write(path, out, progress=None, **orders):
         if os.path.exists(tmp):
             os.remove(tmp)
     runs, failed = _counts(report)
-    done = PageFile(str(out), _kind(data, orders), runs, failed, page.figures, os.path.getsize(out),
+    done = PageFile(str(out), k, runs, failed, page.figures, os.path.getsize(out),
                     time.perf_counter() - t0, source=report)
     return done, report
 

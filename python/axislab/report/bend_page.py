@@ -12,6 +12,7 @@ import numpy as np
 from axislab.plot import style
 from axislab.report.contour_page import TIME_COLUMNS
 from axislab.report.decimate import envelope
+from axislab.report.page import counter
 
 #: Oei 1996's single-part experiments at 45° as printed: ``(step, overbend, actual, error, time)`` per
 #: bend [deg, s]. Table 5.5's first time is printed 4.31 s, an erratum for 2.31 s (docs/bending.md).
@@ -153,23 +154,18 @@ def sections(page, report, progress=None):
     if report.statistics:
         _batches(page, report, progress)
         return
-    total = sum(2 if r.moves else 1 for r in report.runs)
-    done = 0
+    drawn = counter(progress, sum(2 if r.moves else 1 for r in report.runs))
     for r in report.runs:
         page.heading(r.headline() if r.name == f"{r.target:g}deg" else f"{r.name}: {r.headline()}")
         table = thesis_experiment(r)
         _iterations(page, r, table)
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {r.name}: bends")
+        drawn(f"{r.name}: bends")
         _iteration_table(page, r)
         if table:
             _beside_thesis(page, r, table)
         if r.moves:
             _arm(page, r)
-            done += 1
-            if progress:
-                progress(done, total, f"drawing {r.name}: arm")
+            drawn(f"{r.name}: arm")
 
 
 def _band(fig, x0, x1, lo, hi, name, row=None):

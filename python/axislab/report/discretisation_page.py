@@ -37,11 +37,11 @@ def _bode(page, label, ds):
 
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, subplot_titles=("magnitude [dB]", "phase [deg]"),
                         vertical_spacing=0.08)
-    c = ds[0].bode()
+    bodes = [d.bode() for d in ds]          # each method's comparison, computed once
+    c = bodes[0]
     with np.errstate(divide="ignore"):
         curves = [("continuous", c.frequencies, c.continuous_magnitude, c.continuous_phase, "#555", "solid")]
-        for i, d in enumerate(ds):
-            cd = d.bode()
+        for i, (d, cd) in enumerate(zip(ds, bodes)):
             colour, dash = style(i)
             curves.append((f"{d.method} ({d.status})", cd.frequencies, cd.discrete_magnitude, cd.discrete_phase,
                            colour, dash if dash != "solid" else "dash"))

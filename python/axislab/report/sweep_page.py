@@ -10,6 +10,7 @@ import numpy as np
 from axislab.contour.sweep_plots import heatmap_grids, objective_label
 from axislab.contour.sweep_spec import OBJECTIVES
 from axislab.plot import style
+from axislab.report.page import counter
 
 #: The objectives' names as a reader says them (their units from the column suffixes).
 OBJECTIVE_NAMES = {"traverse_time": "traverse time", "hold_time": "feed-hold time", "settle_time": "settling time",
@@ -161,22 +162,17 @@ def sections(page, report, progress=None):
     that stands for a heat map not drawn)."""
     results = report.results
     heat = [r for r in results if len(r.spec.heatmap) == 2]
-    total = len(results) + sum(len(r.spec.objectives) for r in heat)
-    done = 0
+    drawn = counter(progress, len(results) + sum(len(r.spec.objectives) for r in heat))
     page.heading("Sweep")
     page.pre(report.table())
     for r in results:
         page.heading(f"Path: {r.path.name}")
         _front(page, r)
-        done += 1
-        if progress:
-            progress(done, total, f"drawing {r.path.name}: front")
+        drawn(f"{r.path.name}: front")
         if len(r.spec.heatmap) == 2:
             for o in r.spec.objectives:
                 _heatmap(page, r, o)
-                done += 1
-                if progress:
-                    progress(done, total, f"drawing {r.path.name}: {o}")
+                drawn(f"{r.path.name}: {o}")
 
 
 def _front(page, r):
